@@ -25,12 +25,36 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_program(GLAD_EXECUTABLE glad REQUIRED
              DOC "glad2 generator from Debian's python3-glad")
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+include(GNUInstallDirs)
+
+# The programs live in bin/ and find the bundled scenes in share/radiosity/assets beside it, in
+# the build tree as under an install prefix: no source path is compiled into a binary.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(RADIOSITY_ASSETS_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/radiosity/assets)
+file(RELATIVE_PATH RADIOSITY_ASSETS_FROM_BIN /${CMAKE_INSTALL_BINDIR} /${RADIOSITY_ASSETS_INSTALL_DIR})
+
+# The project's own code gets the warnings, as errors unless switched off; generated code (the
+# glad loader, the embedded shaders) and the system's headers do not.
+option(RADIOSITY_WARNINGS_AS_ERRORS "Treat warnings in the project's own code as errors" ON)
+function(radiosity_own_code target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
+                         $<$<BOOL:${RADIOSITY_WARNINGS_AS_ERRORS}>:-Werror>)
+  target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+endfunction()
+function(radiosity_add_library name)
+  add_library(${name} STATIC ${ARGN})
+  radiosity_own_code(${name})
+endfunction()
+function(radiosity_add_executable name)
+  add_executable(${name} ${ARGN})
+  radiosity_own_code(${name})
+endfunction()
 
 add_subdirectory(shaders)
 add_subdirectory(radiosity)
 add_subdirectory(renderer)
 add_subdirectory(app)
+add_subdirectory(assets)
 
 if(RADIOSITY_BUILD_TESTS)
   enable_testing()

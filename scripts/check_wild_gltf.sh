@@ -4,11 +4,11 @@
 # signal or prints more than one error line: bad input must give one clear line, never a crash.
 #
 # Usage: scripts/check_wild_gltf.sh DIR [BAKE_EXECUTABLE]
-#   BAKE_EXECUTABLE defaults to build/release/app/radiosity-bake. Each bake is kept short
+#   BAKE_EXECUTABLE defaults to build/release/bin/radiosity-bake. Each bake is kept short
 #   (--max-shots 20, --max-edge from the scene's size) since only the loading is in question.
 set -u
 dir=${1:?usage: check_wild_gltf.sh DIR [BAKE_EXECUTABLE]}
-bake=${2:-build/release/app/radiosity-bake}
+bake=${2:-build/release/bin/radiosity-bake}
 [ -x "$bake" ] || { echo "check_wild_gltf.sh: no executable at $bake; build it or pass its path" >&2; exit 2; }
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT

@@ -1,4 +1,5 @@
-# The GLSL files are compiled into the binaries, so they run from any directory.
+# In: the GLSL files. Out: embedded_shader(name), their sources compiled into the binaries, so
+# that the programs run from any directory.
 set(RADIOSITY_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/display.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/display.frag

@@ -1,66 +1,94 @@
+# The tests mirror the source tree: tests/radiosity/mesh/ tests radiosity/mesh/, and so on. Each
+# is labelled by what it needs to run:
+#   unit        in-process, no GL context
+#   gl          in-process with a GL context (OSMesa; the GLFW one under xvfb-run)
+#   cli         runs the built executables and checks what they print and write
+#   snapshot    renders and compares with a golden image
+#   robustness  numerical stress: extreme scales, emissions, thin and coincident geometry
+#   tsan        the viewer's worker again, built with ThreadSanitizer
+# `ctest --preset release -L unit` runs one kind.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+find_program(XVFB_RUN xvfb-run REQUIRED)
 
-# One GoogleTest executable per source file; the data folders are passed in as definitions so
-# the tests run from any directory.
+# One GoogleTest executable per source file; the data folders and the executables under test
+# are passed in as definitions so that the tests run from any directory.
 function(radiosity_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS;NEEDS" ${ARGN})
+  radiosity_add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     RADIOSITY_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
     RADIOSITY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-    RADIOSITY_BAKE_EXECUTABLE="$<TARGET_FILE:radiosity-bake>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+    RADIOSITY_BAKE_EXECUTABLE="$<TARGET_FILE:radiosity-bake>"
+    RADIOSITY_VIEWER_EXECUTABLE="$<TARGET_FILE:radiosity-viewer>"
+    RADIOSITY_XVFB_RUN="${XVFB_RUN}")
+  if(ARG_NEEDS)
+    add_dependencies(${name} ${ARG_NEEDS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${ARG_LABEL})
 endfunction()
 
-radiosity_test(test_gltf_loader SOURCES unit/test_gltf_loader.cpp LIBS radiosity_core LABELS unit)
-radiosity_test(test_gltf_coverage SOURCES unit/test_gltf_coverage.cpp
-               LIBS radiosity_gl radiosity_core LABELS unit)
-add_dependencies(test_gltf_coverage radiosity-bake)
-radiosity_test(test_meshing SOURCES unit/test_meshing.cpp LIBS radiosity_core LABELS unit)
-radiosity_test(test_adaptive SOURCES unit/test_adaptive.cpp LIBS radiosity_core LABELS unit)
-radiosity_test(test_bake_cli SOURCES robustness/test_bake_cli.cpp LIBS radiosity_core
-               LABELS robustness)
-add_dependencies(test_bake_cli radiosity-bake)
-radiosity_test(test_snapshot SOURCES snapshot/test_snapshot.cpp LIBS radiosity_gl radiosity_core
-               LABELS snapshot)
-radiosity_test(test_form_factors
-  SOURCES unit/test_polygon_form_factor.cpp unit/test_reference_form_factors.cpp
-  LIBS radiosity_core LABELS unit)
-radiosity_test(test_solver SOURCES unit/test_solver.cpp LIBS radiosity_core LABELS unit)
-radiosity_test(test_hemicube SOURCES gl/test_hemicube.cpp LIBS radiosity_gl radiosity_core
-               LABELS gl)
+# radiosity/
+radiosity_test(test_gltf_loader LABEL unit
+  SOURCES radiosity/scene/gltf/test_gltf_loader.cpp LIBS radiosity_gltf radiosity_mesh)
+radiosity_test(test_gltf_coverage LABEL unit
+  SOURCES radiosity/scene/gltf/test_gltf_coverage.cpp LIBS radiosity_gltf radiosity_mesh)
+radiosity_test(test_meshing LABEL unit SOURCES radiosity/mesh/test_meshing.cpp LIBS radiosity_mesh)
+radiosity_test(test_adaptive LABEL unit
+  SOURCES radiosity/mesh/test_adaptive.cpp LIBS radiosity_mesh radiosity_solve)
+radiosity_test(test_bvh LABEL unit SOURCES radiosity/mesh/test_bvh.cpp LIBS radiosity_mesh)
+radiosity_test(test_form_factors LABEL unit
+  SOURCES radiosity/form_factors/test_polygon_form_factor.cpp
+          radiosity/form_factors/test_reference_form_factors.cpp
+  LIBS radiosity_form_factors)
+radiosity_test(test_hemicube_layout LABEL unit
+  SOURCES radiosity/form_factors/test_hemicube_layout.cpp LIBS radiosity_form_factors)
+radiosity_test(test_form_factor_decorators LABEL unit
+  SOURCES radiosity/form_factors/test_form_factor_decorators.cpp LIBS radiosity_form_factors)
+radiosity_test(test_solver LABEL unit SOURCES radiosity/solve/test_solver.cpp LIBS radiosity_solve)
 
+# renderer/
+radiosity_test(test_shader_log LABEL gl SOURCES renderer/gl/test_shader_log.cpp LIBS radiosity_gl)
 # GLFW needs an X server: this one runs under xvfb-run, which install-deps.sh provides.
-add_executable(test_glfw_context gl/test_glfw_context.cpp)
+radiosity_add_executable(test_glfw_context renderer/gl/test_glfw_context.cpp)
 target_link_libraries(test_glfw_context PRIVATE radiosity_gl PkgConfig::GLFW GTest::gtest
                                                 GTest::gtest_main Threads::Threads)
-target_include_directories(test_glfw_context PRIVATE ${PROJECT_SOURCE_DIR})
-find_program(XVFB_RUN xvfb-run REQUIRED)
-add_test(NAME GlfwContext.WindowAndSharedWorkerContext
+add_test(NAME GlfwContext.WindowAndWorkerContext
          COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glfw_context>)
-set_tests_properties(GlfwContext.WindowAndSharedWorkerContext PROPERTIES LABELS gl)
+set_tests_properties(GlfwContext.WindowAndWorkerContext PROPERTIES LABELS gl)
+radiosity_test(test_hemicube LABEL gl
+  SOURCES renderer/hemicube/test_hemicube.cpp LIBS radiosity_hemicube radiosity_gltf)
+radiosity_test(test_solve_gl LABEL gl
+  SOURCES renderer/hemicube/test_solve_gl.cpp
+  LIBS radiosity_hemicube radiosity_solve radiosity_gltf)
+radiosity_test(test_lights LABEL gl
+  SOURCES renderer/lights/test_lights.cpp LIBS radiosity_light_buffers radiosity_gltf)
+radiosity_test(test_snapshot LABEL snapshot
+  SOURCES renderer/display/test_snapshot.cpp LIBS radiosity_display radiosity_gltf)
 
-radiosity_test(test_viewer_screenshot SOURCES gl/test_viewer_screenshot.cpp
-               LIBS radiosity_gl radiosity_core LABELS gl)
-target_compile_definitions(test_viewer_screenshot PRIVATE
-  RADIOSITY_VIEWER_EXECUTABLE="$<TARGET_FILE:radiosity-viewer>" RADIOSITY_XVFB_RUN="${XVFB_RUN}")
-add_dependencies(test_viewer_screenshot radiosity-viewer radiosity-bake)
+# app/
+radiosity_test(test_bake_cli LABEL cli SOURCES app/cli/test_bake_cli.cpp NEEDS radiosity-bake)
+radiosity_test(test_bake_outputs LABEL cli SOURCES app/cli/test_bake_outputs.cpp
+  LIBS radiosity_gltf nlohmann_json::nlohmann_json NEEDS radiosity-bake)
+radiosity_test(test_bake_scene_selection LABEL cli SOURCES app/cli/test_bake_scene_selection.cpp
+  LIBS radiosity_output NEEDS radiosity-bake)
+radiosity_test(test_bake_lighting LABEL cli SOURCES app/cli/test_bake_lighting.cpp
+  NEEDS radiosity-bake)
+radiosity_test(test_solver_worker LABEL gl SOURCES app/worker/test_solver_worker.cpp
+  LIBS radiosity_worker)
+radiosity_test(test_viewer_screenshot LABEL cli SOURCES app/viewer/test_viewer_screenshot.cpp
+  LIBS radiosity_output NEEDS radiosity-viewer radiosity-bake)
+
+# Numerical stress through the whole solve.
+radiosity_test(test_stress LABEL robustness SOURCES stress/test_stress.cpp
+  LIBS radiosity_hemicube radiosity_solve)
+radiosity_test(test_stress_geometry LABEL robustness SOURCES stress/test_stress_geometry.cpp
+  LIBS radiosity_hemicube radiosity_solve)
 
 if(RADIOSITY_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-radiosity_test(test_solve_gl SOURCES gl/test_solve_gl.cpp LIBS radiosity_gl radiosity_core
-               LABELS gl)
-radiosity_test(test_bake_outputs SOURCES robustness/test_bake_outputs.cpp
-               LIBS radiosity_core nlohmann_json::nlohmann_json LABELS robustness)
-add_dependencies(test_bake_outputs radiosity-bake)
-radiosity_test(test_form_factor_decorators SOURCES unit/test_form_factor_decorators.cpp
-               LIBS radiosity_core LABELS unit)
-radiosity_test(test_solver_worker SOURCES gl/test_solver_worker.cpp LIBS radiosity_worker
-               LABELS gl)
 
 # The worker/UI hand-off again, built with ThreadSanitizer in a tree of its own, so that every
 # test run checks it for data races (Mesa's own threads are suppressed: tests/tsan.supp).
@@ -75,15 +103,8 @@ if(RADIOSITY_TSAN_TEST AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
                                    "-DCMAKE_CXX_FLAGS=${tsan_flags}" "-DCMAKE_C_FLAGS=${tsan_flags}"
                                    "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread"
                                    -DRADIOSITY_BUILD_BENCH=OFF -DRADIOSITY_TSAN_TEST=OFF
-                   --test-command ${CMAKE_BINARY_DIR}/tsan/tests/test_solver_worker)
+                   --test-command ${CMAKE_BINARY_DIR}/tsan/bin/test_solver_worker)
   set_tests_properties(ThreadSanitizer.SolverWorker PROPERTIES
     LABELS tsan TIMEOUT 1500
     ENVIRONMENT "CMAKE_BUILD_PARALLEL_LEVEL=2;TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp")
 endif()
-radiosity_test(test_shader_log SOURCES unit/test_shader_log.cpp LIBS radiosity_gl LABELS unit)
-radiosity_test(test_stress SOURCES robustness/test_stress.cpp LIBS radiosity_gl radiosity_core
-               LABELS robustness)
-radiosity_test(test_lights SOURCES gl/test_lights.cpp LIBS radiosity_gl radiosity_core LABELS gl)
-add_dependencies(test_lights radiosity-bake)
-radiosity_test(test_stress_geometry SOURCES robustness/test_stress_geometry.cpp
-               LIBS radiosity_gl radiosity_core LABELS robustness)

@@ -1,9 +1,11 @@
+# Performance lives here, not in timed unit tests (BENCHMARKS.md has the results and commands).
 find_package(benchmark REQUIRED)
-add_executable(bench_hemicube bench_hemicube.cpp)
-target_link_libraries(bench_hemicube PRIVATE radiosity_gl radiosity_core benchmark::benchmark)
+radiosity_add_executable(bench_hemicube bench_hemicube.cpp)
+target_link_libraries(bench_hemicube PRIVATE radiosity_hemicube radiosity_solve radiosity_gltf
+                                             benchmark::benchmark)
 target_compile_definitions(bench_hemicube PRIVATE RADIOSITY_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 # Error against run time, against exact references (BENCHMARKS.md, "Accuracy").
-add_executable(radiosity-bench radiosity_bench.cpp)
-target_include_directories(radiosity-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(radiosity-bench PRIVATE radiosity_cli radiosity_gl radiosity_core)
+radiosity_add_executable(radiosity-bench radiosity_bench.cpp)
+target_link_libraries(radiosity-bench PRIVATE radiosity_cli radiosity_hemicube radiosity_solve
+                                              radiosity_gltf)

@@ -10,11 +10,12 @@
 
 #include <sys/resource.h>
 
-#include "radiosity/element_mesh.h"
-#include "radiosity/progressive_solver.h"
-#include "radiosity/scene.h"
-#include "renderer/gl_context.h"
-#include "renderer/hemicube_form_factors.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
+#include "radiosity/scene/scene.h"
+#include "radiosity/solve/progressive_solver.h"
+#include "renderer/gl/gl_context.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
 
 namespace {
 

@@ -16,16 +16,17 @@
 #include <string>
 #include <vector>
 
-#include "app/cli_parsing.h"
-#include "radiosity/atomic_file.h"
-#include "radiosity/direct_solver.h"
-#include "radiosity/element_mesh.h"
-#include "radiosity/errors.h"
-#include "radiosity/progressive_solver.h"
-#include "radiosity/reference_form_factors.h"
-#include "radiosity/scene.h"
-#include "renderer/gl_context.h"
-#include "renderer/hemicube_form_factors.h"
+#include "app/cli/cli_parsing.h"
+#include "radiosity/common/atomic_file.h"
+#include "radiosity/common/errors.h"
+#include "radiosity/form_factors/reference_form_factors.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
+#include "radiosity/scene/scene.h"
+#include "radiosity/solve/direct_solver.h"
+#include "radiosity/solve/progressive_solver.h"
+#include "renderer/gl/gl_context.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
 #include "tests/bench/solution_error.h"
 
 namespace {

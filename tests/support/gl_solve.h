@@ -5,10 +5,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "radiosity/element_mesh.h"
-#include "radiosity/progressive_solver.h"
-#include "radiosity/scene.h"
-#include "renderer/hemicube_form_factors.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/scene/scene.h"
+#include "radiosity/solve/progressive_solver.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
 #include "tests/support/gl_test_context.h"
 
 namespace rad::test {

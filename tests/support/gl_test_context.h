@@ -3,7 +3,7 @@
 
 #include <memory>
 
-#include "renderer/gl_context.h"
+#include "renderer/gl/gl_context.h"
 
 namespace rad::test {
 

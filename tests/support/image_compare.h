@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "renderer/png_io.h"
+#include "radiosity/output/png_io.h"
 
 namespace rad::test {
 
@@ -17,7 +17,7 @@ struct ImageDifference {
   int max_abs = 0;
 };
 
-inline ImageDifference compare_images(const gl::Image& a, const gl::Image& b, int threshold) {
+inline ImageDifference compare_images(const Image& a, const Image& b, int threshold) {
   ImageDifference difference;
   if (a.width != b.width || a.height != b.height) return difference;
   difference.same_size = true;
@@ -39,7 +39,7 @@ inline ImageDifference compare_images(const gl::Image& a, const gl::Image& b, in
   return difference;
 }
 
-inline double mean_channel(const gl::Image& image, int channel) {
+inline double mean_channel(const Image& image, int channel) {
   double sum = 0.0;
   const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
   for (std::size_t p = 0; p < pixels; ++p) sum += image.rgba[4 * p + channel];

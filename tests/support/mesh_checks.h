@@ -10,7 +10,7 @@
 
 #include <glm/glm.hpp>
 
-#include "radiosity/element_mesh.h"
+#include "radiosity/mesh/element_mesh.h"
 
 namespace rad::test {
 

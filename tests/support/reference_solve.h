@@ -10,10 +10,10 @@
 
 #include <glm/glm.hpp>
 
-#include "radiosity/direct_solver.h"
-#include "radiosity/element_mesh.h"
-#include "radiosity/progressive_solver.h"
-#include "radiosity/reference_form_factors.h"
+#include "radiosity/form_factors/reference_form_factors.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/solve/direct_solver.h"
+#include "radiosity/solve/progressive_solver.h"
 
 namespace rad::test {
 

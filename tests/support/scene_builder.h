@@ -6,7 +6,7 @@
 
 #include <glm/glm.hpp>
 
-#include "radiosity/scene.h"
+#include "radiosity/scene/scene.h"
 
 namespace rad::test {
 

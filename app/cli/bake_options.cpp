@@ -1,0 +1,212 @@
+#include "app/cli/bake_options.h"
+
+#include <string_view>
+
+namespace rad::app {
+namespace {
+
+// "R,G,B": three finite numbers of at least 0.
+glm::dvec3 parse_color(std::string_view flag, std::string_view text) {
+  glm::dvec3 color(0.0);
+  std::string_view rest = text;
+  for (int c = 0; c < 3; ++c) {
+    const std::size_t comma = rest.find(',');
+    if ((c < 2) == (comma == std::string_view::npos)) {
+      throw UsageError(std::string(flag) + " expects R,G,B (three numbers), got '" +
+                       std::string(text) + "'");
+    }
+    color[c] = parse_double(flag, rest.substr(0, comma));
+    if (color[c] < 0.0) {
+      throw UsageError(std::string(flag) + " expects values of at least 0, got '" +
+                       std::string(text) + "'");
+    }
+    if (comma != std::string_view::npos) rest.remove_prefix(comma + 1);
+  }
+  return color;
+}
+
+}  // namespace
+
+std::string bake_usage() {
+  return R"(Usage: radiosity-bake SCENE [options]
+
+Solves diffuse global illumination in a glTF 2.0 scene (.gltf or .glb) by progressive
+refinement radiosity with GPU hemicube form factors, headless, and writes the results.
+
+Scene:
+  --scene INDEX           the glTF scene to load (default: the file's `scene`, else 0)
+  --camera NAME|INDEX     the glTF camera for --out-png, perspective or orthographic
+                          (default: the first camera)
+
+Output (at least one; every file is written atomically):
+  --out-png FILE          the solved scene seen from the camera (or, without cameras, a
+                          framing of the scene), as PNG
+  --out-gltf FILE         the meshed scene with baked per-vertex radiosity, unlit materials:
+                          COLOR_0 is radiosity x exposure clamped to 0..1 (linear float RGB),
+                          _RADIOSITY the unclamped radiosity (.glb for the binary container)
+  --out-elements FILE     one CSV row per element: id,cx,cy,cz,nx,ny,nz,area,rho_r,rho_g,rho_b,
+                          emit_r,emit_g,emit_b,b_r,b_g,b_b,unshot_r,unshot_g,unshot_b
+  --log FILE              convergence CSV: shot,seconds,shooter,unshot_fraction,hemicubes
+
+Meshing and form factors:
+  --max-edge L            longest element edge in scene units (default 1/16 of the scene's
+                          bounding-box diagonal)
+  --patch-max-edge L      longest patch edge: patches (pieces of the scene's triangles this
+                          large) shoot, their finer elements receive, so the hemicubes follow
+                          the patches and the picture the elements (default: twice the max
+                          edge; 0: every element is its own patch)
+  --hemicube N            hemicube resolution, 16..1024 (default 128)
+  --rotate-hemicube on|off  turn the hemicube by a random angle each shot (default on: the
+                          aliasing then averages out, 2.5x less error at N = 128)
+  --adaptive-resolution on|off
+                          render shots that carry little light with a coarser hemicube
+                          (N/2, N/4, not below 32) (default on)
+  --single-draw on|off    render each hemicube in one draw through a viewport array instead of
+                          one per face (same result; for GPUs, slower on llvmpipe; default off)
+  --form-factors hemicube|reference
+                          GPU hemicube (default) or exact CPU form factors (slow)
+
+Adaptive subdivision (the elements refine where the light changes; the patches stay):
+  --adaptive on|off       solve, split the elements whose radiosity differs from a neighbour's
+                          by more than the threshold (and whatever else keeps the mesh free of
+                          T-vertices), solve again from the start (default off)
+  --adaptive-threshold T  the relative difference that splits, of the brighter element or of
+                          the scene's mean reflected radiosity if more (default 0.25)
+  --adaptive-passes K     refinement rounds after the first solve (default 2)
+  --element-budget N      never more elements than this (default 4 x the first mesh)
+  --min-edge L            never split an element whose longest edge is under 2 L, so no
+                          element is smaller than L (default max edge / 8)
+
+Lighting (besides emissive materials and the file's KHR_lights_punctual lights):
+  --sky R,G,B             a uniform sky of radiosity R,G,B around the scene (e.g. 1,1,1): each
+                          element receives it through the part of its hemisphere that sees no
+                          surface (default: no sky)
+
+Solver:
+  --stop-unshot F         stop when the unshot power is at most F of the emitted power
+                          (default 0.001)
+  --max-shots K           stop after K shots (default: no limit)
+  --time-limit S          stop after S seconds of solving (default: no limit)
+  --overshoot on|off      overshooting (default on)
+  --ambient on|off        add the ambient term to the PNG and the baked colours (default on)
+
+Picture:
+  --width W               image width in pixels (default 512)
+  --height H              image height (default: width / the camera's aspect ratio, else square)
+  --exposure X            multiply radiosity by X before tone mapping (default 1)
+  --tone-map clamp|reinhard|aces  (default clamp)
+  --gl osmesa|egl         headless OpenGL backend (default osmesa; egl uses a GPU when present)
+
+Other:
+  --quiet                 print errors only (no progress bar, no summary)
+  --help                  show this help
+
+Exit status: 0 on success, 1 on bad input (an unreadable or unsolvable scene, an unwritable
+file), 2 on bad usage.
+)";
+}
+
+BakeOptions parse_bake_options(int argc, const char* const* argv) {
+  BakeOptions options;
+  bool have_scene = false;
+  ArgumentReader arguments(argc, argv);
+  while (arguments.next()) {
+    const std::string_view arg = arguments.current();
+    auto value = [&] { return arguments.value(); };
+    if (arg == "--help" || arg == "-h") {
+      options.help = true;
+      return options;
+    } else if (parse_solver_flag(arg, arguments, options.solver)) {
+      continue;
+    } else if (parse_scene_flag(arg, arguments, options.selection)) {
+      continue;
+    } else if (arg == "--out-png") {
+      options.out_png = value();
+    } else if (arg == "--out-gltf") {
+      options.out_gltf = value();
+    } else if (arg == "--out-elements") {
+      options.out_elements = value();
+    } else if (arg == "--log") {
+      options.log = value();
+    } else if (arg == "--adaptive-resolution") {
+      options.adaptive_resolution = parse_switch(arg, value());
+    } else if (arg == "--single-draw") {
+      options.single_draw = parse_switch(arg, value());
+    } else if (arg == "--form-factors") {
+      const std::string_view method = value();
+      if (method == "hemicube") {
+        options.form_factors = FormFactorMethod::Hemicube;
+      } else if (method == "reference") {
+        options.form_factors = FormFactorMethod::Reference;
+      } else {
+        throw UsageError("--form-factors expects hemicube or reference, got '" +
+                         std::string(method) + "'");
+      }
+    } else if (arg == "--adaptive") {
+      options.adaptive = parse_switch(arg, value());
+    } else if (arg == "--adaptive-threshold") {
+      options.refinement.threshold = parse_positive(arg, value());
+    } else if (arg == "--adaptive-passes") {
+      options.refinement.passes = parse_int_in(arg, value(), 1, 16);
+    } else if (arg == "--element-budget") {
+      options.refinement.element_budget = parse_count(arg, value());
+    } else if (arg == "--min-edge") {
+      options.refinement.min_edge = parse_positive(arg, value());
+    } else if (arg == "--time-limit") {
+      options.time_limit = parse_positive(arg, value());
+    } else if (arg == "--sky") {
+      options.sky = parse_color(arg, value());
+    } else if (arg == "--ambient") {
+      options.ambient = parse_switch(arg, value());
+    } else if (arg == "--width") {
+      options.width = parse_int_in(arg, value(), 1, 16384);
+    } else if (arg == "--height") {
+      options.height = parse_int_in(arg, value(), 1, 16384);
+    } else if (arg == "--exposure") {
+      options.exposure = static_cast<float>(parse_positive(arg, value()));
+    } else if (arg == "--tone-map") {
+      const std::string_view name = value();
+      try {
+        options.tone_map = gl::parse_tone_map(name);
+      } catch (const std::invalid_argument& error) {
+        throw UsageError(std::string("--tone-map: ") + error.what());
+      }
+    } else if (arg == "--gl") {
+      const std::string_view name = value();
+      try {
+        options.gl = gl::parse_headless_backend(name);
+      } catch (const std::invalid_argument& error) {
+        throw UsageError(std::string("--gl: ") + error.what());
+      }
+    } else if (arg == "--quiet") {
+      options.quiet = true;
+    } else if (arg.starts_with("-") && arg != "-") {
+      throw UsageError("unknown option '" + std::string(arg) + "'");
+    } else if (have_scene) {
+      throw UsageError("more than one scene given ('" + options.scene.string() + "' and '" +
+                       std::string(arg) + "')");
+    } else {
+      options.scene = arg;
+      have_scene = true;
+    }
+  }
+  if (!have_scene) throw UsageError("no scene given");
+  if (options.adaptive && options.form_factors == FormFactorMethod::Reference) {
+    // Refined elements stay in their coarse parents' patches, which the reference cannot shoot.
+    throw UsageError("--adaptive on needs --form-factors hemicube");
+  }
+  if (options.form_factors == FormFactorMethod::Reference) {
+    // The exact reference shoots from elements: single-level unless patches were asked for.
+    if (options.solver.patch_max_edge > 0.0) {
+      throw UsageError("--form-factors reference shoots from elements; drop --patch-max-edge");
+    }
+    options.solver.patch_max_edge = 0.0;
+  }
+  if (options.out_png.empty() && options.out_gltf.empty() && options.out_elements.empty() &&
+      options.log.empty()) {
+    throw UsageError("nothing to write: give --out-png, --out-gltf, --out-elements or --log");
+  }
+  return options;
+}
+
+}  // namespace rad::app

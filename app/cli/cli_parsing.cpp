@@ -1,0 +1,109 @@
+#include "app/cli/cli_parsing.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+
+namespace rad::app {
+namespace {
+
+template <typename Number>
+Number parse_number(std::string_view flag, std::string_view text) {
+  Number value{};
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) {
+    throw UsageError(std::string(flag) + " expects a number, got '" + std::string(text) + "'");
+  }
+  return value;
+}
+
+}  // namespace
+
+double parse_double(std::string_view flag, std::string_view text) {
+  const double value = parse_number<double>(flag, text);
+  if (!std::isfinite(value)) {
+    throw UsageError(std::string(flag) + " expects a finite number, got '" + std::string(text) +
+                     "'");
+  }
+  return value;
+}
+
+double parse_positive(std::string_view flag, std::string_view text) {
+  const double value = parse_double(flag, text);
+  if (!(value > 0.0)) throw UsageError(std::string(flag) + " must be greater than 0");
+  return value;
+}
+
+double parse_double_in(std::string_view flag, std::string_view text, double low, double high) {
+  const double value = parse_double(flag, text);
+  if (value < low || value > high) {
+    throw UsageError(std::string(flag) + " must be between " + std::to_string(low) + " and " +
+                     std::to_string(high) + ", got " + std::string(text));
+  }
+  return value;
+}
+
+int parse_int_in(std::string_view flag, std::string_view text, int low, int high) {
+  const int value = parse_number<int>(flag, text);
+  if (value < low || value > high) {
+    throw UsageError(std::string(flag) + " must be between " + std::to_string(low) + " and " +
+                     std::to_string(high) + ", got " + std::string(text));
+  }
+  return value;
+}
+
+std::uint64_t parse_count(std::string_view flag, std::string_view text) {
+  return parse_number<std::uint64_t>(flag, text);
+}
+
+bool parse_switch(std::string_view flag, std::string_view text) {
+  if (text == "on") return true;
+  if (text == "off") return false;
+  throw UsageError(std::string(flag) + " expects on or off, got '" + std::string(text) + "'");
+}
+
+bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSelection& selection) {
+  if (flag == "--scene") {
+    selection.scene_index = parse_int_in(flag, arguments.value(), 0, 1 << 30);
+  } else if (flag == "--camera") {
+    selection.camera = arguments.value();
+    if (selection.camera.empty()) throw UsageError("--camera expects a camera name or index");
+  } else {
+    return false;
+  }
+  return true;
+}
+
+MeshingOptions meshing_options(const SolverSettings& settings) {
+  MeshingOptions meshing;
+  meshing.max_edge = settings.max_edge;
+  if (settings.patch_max_edge < 0.0) {
+    meshing.patch_edge_ratio = 2.0;
+  } else {
+    meshing.patch_max_edge = settings.patch_max_edge;
+  }
+  return meshing;
+}
+
+bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverSettings& settings) {
+  if (flag == "--max-edge") {
+    settings.max_edge = parse_positive(flag, arguments.value());
+  } else if (flag == "--patch-max-edge") {
+    settings.patch_max_edge = parse_double_in(flag, arguments.value(), 0.0, 1e300);
+  } else if (flag == "--hemicube") {
+    settings.hemicube = parse_int_in(flag, arguments.value(), 16, 1024);
+  } else if (flag == "--rotate-hemicube") {
+    settings.rotate_hemicube = parse_switch(flag, arguments.value());
+  } else if (flag == "--overshoot") {
+    settings.overshoot = parse_switch(flag, arguments.value());
+  } else if (flag == "--stop-unshot") {
+    settings.stop_unshot = parse_double_in(flag, arguments.value(), 0.0, 1.0);
+  } else if (flag == "--max-shots") {
+    settings.max_shots = parse_count(flag, arguments.value());
+  } else {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace rad::app

@@ -1,0 +1,77 @@
+#pragma once
+// Parsing of command-line values shared by the executables: every malformed value becomes a
+// UsageError (exit code 2) naming the flag.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "radiosity/mesh/element_mesh.h"
+
+namespace rad::app {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Walks a command line one argument at a time; a flag's value is the argument after it.
+class ArgumentReader {
+ public:
+  ArgumentReader(int argc, const char* const* argv) : argc_(argc), argv_(argv) {}
+  // Moves to the next argument; false when there is none.
+  bool next() { return ++index_ < argc_; }
+  std::string_view current() const { return argv_[index_]; }
+  // Takes the argument after the current flag as its value.
+  std::string_view value() {
+    if (index_ + 1 >= argc_) throw UsageError(std::string(current()) + " needs a value");
+    return argv_[++index_];
+  }
+
+ private:
+  int argc_;
+  const char* const* argv_;
+  int index_ = 0;
+};
+
+// The solver settings both executables take on their command lines.
+struct SolverSettings {
+  double max_edge = 0.0;  // 0: the scene's default
+  // Patches shoot, elements receive. < 0: twice max_edge (BENCHMARKS.md: 2.9x faster than
+  // single-level at 9% more error on the Cornell box); 0: every element is its own patch.
+  double patch_max_edge = -1.0;
+  int hemicube = 128;
+  // Turn each hemicube by a random angle about the normal, so that its aliasing does not line
+  // up from shot to shot: 2.5x less error at N = 128 on the Cornell box (BENCHMARKS.md).
+  bool rotate_hemicube = true;
+  bool overshoot = true;
+  double stop_unshot = 1e-3;
+  std::uint64_t max_shots = 0;  // 0: no limit
+};
+
+// If `flag` is one of --max-edge, --patch-max-edge, --hemicube, --rotate-hemicube, --overshoot,
+// --stop-unshot or
+// --max-shots, reads its value into `settings` and returns true.
+bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverSettings& settings);
+
+// Which glTF scene and camera to use, as both executables take them.
+struct SceneSelection {
+  int scene_index = -1;  // --scene INDEX; -1: the file's default
+  std::string camera;    // --camera NAME|INDEX; empty: the first camera
+};
+
+// If `flag` is --scene or --camera, reads its value into `selection` and returns true.
+bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSelection& selection);
+
+// The meshing the settings ask for.
+MeshingOptions meshing_options(const SolverSettings& settings);
+
+double parse_double(std::string_view flag, std::string_view text);  // finite
+double parse_positive(std::string_view flag, std::string_view text);
+double parse_double_in(std::string_view flag, std::string_view text, double low, double high);
+int parse_int_in(std::string_view flag, std::string_view text, int low, int high);
+std::uint64_t parse_count(std::string_view flag, std::string_view text);
+bool parse_switch(std::string_view flag, std::string_view text);  // on | off
+
+}  // namespace rad::app

@@ -1,0 +1,236 @@
+// radiosity-bake: load a glTF scene, mesh it, solve it by progressive refinement with GPU
+// hemicube form factors, headless, and write the results.
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <string>
+
+#include "app/cli/bake_options.h"
+#include "app/cli/progress_bar.h"
+#include "radiosity/common/atomic_file.h"
+#include "radiosity/common/errors.h"
+#include "radiosity/form_factors/reference_form_factors.h"
+#include "radiosity/mesh/adaptive_refinement.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/output/gltf_export.h"
+#include "radiosity/output/png_io.h"
+#include "radiosity/output/result_files.h"
+#include "radiosity/output/vertex_colors.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
+#include "radiosity/scene/scene.h"
+#include "radiosity/scene/view.h"
+#include "radiosity/solve/progressive_solver.h"
+#include "renderer/display/display_pass.h"
+#include "renderer/display/gpu_mesh.h"
+#include "renderer/display/snapshot.h"
+#include "renderer/gl/gl_context.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
+#include "renderer/lights/light_buffers.h"
+
+namespace {
+
+constexpr int kExitBadInput = 1;
+constexpr int kExitBadUsage = 2;
+constexpr std::uint64_t kLogEveryShots = 100;
+
+void warn(const rad::app::BakeOptions& options, const std::string& message) {
+  if (!options.quiet) std::fprintf(stderr, "radiosity-bake: warning: %s\n", message.c_str());
+}
+
+// The form factors the solver asks for: the exact CPU reference, or the GPU hemicube.
+std::unique_ptr<rad::FormFactorSource> make_form_factors(const rad::app::BakeOptions& options,
+                                                         const rad::ElementMesh& mesh) {
+  if (options.form_factors == rad::app::FormFactorMethod::Reference) {
+    return std::make_unique<rad::ReferenceFormFactors>(mesh);
+  }
+  rad::gl::HemicubeOptions settings;
+  settings.resolution = options.solver.hemicube;
+  settings.random_rotation = options.solver.rotate_hemicube;
+  settings.adaptive_resolution = options.adaptive_resolution;
+  settings.single_draw = options.single_draw;
+  return std::make_unique<rad::gl::HemicubeFormFactors>(mesh, settings);
+}
+
+// What one solve leaves for the outputs, with the totals of every pass so far.
+struct Solution {
+  std::vector<glm::dvec3> radiosity;
+  std::vector<glm::dvec3> radiosity_with_ambient;
+  std::vector<glm::dvec3> unshot;
+  rad::StopReason reason = rad::StopReason::Running;
+  double unshot_fraction = 1.0;
+  std::uint64_t total_shots = 0;
+  std::uint64_t total_rows = 0;
+  double total_seconds = 0.0;
+};
+
+// Solves the mesh from the start (the lights and the sky first), within `seconds_left` when
+// there is a time limit, and continues the log after the passes before (`before`).
+Solution solve(const rad::app::BakeOptions& options, const rad::Scene& scene,
+               const rad::ElementMesh& mesh, double seconds_left, const Solution& before,
+               rad::ConvergenceLog& log) {
+  const auto form_factors = make_form_factors(options, mesh);
+  // The lights and the sky shoot first: their first bounce is where the solve starts.
+  rad::ProgressiveSolver solver(
+      mesh, *form_factors, options.solver.overshoot,
+      rad::gl::direct_irradiance(mesh, scene.lights, options.sky, *form_factors));
+
+  rad::SolverOptions stop;
+  stop.stop_unshot = options.solver.stop_unshot;
+  stop.max_shots = options.solver.max_shots;
+  stop.time_limit_seconds = options.time_limit > 0.0 ? std::max(seconds_left, 1e-9) : 0.0;
+  const auto add_to_log = [&](const rad::ProgressiveSolver& s) {
+    log.add(before.total_shots + s.shots(), before.total_seconds + s.elapsed_seconds(),
+            s.last_shooter() ? std::int64_t(*s.last_shooter()) : -1, s.unshot_fraction(),
+            before.total_rows + s.form_factors().rows_computed());
+  };
+  rad::app::ProgressBar progress(options.solver.stop_unshot);
+  Solution solution;
+  solution.reason = solver.run(stop, [&](const rad::ProgressiveSolver& s) {
+    // Log before the next batch could take the gap past kLogEveryShots.
+    const std::uint64_t batch = std::max<std::size_t>(1, s.form_factors().preferred_batch());
+    if (before.total_shots + s.shots() - log.last_shot() + batch > kLogEveryShots) add_to_log(s);
+    if (!options.quiet) {
+      progress.update(s.shots(), s.unshot_fraction(), s.form_factors().rows_computed(),
+                      s.elapsed_seconds());
+    }
+  });
+  progress.finish();
+  if (log.last_shot() != before.total_shots + solver.shots()) add_to_log(solver);
+
+  solution.radiosity = solver.radiosity();
+  solution.radiosity_with_ambient = solver.radiosity_with_ambient();
+  solution.unshot = solver.unshot();
+  solution.unshot_fraction = solver.unshot_fraction();
+  solution.total_shots = before.total_shots + solver.shots();
+  solution.total_rows = before.total_rows + form_factors->rows_computed();
+  solution.total_seconds = before.total_seconds + solver.elapsed_seconds();
+  return solution;
+}
+
+int bake(const rad::app::BakeOptions& options) {
+  for (const auto* output :
+       {&options.out_png, &options.out_gltf, &options.out_elements, &options.log}) {
+    if (!output->empty()) rad::check_writable(*output);
+  }
+  rad::LoadOptions loading;
+  loading.scene = options.selection.scene_index;
+  const rad::Scene scene = rad::load_gltf(options.scene, loading);
+  for (const std::string& warning : scene.warnings) warn(options, warning);
+  // Checked before the solve, so that a mistyped camera does not cost the whole bake.
+  const std::size_t camera =
+      options.selection.camera.empty() ? 0 : rad::find_camera(scene, options.selection.camera);
+  if (!scene.has_emission() && scene.lights.empty() && !options.sky) {
+    throw rad::InputError(options.scene.string() +
+                          ": nothing lights the scene: no surface emits light (every "
+                          "emissiveFactor is zero) and it has no KHR_lights_punctual lights; "
+                          "add one, or light it with a uniform sky: --sky 1,1,1");
+  }
+  const rad::MeshingOptions meshing = rad::app::meshing_options(options.solver);
+  rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  for (const std::string& warning : rad::clamp_reflectance(mesh, scene.materials)) {
+    warn(options, warning);
+  }
+
+  // One headless context serves the hemicube and the picture.
+  const auto context = rad::gl::create_headless_context(options.gl);
+  rad::ConvergenceLog log;
+  log.add(0, 0.0, -1, 1.0, 0);
+  // Without --adaptive one pass; with it, each pass after the first solves again, from the
+  // start, on the mesh refined where the last solution changed quickly. The patches (and so the
+  // hemicubes a pass costs) stay those of the first mesh.
+  const int passes = options.adaptive ? 1 + options.refinement.passes : 1;
+  rad::AdaptiveOptions refinement = options.refinement;
+  if (refinement.element_budget == 0) refinement.element_budget = 4 * mesh.element_count();
+  std::string mesh_sizes = std::to_string(mesh.element_count());
+  Solution solution;
+  for (int pass = 0;; ++pass) {
+    solution =
+        solve(options, scene, mesh, options.time_limit - solution.total_seconds, solution, log);
+    if (pass + 1 == passes || solution.reason == rad::StopReason::TimeLimit) break;
+    const std::vector<std::uint32_t> marked =
+        rad::elements_to_split(mesh, solution.radiosity, refinement);
+    rad::RefinedMesh refined = rad::refine(scene, mesh, marked, refinement.element_budget);
+    if (refined.mesh.element_count() == mesh.element_count()) break;  // nothing left to split
+    mesh = std::move(refined.mesh);
+    rad::clamp_reflectance(mesh, scene.materials);  // warned about once, above
+    mesh_sizes += " -> " + std::to_string(mesh.element_count());
+  }
+
+  const std::vector<glm::dvec3> shown =
+      options.ambient ? solution.radiosity_with_ambient : solution.radiosity;
+  const std::vector<glm::vec3> vertex_colors = rad::element_to_vertex_colors(mesh, shown);
+
+  if (!options.out_png.empty()) {
+    const double camera_aspect = scene.cameras.empty() ? 0.0 : scene.cameras[camera].aspect;
+    const int height = options.height.value_or(
+        camera_aspect > 0.0
+            ? std::max(1, static_cast<int>(std::lround(options.width / camera_aspect)))
+            : options.width);
+    const double aspect = static_cast<double>(options.width) / height;
+    rad::gl::GpuMesh gpu_mesh(mesh, scene.bounds().center());
+    gpu_mesh.set_colors(vertex_colors);
+    const rad::gl::DisplayPass display;
+    rad::gl::DisplaySettings settings;
+    settings.exposure = options.exposure;
+    settings.tone_map = options.tone_map;
+    const rad::Image image =
+        rad::gl::render_snapshot(display, gpu_mesh, rad::initial_view(scene, aspect, camera),
+                                 settings, options.width, height);
+    rad::write_png(options.out_png, image);
+  }
+  if (!options.out_gltf.empty())
+    rad::write_baked_gltf(options.out_gltf, scene, mesh, vertex_colors, options.exposure);
+  if (!options.out_elements.empty()) {
+    rad::write_elements_csv(options.out_elements, mesh, solution.radiosity, solution.unshot);
+  }
+  if (!options.log.empty()) log.write(options.log);
+
+  if (!options.quiet) {
+    const double seconds = solution.total_seconds;
+    const std::string patches =
+        mesh.single_level() ? "" : " in " + std::to_string(mesh.patch_count()) + " patches";
+    const std::string adaptive = options.adaptive ? " (adaptive: " + mesh_sizes + " elements)" : "";
+    std::fprintf(stderr,
+                 "radiosity-bake: %s: %zu elements%s%s, %llu shots, %llu %s, %.2f s (%.0f/s), "
+                 "unshot fraction %.3g (%s)\n",
+                 options.scene.filename().c_str(), mesh.element_count(), patches.c_str(),
+                 adaptive.c_str(), static_cast<unsigned long long>(solution.total_shots),
+                 static_cast<unsigned long long>(solution.total_rows),
+                 options.form_factors == rad::app::FormFactorMethod::Reference ? "reference rows"
+                                                                               : "hemicubes",
+                 seconds, seconds > 0 ? solution.total_rows / seconds : 0.0,
+                 solution.unshot_fraction, rad::to_string(solution.reason));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  rad::app::BakeOptions options;
+  try {
+    options = rad::app::parse_bake_options(argc, argv);
+  } catch (const rad::app::UsageError& error) {
+    std::fprintf(stderr, "radiosity-bake: error: %s (see radiosity-bake --help)\n", error.what());
+    return kExitBadUsage;
+  }
+  if (options.help) {
+    std::fputs(rad::app::bake_usage().c_str(), stdout);
+    return 0;
+  }
+  try {
+    return bake(options);
+  } catch (const rad::InputError& error) {
+    std::fprintf(stderr, "radiosity-bake: error: %s\n", error.what());
+  } catch (const rad::gl::GlError& error) {
+    std::fprintf(stderr, "radiosity-bake: error: %s\n", error.what());
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr,
+                 "radiosity-bake: error: out of memory; use a larger --max-edge for fewer "
+                 "elements\n");
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "radiosity-bake: error: %s\n", error.what());
+  }
+  return kExitBadInput;
+}

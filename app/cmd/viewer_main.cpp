@@ -1,0 +1,206 @@
+// radiosity-viewer: watch progressive refinement radiosity converge. The solver runs on a worker
+// thread with its own GL context; this thread draws the newest snapshot every frame.
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include "app/cli/bundled_assets.h"
+#include "app/viewer/viewer.h"
+#include "app/viewer/viewer_options.h"
+#include "app/worker/driver_lock.h"
+#include "app/worker/solver_worker.h"
+#include "radiosity/common/atomic_file.h"
+#include "radiosity/common/errors.h"
+#include "radiosity/output/png_io.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
+#include "renderer/gl/gl.h"
+#include "renderer/gl/gl_context.h"
+
+namespace {
+
+constexpr int kExitBadInput = 1;
+constexpr int kExitBadUsage = 2;
+
+rad::Image read_window(int width, int height) {
+  rad::Image image{width, height, std::vector<std::uint8_t>(std::size_t(width) * height * 4)};
+  std::vector<std::uint8_t> bottom_up(image.rgba.size());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
+  const std::size_t row = std::size_t(width) * 4;
+  for (int y = 0; y < height; ++y) {
+    std::memcpy(&image.rgba[y * row], &bottom_up[(height - 1 - y) * row], row);
+  }
+  return image;
+}
+
+double median_ms(std::vector<double> seconds) {
+  if (seconds.empty()) return 0.0;
+  std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
+  return 1e3 * seconds[seconds.size() / 2];
+}
+
+void print_frame_stats(const std::vector<double>& solving, const std::vector<double>& idle,
+                       const rad::app::SolverSnapshot& shown) {
+  std::fprintf(stderr,
+               "radiosity-viewer: UI time per frame: median %.2f ms while solving (%zu frames), "
+               "%.2f ms idle (%zu frames); solver: %s after %.2f s\n",
+               median_ms(solving), solving.size(), median_ms(idle), idle.size(),
+               rad::app::to_string(shown.state), shown.seconds);
+}
+
+void on_key(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
+  auto* viewer = static_cast<rad::app::Viewer*>(glfwGetWindowUserPointer(window));
+  if (viewer && action == GLFW_PRESS) viewer->key(key);
+}
+
+void on_drop(GLFWwindow* window, int count, const char** paths) {
+  auto* viewer = static_cast<rad::app::Viewer*>(glfwGetWindowUserPointer(window));
+  if (viewer && count > 0) viewer->open(paths[0]);
+}
+
+int run_viewer(const rad::app::ViewerOptions& options) {
+  if (!options.screenshot.empty()) rad::check_writable(options.screenshot);
+  glfwSetErrorCallback([](int, const char*) {});
+  if (!glfwInit()) {
+    const char* reason = nullptr;
+    glfwGetError(&reason);
+    throw rad::InputError(std::string("no display to open a window on (") +
+                          (reason ? reason : "GLFW could not start") +
+                          "); without a display, use radiosity-bake to render to a PNG");
+  }
+  {
+    rad::gl::GlfwContext window("radiosity", options.width, options.height, /*visible=*/true);
+    glfwSwapInterval(1);
+    rad::app::DriverLock::configure_for(rad::gl::Context::describe_current());
+    // The worker's own context. EGL without a surface keeps the worker away from the X
+    // connection the window uses (two threads on one Xlib display crash llvmpipe's GLX); with
+    // glvnd both hand out the same dispatching entry points, so one glad table serves both.
+    // Where EGL is missing, a hidden GLFW window does the job.
+    std::unique_ptr<rad::gl::Context> worker_context;
+    try {
+      worker_context = rad::gl::create_egl_context();
+    } catch (const rad::gl::GlError&) {
+      worker_context = std::make_unique<rad::gl::GlfwContext>("radiosity worker", 16, 16,
+                                                              /*visible=*/false);
+    }
+    worker_context->release_current();
+    window.make_current();
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
+    ImGui::StyleColorsDark();
+    float scale = 1.0f;
+    glfwGetWindowContentScale(window.window(), &scale, nullptr);
+    ImGui::GetStyle().ScaleAllSizes(scale);
+    ImGui::GetIO().FontGlobalScale = scale;
+    // Installed before ImGui's, which calls it after its own.
+    glfwSetKeyCallback(window.window(), on_key);
+    ImGui_ImplGlfw_InitForOpenGL(window.window(), true);
+    ImGui_ImplOpenGL3_Init("#version 450");
+
+    {
+      rad::app::SolverWorker worker(std::move(worker_context), options.solver);
+      rad::app::Viewer viewer(window.window(), worker, options.solver, options.view,
+                              options.wireframe);
+      glfwSetWindowUserPointer(window.window(), &viewer);
+      glfwSetDropCallback(window.window(), on_drop);
+      const std::filesystem::path scene =
+          options.scene.empty() ? rad::app::bundled_asset("cornell_box.gltf") : options.scene;
+      rad::LoadOptions loading;
+      loading.scene = options.selection.scene_index;
+      viewer.open(scene, loading, options.selection.camera);
+
+      std::uint64_t frames = 0;
+      double last = glfwGetTime();
+      std::vector<double> solving_frames, idle_frames;  // seconds of UI work per frame
+      while (!glfwWindowShouldClose(window.window())) {
+        // At most about 60 frames a second even where vsync does nothing (Xvfb, llvmpipe), 30
+        // while the solver runs: every frame the UI draws is CPU the solver does not get, and
+        // the picture changes only 25 times a second then anyway.
+        const bool was_solving = viewer.shown().state == rad::app::WorkerState::Running;
+        const double period = was_solving ? 1.0 / 30.0 : 1.0 / 60.0;
+        glfwWaitEventsTimeout(std::max(1e-3, period - (glfwGetTime() - last)));
+        const double now = glfwGetTime();
+        const bool solving = viewer.shown().state == rad::app::WorkerState::Running;
+        int width = 0, height = 0;
+        glfwGetFramebufferSize(window.window(), &width, &height);
+
+        // This frame's GL work, all of it, under the driver lock (a no-op on GPU drivers).
+        auto driver = rad::app::DriverLock::hold();
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        viewer.frame(width, height, now - last);
+        ImGui::Render();
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        last = now;
+        ++frames;
+
+        // Scripted runs end once the solver has stopped (or after the frames asked for).
+        const rad::app::SolverSnapshot& shown = viewer.shown();
+        const bool stopped = shown.state == rad::app::WorkerState::Converged;
+        const bool failed = shown.state == rad::app::WorkerState::Failed;
+        if (!options.screenshot.empty() &&
+            (options.frames > 0 ? frames >= options.frames : stopped || failed)) {
+          if (failed) throw rad::InputError(shown.message);
+          rad::write_png(options.screenshot, read_window(width, height));
+          glfwSetWindowShouldClose(window.window(), GLFW_TRUE);
+        } else if (viewer.screenshot_requested()) {
+          try {
+            rad::write_png(viewer.screenshot_path(), read_window(width, height));
+            viewer.report("saved " + viewer.screenshot_path());
+          } catch (const rad::InputError& error) {
+            viewer.report(error.what());
+          }
+        }
+        glfwSwapBuffers(window.window());
+        glFinish();  // count the frame's rendering, not only its submission
+        driver = {};
+        (solving ? solving_frames : idle_frames).push_back(glfwGetTime() - now);
+      }
+      if (options.frame_stats) print_frame_stats(solving_frames, idle_frames, viewer.shown());
+      glfwSetWindowUserPointer(window.window(), nullptr);
+    }
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+  }
+  glfwTerminate();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  rad::app::ViewerOptions options;
+  try {
+    options = rad::app::parse_viewer_options(argc, argv);
+  } catch (const rad::app::UsageError& error) {
+    std::fprintf(stderr, "radiosity-viewer: error: %s (see radiosity-viewer --help)\n",
+                 error.what());
+    return kExitBadUsage;
+  }
+  if (options.help) {
+    std::fputs(rad::app::viewer_usage().c_str(), stdout);
+    return 0;
+  }
+  try {
+    return run_viewer(options);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "radiosity-viewer: error: %s\n", error.what());
+  }
+  return kExitBadInput;
+}

@@ -1,0 +1,445 @@
+#include "app/viewer/viewer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include "radiosity/common/errors.h"
+#include "radiosity/output/gltf_export.h"
+#include "renderer/gl/gl.h"
+
+namespace rad::app {
+namespace {
+
+const char* const kModeNames[] = {"Radiosity + ambient", "Radiosity", "Unshot (residual)",
+                                  "Emission + reflectance"};
+const char* const kToneMapNames[] = {"None (clamp)", "Reinhard", "ACES"};
+
+// Resamples (x, y) pairs to `count` evenly spaced x for ImGui's plot, which has no x axis.
+std::vector<float> resample(const std::vector<double>& x, const std::vector<double>& y, int count) {
+  std::vector<float> values;
+  if (x.size() < 2) return values;
+  values.reserve(count);
+  std::size_t k = 0;
+  for (int i = 0; i < count; ++i) {
+    const double at = x.front() + (x.back() - x.front()) * i / (count - 1);
+    while (k + 2 < x.size() && x[k + 1] < at) ++k;
+    const double span = x[k + 1] - x[k];
+    const double t = span > 0 ? std::clamp((at - x[k]) / span, 0.0, 1.0) : 0.0;
+    values.push_back(static_cast<float>(y[k] + t * (y[k + 1] - y[k])));
+  }
+  return values;
+}
+
+}  // namespace
+
+Viewer::Viewer(GLFWwindow* window, SolverWorker& worker, SolverSettings settings, DisplayMode mode,
+               bool wireframe)
+    : window_(window),
+      worker_(worker),
+      settings_(settings),
+      mode_(mode),
+      wireframe_(wireframe),
+      snapshot_(worker.latest()) {
+  display_settings_.background = glm::vec3(0.08f, 0.08f, 0.09f);
+}
+
+void Viewer::open(const std::filesystem::path& scene, const LoadOptions& options,
+                  std::string camera) {
+  worker_.open(scene, options);
+  camera_selector_ = std::move(camera);
+  recent_.erase(std::remove(recent_.begin(), recent_.end(), scene.string()), recent_.end());
+  recent_.insert(recent_.begin(), scene.string());
+  if (recent_.size() > 8) recent_.pop_back();
+}
+
+void Viewer::take_snapshot() {
+  std::shared_ptr<const SolverSnapshot> latest = worker_.latest();
+  if (latest->generation == snapshot_->generation) return;
+  snapshot_ = std::move(latest);
+  if (snapshot_->mesh != mesh_on_gpu_) {
+    gpu_mesh_.reset();
+    if (snapshot_->mesh) {
+      const Bounds bounds = snapshot_->scene->bounds();
+      gpu_mesh_ = std::make_unique<gl::GpuMesh>(*snapshot_->mesh, bounds.center());
+    }
+    mesh_on_gpu_ = snapshot_->mesh;
+    uploaded_generation_ = 0;
+  }
+  if (snapshot_->scene != scene_shown_ && snapshot_->scene) {
+    // A new scene: look through its camera, as the bake does.
+    int width = 1, height = 1;
+    glfwGetFramebufferSize(window_, &width, &height);
+    const double aspect = static_cast<double>(width) / std::max(height, 1);
+    std::size_t camera = 0;
+    if (!camera_selector_.empty()) {
+      try {
+        camera = find_camera(*snapshot_->scene, camera_selector_);
+      } catch (const InputError& error) {
+        notice_ = error.what();
+        std::fprintf(stderr, "radiosity-viewer: %s; showing the first camera\n", error.what());
+      }
+      camera_selector_.clear();
+    }
+    camera_.place(initial_view(*snapshot_->scene, aspect, camera), snapshot_->scene->bounds());
+    scene_shown_ = snapshot_->scene;
+    sky_on_ = snapshot_->sky.has_value();
+    sky_radiosity_ = glm::vec3(snapshot_->sky.value_or(glm::dvec3(1.0)));
+    material_edits_.clear();
+    for (const Material& material : scene_shown_->materials) {
+      material_edits_.emplace_back(glm::vec3(material.base_color), glm::vec3(material.emission));
+    }
+  }
+}
+
+void Viewer::upload_colors() {
+  if (!gpu_mesh_) return;
+  if (uploaded_generation_ == snapshot_->generation && uploaded_mode_ == mode_) return;
+  const std::vector<glm::vec3>* colors = &snapshot_->radiosity_with_ambient;
+  std::vector<glm::vec3> scaled;
+  switch (mode_) {
+    case DisplayMode::RadiosityAmbient:
+      break;
+    case DisplayMode::Radiosity:
+      colors = &snapshot_->radiosity;
+      break;
+    case DisplayMode::Surface:
+      colors = &snapshot_->surface;
+      break;
+    case DisplayMode::Unshot:
+      // The residual on its own scale: the largest unshot value shows white.
+      scaled.reserve(snapshot_->unshot.size());
+      for (const glm::vec3& u : snapshot_->unshot) {
+        scaled.push_back(glm::abs(u) / snapshot_->unshot_scale);
+      }
+      colors = &scaled;
+      break;
+  }
+  if (colors->size() == gpu_mesh_->vertex_count()) gpu_mesh_->set_colors(*colors);
+  uploaded_generation_ = snapshot_->generation;
+  uploaded_mode_ = mode_;
+}
+
+void Viewer::handle_input(double seconds, int framebuffer_height) {
+  const ImGuiIO& io = ImGui::GetIO();
+  if (!io.WantCaptureMouse) {
+    if (io.MouseDown[0]) camera_.orbit(io.MouseDelta.x, io.MouseDelta.y);
+    if (io.MouseDown[1] || io.MouseDown[2]) {
+      camera_.pan(io.MouseDelta.x, io.MouseDelta.y, std::max(framebuffer_height, 1));
+    }
+    if (io.MouseWheel != 0.0f) camera_.zoom(io.MouseWheel);
+  }
+  if (io.WantCaptureKeyboard) return;
+  auto down = [&](int key) { return glfwGetKey(window_, key) == GLFW_PRESS ? 1.0 : 0.0; };
+  const glm::dvec3 motion(down(GLFW_KEY_D) - down(GLFW_KEY_A), down(GLFW_KEY_E) - down(GLFW_KEY_Q),
+                          down(GLFW_KEY_W) - down(GLFW_KEY_S));
+  if (motion != glm::dvec3(0.0)) camera_.fly(motion, seconds);
+}
+
+void Viewer::key(int key) {
+  if (ImGui::GetIO().WantCaptureKeyboard) return;
+  switch (key) {
+    case GLFW_KEY_F:
+      if (snapshot_->scene) camera_.frame(snapshot_->scene->bounds());
+      break;
+    case GLFW_KEY_SPACE:
+      snapshot_->state == WorkerState::Running ? worker_.pause() : worker_.run();
+      break;
+    case GLFW_KEY_N:
+      worker_.step(1);
+      break;
+    case GLFW_KEY_R:
+      worker_.reset();
+      break;
+    case GLFW_KEY_G:
+      wireframe_ = !wireframe_;
+      break;
+    case GLFW_KEY_F1:
+      show_help_ = !show_help_;
+      break;
+    case GLFW_KEY_F12:
+      screenshot_requested_ = true;
+      break;
+    default:
+      break;
+  }
+}
+
+void Viewer::frame(int framebuffer_width, int framebuffer_height, double seconds) {
+  take_snapshot();
+  upload_colors();
+  handle_input(seconds, framebuffer_height);
+  draw_scene(framebuffer_width, framebuffer_height);
+  draw_panels();
+}
+
+void Viewer::draw_scene(int width, int height) {
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, width, height);
+  if (!gpu_mesh_ || width == 0 || height == 0) {
+    glClearColor(display_settings_.background.r, display_settings_.background.g,
+                 display_settings_.background.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    return;
+  }
+  // The scene is drawn again only when something it shows has changed (a snapshot arrives at
+  // most 25 times a second); other frames copy the last picture and redraw only the panels,
+  // which leaves the solver more of the machine.
+  const View view = camera_.view();
+  const SceneKey key{snapshot_->generation,
+                     mode_,
+                     wireframe_,
+                     highlight_shooter_,
+                     view.position,
+                     view.forward,
+                     view.yfov,
+                     display_settings_.exposure,
+                     display_settings_.gamma,
+                     display_settings_.tone_map,
+                     width,
+                     height};
+  if (!(key == shown_key_)) render_scene(key);
+  scene_picture_->blit_to_window();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, width, height);
+}
+
+void Viewer::render_scene(const SceneKey& key) {
+  if (!scene_picture_ || scene_picture_->width() != key.width ||
+      scene_picture_->height() != key.height) {
+    scene_picture_ = std::make_unique<gl::Framebuffer>(key.width, key.height);
+  }
+  scene_picture_->bind();
+  const double aspect = static_cast<double>(key.width) / key.height;
+  const View view = camera_.view();
+  gl::DisplaySettings settings = display_settings_;
+  if (mode_ == DisplayMode::Surface) settings.headlight = 0.6f;
+  if (mode_ == DisplayMode::Unshot) settings.exposure = 1.0f;
+  display_.draw(*gpu_mesh_, view, aspect, settings);
+  if (wireframe_) display_.draw_wireframe(*gpu_mesh_, view, aspect, {0.0f, 0.0f, 0.0f, 0.35f});
+  const std::int64_t shooter = snapshot_->last_shooter;
+  if (highlight_shooter_ && shooter >= 0 && snapshot_->state == WorkerState::Running &&
+      static_cast<std::size_t>(shooter) < snapshot_->mesh->patch_count()) {
+    const auto& first_element = snapshot_->mesh->patch_first_element;
+    display_.draw_elements(*gpu_mesh_, first_element[shooter],
+                           first_element[shooter + 1] - first_element[shooter], view, aspect,
+                           {1.0f, 0.1f, 0.9f, 1.0f});
+  }
+  shown_key_ = key;
+}
+
+void Viewer::draw_panels() {
+  ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Radiosity", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::PushItemWidth(200.0f * ImGui::GetIO().FontGlobalScale);
+  draw_stats_panel();
+  if (ImGui::CollapsingHeader("Solver", ImGuiTreeNodeFlags_DefaultOpen)) draw_solver_panel();
+  if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) draw_display_panel();
+  if (ImGui::CollapsingHeader("Lighting", ImGuiTreeNodeFlags_DefaultOpen)) draw_lighting_panel();
+  if (ImGui::CollapsingHeader("Scene")) draw_scene_panel();
+  if (ImGui::Button("Help (F1)")) show_help_ = !show_help_;
+  ImGui::PopItemWidth();
+  ImGui::End();
+  if (show_help_) draw_help_panel();
+}
+
+void Viewer::draw_stats_panel() {
+  const SolverSnapshot& s = *snapshot_;
+  ImGui::Text("%s", to_string(s.state));
+  if (s.mesh) {
+    ImGui::SameLine();
+    ImGui::Text("  %zu elements in %zu patches, %zu vertices", s.mesh->element_count(),
+                s.mesh->patch_count(), s.mesh->vertex_count());
+  }
+  ImGui::Text("shots %llu   new hemicubes %llu (%.0f/s), %llu in all",
+              static_cast<unsigned long long>(s.shots),
+              static_cast<unsigned long long>(s.new_hemicubes), s.hemicubes_per_second,
+              static_cast<unsigned long long>(s.hemicubes));
+  ImGui::Text("unshot fraction %.3e   elapsed %.2f s", s.unshot_fraction, s.seconds);
+  ImGui::Text("emitted power %.4g (RGB summed)",
+              s.emitted_power.x + s.emitted_power.y + s.emitted_power.z);
+  std::vector<double> x, y;
+  for (std::size_t k = 0; k < s.history.size(); ++k) {
+    x.push_back(plot_against_seconds_ ? s.history_seconds[k] : double(s.history[k].first));
+    y.push_back(std::log10(std::max(s.history[k].second, 1e-12)));
+  }
+  const std::vector<float> curve = resample(x, y, 200);
+  if (!curve.empty()) {
+    const float low =
+        std::min(*std::min_element(curve.begin(), curve.end()),
+                 static_cast<float>(std::log10(std::max(settings_.stop_unshot, 1e-12))));
+    ImGui::PlotLines("##unshot", curve.data(), static_cast<int>(curve.size()), 0,
+                     "log10 unshot fraction", low, 0.0f, ImVec2(0, 80));
+    ImGui::Checkbox("against seconds (else shots)", &plot_against_seconds_);
+  }
+  // The line is always there, so the panel does not jump when a message comes or goes; a long
+  // message wraps at the panel's usual width instead of stretching it across the window.
+  const std::string& message = notice_.empty() ? s.message : notice_;
+  ImGui::PushTextWrapPos(0.0f);  // the edge of the panel, as wide as its widgets
+  ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "%s", message.empty() ? " " : message.c_str());
+  ImGui::PopTextWrapPos();
+}
+
+void Viewer::draw_solver_panel() {
+  const WorkerState state = snapshot_->state;
+  if (state == WorkerState::Running) {
+    if (ImGui::Button("Pause")) worker_.pause();
+  } else if (ImGui::Button("Run")) {
+    worker_.run();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Step")) worker_.step(1);
+  ImGui::SameLine();
+  if (ImGui::Button("Step 100")) worker_.step(100);
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) worker_.reset();
+
+  bool changed = false;
+  float max_edge = static_cast<float>(settings_.max_edge);
+  if (ImGui::InputFloat("max edge (0: default)", &max_edge, 0.0f, 0.0f, "%.4g",
+                        ImGuiInputTextFlags_EnterReturnsTrue)) {
+    settings_.max_edge = std::max(0.0f, max_edge);  // 0: the scene's default
+    changed = true;
+  }
+  float patch_edge = static_cast<float>(settings_.patch_max_edge);
+  if (ImGui::InputFloat("patch edge (-1: 2x max edge, 0: none)", &patch_edge, 0.0f, 0.0f, "%.4g",
+                        ImGuiInputTextFlags_EnterReturnsTrue)) {
+    settings_.patch_max_edge = patch_edge < 0.0f ? -1.0 : patch_edge;
+    changed = true;
+  }
+  int exponent = static_cast<int>(std::lround(std::log2(settings_.hemicube)));
+  if (ImGui::SliderInt("hemicube", &exponent, 4, 10, "")) {
+    settings_.hemicube = 1 << exponent;
+    changed = true;
+  }
+  ImGui::SameLine();
+  ImGui::Text("N = %d", settings_.hemicube);
+  changed |= ImGui::Checkbox("overshooting", &settings_.overshoot);
+  ImGui::SameLine();
+  changed |= ImGui::Checkbox("rotate hemicube", &settings_.rotate_hemicube);
+  float stop = static_cast<float>(std::log10(std::max(settings_.stop_unshot, 1e-9)));
+  if (ImGui::SliderFloat("stop at unshot", &stop, -6.0f, -1.0f, "1e%.1f")) {
+    settings_.stop_unshot = std::pow(10.0, stop);
+    changed = true;
+  }
+  if (changed) worker_.apply(settings_);
+}
+
+void Viewer::draw_display_panel() {
+  int mode = static_cast<int>(mode_);
+  if (ImGui::Combo("view", &mode, kModeNames, IM_ARRAYSIZE(kModeNames))) {
+    mode_ = static_cast<DisplayMode>(mode);
+  }
+  ImGui::Checkbox("element wireframe (G)", &wireframe_);
+  ImGui::SameLine();
+  ImGui::Checkbox("shooter", &highlight_shooter_);
+  float exposure = std::log2(display_settings_.exposure);
+  if (ImGui::SliderFloat("exposure (stops)", &exposure, -8.0f, 8.0f, "%.1f")) {
+    display_settings_.exposure = std::exp2(exposure);
+  }
+  int tone_map = static_cast<int>(display_settings_.tone_map);
+  if (ImGui::Combo("tone map", &tone_map, kToneMapNames, IM_ARRAYSIZE(kToneMapNames))) {
+    display_settings_.tone_map = static_cast<gl::ToneMap>(tone_map);
+  }
+  bool srgb = display_settings_.gamma == 0.0f;
+  if (ImGui::Checkbox("sRGB", &srgb)) display_settings_.gamma = srgb ? 0.0f : 2.2f;
+  if (!srgb) {
+    ImGui::SameLine();
+    ImGui::SliderFloat("gamma", &display_settings_.gamma, 1.0f, 3.0f, "%.2f");
+  }
+}
+
+void Viewer::draw_scene_panel() {
+  ImGui::InputText("##path", open_path_, sizeof open_path_);
+  ImGui::SameLine();
+  if (ImGui::Button("Open") && open_path_[0] != '\0') open(open_path_);
+  for (const std::string& recent : recent_) {
+    if (ImGui::Selectable(recent.c_str())) open(recent);
+  }
+  ImGui::TextDisabled("or drop a .gltf / .glb on the window");
+  const SolverSnapshot& s = *snapshot_;
+  if (!s.scene) return;
+  if (ImGui::Button("Frame scene (F)")) camera_.frame(s.scene->bounds());
+  for (std::size_t c = 0; c < s.scene->cameras.size(); ++c) {
+    ImGui::SameLine();
+    const std::string label =
+        s.scene->cameras[c].name.empty() ? "camera " + std::to_string(c) : s.scene->cameras[c].name;
+    if (ImGui::Button(label.c_str())) {
+      camera_.place(camera_view(*s.scene, s.scene->cameras[c]), s.scene->bounds());
+    }
+  }
+  ImGui::InputText("##png", screenshot_input_, sizeof screenshot_input_);
+  ImGui::SameLine();
+  if (ImGui::Button("Save PNG (F12)")) {
+    screenshot_path_ = screenshot_input_;
+    screenshot_requested_ = true;
+  }
+  ImGui::InputText("##gltf", export_input_, sizeof export_input_);
+  ImGui::SameLine();
+  if (ImGui::Button("Export glTF") && s.mesh) {
+    try {
+      write_baked_gltf(export_input_, *s.scene, *s.mesh, s.radiosity_with_ambient,
+                       display_settings_.exposure);
+      notice_ = std::string("wrote ") + export_input_;
+    } catch (const InputError& error) {
+      notice_ = error.what();
+    }
+  }
+  ImGui::Separator();
+  ImGui::Text("Materials (edits re-solve from cached form factors)");
+  for (std::size_t m = 0; m < s.scene->materials.size(); ++m) {
+    const Material& material = s.scene->materials[m];
+    ImGui::PushID(static_cast<int>(m));
+    if (ImGui::TreeNode(material.name.empty() ? "(unnamed)" : material.name.c_str())) {
+      auto& edits = material_edits_;
+      bool edited = ImGui::ColorEdit3("reflectance", &edits[m].first.x);
+      edited |= ImGui::InputFloat3("emission", &edits[m].second.x);
+      if (edited) {
+        worker_.set_material(static_cast<std::uint32_t>(m), glm::dvec3(edits[m].first),
+                             glm::dvec3(edits[m].second));
+      }
+      ImGui::TreePop();
+    }
+    ImGui::PopID();
+  }
+}
+
+void Viewer::draw_lighting_panel() {
+  const SolverSnapshot& s = *snapshot_;
+  if (s.scene) {
+    ImGui::Text("%zu KHR_lights_punctual light(s) in the file", s.scene->lights.size());
+  }
+  // Either edit re-solves (through the worker's queue) from the cached form factors.
+  bool changed = ImGui::Checkbox("uniform sky", &sky_on_);
+  ImGui::SameLine();
+  changed |= ImGui::ColorEdit3("radiosity", &sky_radiosity_.x,
+                               ImGuiColorEditFlags_Float | ImGuiColorEditFlags_HDR);
+  if (changed) {
+    sky_radiosity_ = glm::max(sky_radiosity_, glm::vec3(0.0f));
+    worker_.set_sky(sky_on_ ? std::optional(glm::dvec3(sky_radiosity_)) : std::nullopt);
+  }
+}
+
+void Viewer::draw_help_panel() {
+  ImGui::SetNextWindowPos(ImVec2(390, 10), ImGuiCond_FirstUseEver);
+  ImGui::Begin("Help", &show_help_, ImGuiWindowFlags_AlwaysAutoResize);
+  ImGui::Text("Left drag       orbit");
+  ImGui::Text("Right/mid drag  pan");
+  ImGui::Text("Wheel           zoom");
+  ImGui::Text("W A S D, Q E    fly forward/left/back/right, down/up");
+  ImGui::Text("F               frame the scene");
+  ImGui::Text("Space           run / pause");
+  ImGui::Text("N               one shot");
+  ImGui::Text("R               reset the solution");
+  ImGui::Text("G               element wireframe");
+  ImGui::Text("F12             save a PNG screenshot");
+  ImGui::Text("F1              this help");
+  ImGui::Text("Drop a .gltf or .glb file on the window to open it.");
+  ImGui::End();
+}
+
+}  // namespace rad::app

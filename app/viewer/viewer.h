@@ -1,0 +1,105 @@
+#pragma once
+// The viewer's UI thread: takes the worker's newest snapshot each frame, uploads its colours
+// with one buffer update, draws the scene and the Dear ImGui panels, and turns input into
+// camera moves and worker commands.
+
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "app/viewer/orbit_camera.h"
+#include "app/viewer/viewer_options.h"
+#include "app/worker/solver_worker.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
+#include "renderer/display/display_pass.h"
+#include "renderer/display/gpu_mesh.h"
+#include "renderer/gl/framebuffer.h"
+
+struct GLFWwindow;
+
+namespace rad::app {
+
+class Viewer {
+ public:
+  Viewer(GLFWwindow* window, SolverWorker& worker, SolverSettings settings, DisplayMode mode,
+         bool wireframe);
+
+  // One frame: input, snapshot, scene, panels (between ImGui::NewFrame and ImGui::Render).
+  void frame(int framebuffer_width, int framebuffer_height, double seconds);
+  // Also from drag and drop (with the file's default scene and first camera).
+  void open(const std::filesystem::path& scene, const LoadOptions& options = {},
+            std::string camera = {});
+  // A key pressed (from GLFW's key callback, so presses shorter than a frame count too).
+  void key(int key);
+
+  // The snapshot on screen now (never null).
+  const SolverSnapshot& shown() const { return *snapshot_; }
+  bool screenshot_requested() { return std::exchange(screenshot_requested_, false); }
+  const std::string& screenshot_path() const { return screenshot_path_; }
+  void report(std::string message) { notice_ = std::move(message); }
+
+ private:
+  void take_snapshot();
+  void upload_colors();
+  void handle_input(double seconds, int framebuffer_height);
+  void draw_scene(int width, int height);
+  void draw_panels();
+  void draw_solver_panel();
+  void draw_display_panel();
+  void draw_scene_panel();
+  void draw_lighting_panel();
+  void draw_stats_panel();
+  void draw_help_panel();
+
+  // What the last scene render showed: while it stays the same, the frame reuses the picture.
+  struct SceneKey {
+    std::uint64_t generation = 0;
+    DisplayMode mode = DisplayMode::RadiosityAmbient;
+    bool wireframe = false;
+    bool highlight = false;
+    glm::dvec3 position{0.0}, forward{0.0};
+    double yfov = 0.0;
+    float exposure = 0.0f, gamma = 0.0f;
+    gl::ToneMap tone_map = gl::ToneMap::Clamp;
+    int width = 0, height = 0;
+    bool operator==(const SceneKey&) const = default;
+  };
+  void render_scene(const SceneKey& key);
+
+  GLFWwindow* window_;
+  SolverWorker& worker_;
+  SolverSettings settings_;  // as edited in the panel
+  gl::DisplayPass display_;
+  gl::DisplaySettings display_settings_;
+  DisplayMode mode_ = DisplayMode::RadiosityAmbient;
+  bool wireframe_ = false;
+  bool highlight_shooter_ = true;
+  bool plot_against_seconds_ = false;
+  bool show_help_ = false;
+  OrbitCamera camera_;
+  std::string camera_selector_;  // for the next scene to arrive: a camera name or index
+  std::shared_ptr<const SolverSnapshot> snapshot_;
+  std::shared_ptr<const ElementMesh> mesh_on_gpu_;
+  std::shared_ptr<const Scene> scene_shown_;
+  std::unique_ptr<gl::GpuMesh> gpu_mesh_;
+  std::unique_ptr<gl::Framebuffer> scene_picture_;
+  SceneKey shown_key_;
+  DisplayMode uploaded_mode_ = DisplayMode::RadiosityAmbient;
+  std::uint64_t uploaded_generation_ = 0;
+  std::vector<std::pair<glm::vec3, glm::vec3>> material_edits_;  // reflectance, emission
+  bool sky_on_ = false;                                          // as edited in the Lighting panel
+  glm::vec3 sky_radiosity_{1.0f};
+  std::vector<std::string> recent_;
+  char open_path_[1024] = "";
+  std::string screenshot_path_ = "radiosity.png";
+  char screenshot_input_[1024] = "radiosity.png";
+  char export_input_[1024] = "radiosity-baked.gltf";
+  bool screenshot_requested_ = false;
+  std::string notice_;
+};
+
+}  // namespace rad::app

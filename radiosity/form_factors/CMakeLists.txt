@@ -1,0 +1,12 @@
+# In: an ElementMesh and a shooting patch. Out: its row of form factors to the elements
+# (FormFactorSource): the exact CPU reference, and what the GPU hemicube (renderer/hemicube)
+# needs that is not GL: the delta form factor layout, the exact near field and the row cache.
+radiosity_add_library(radiosity_form_factors
+  polygon_form_factor.cpp
+  element_form_factor.cpp
+  near_field.cpp
+  coincident_faces.cpp
+  form_factor_cache.cpp
+  reference_form_factors.cpp
+  hemicube_layout.cpp)
+target_link_libraries(radiosity_form_factors PUBLIC radiosity_mesh Threads::Threads)

@@ -1,0 +1,144 @@
+#include "radiosity/form_factors/coincident_faces.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "radiosity/form_factors/element_form_factor.h"
+#include "radiosity/mesh/bvh.h"
+
+namespace rad {
+
+namespace {
+
+using Polygon = std::vector<glm::dvec2>;
+
+double cross(glm::dvec2 a, glm::dvec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+
+double area(const Polygon& polygon) {
+  double twice = 0.0;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    twice += cross(polygon[k], polygon[(k + 1) % polygon.size()]);
+  }
+  return 0.5 * std::abs(twice);
+}
+
+// The part of a convex polygon where side * cross(b - a, p - a) >= 0 (Sutherland-Hodgman).
+Polygon clip(const Polygon& polygon, glm::dvec2 a, glm::dvec2 b, double side) {
+  Polygon kept;
+  auto distance = [&](glm::dvec2 p) { return side * cross(b - a, p - a); };
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const glm::dvec2 p = polygon[k], q = polygon[(k + 1) % polygon.size()];
+    const double dp = distance(p), dq = distance(q);
+    if (dp >= 0.0) kept.push_back(p);
+    if ((dp < 0.0) != (dq < 0.0)) kept.push_back(p + (q - p) * (dp / (dp - dq)));
+  }
+  return kept;
+}
+
+// Convex pieces of `piece` outside the counter-clockwise triangle `cut`: for each edge of the
+// cut in turn, what lies outside it and inside the edges before it.
+void subtract(const Polygon& piece, const std::array<glm::dvec2, 3>& cut,
+              std::vector<Polygon>& out) {
+  Polygon inside = piece;
+  for (int k = 0; k < 3 && inside.size() >= 3; ++k) {
+    const glm::dvec2 a = cut[k], b = cut[(k + 1) % 3];
+    Polygon outside = clip(inside, a, b, -1.0);
+    if (outside.size() >= 3) out.push_back(std::move(outside));
+    inside = clip(inside, a, b, 1.0);
+  }
+}
+
+// Whether elements in the plane of `element` and facing it cover it wholly (`covered`), and
+// how much of its area elements in its plane facing its way overlap (`overlapped`).
+struct PlaneContacts {
+  bool covered = false;
+  double overlapped = 0.0;  // a fraction of its area
+};
+
+PlaneContacts contacts_in_plane(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t element) {
+  const Triangle own{mesh.corner(element, 0), mesh.corner(element, 1), mesh.corner(element, 2)};
+  const glm::dvec3 normal = mesh.normal[element];
+  const double size = std::max(
+      {glm::length(own[1] - own[0]), glm::length(own[2] - own[1]), glm::length(own[0] - own[2])});
+  // Pressed against: a gap this small lets through light of that order, far below the
+  // hemicube's own error, and it is well above the round-off of positions in double.
+  const double tolerance = 1e-6 * size;
+  // 2D coordinates in the element's plane, counter-clockwise seen from its front.
+  const glm::dvec3 u = glm::normalize(own[1] - own[0]), v = glm::cross(normal, u);
+  auto flat = [&](glm::dvec3 p) {
+    return glm::dvec2(glm::dot(p - own[0], u), glm::dot(p - own[0], v));
+  };
+  const Polygon own_flat{flat(own[0]), flat(own[1]), flat(own[2])};
+  const double own_area = area(own_flat);
+
+  std::vector<Polygon> uncovered{own_flat}, next;
+  double overlapped = 0.0;
+  const glm::dvec3 margin(tolerance);
+  const glm::dvec3 low = glm::min(own[0], glm::min(own[1], own[2])) - margin;
+  const glm::dvec3 high = glm::max(own[0], glm::max(own[1], own[2])) + margin;
+  bvh.any_element_in_box(low, high,
+                         [&](std::uint32_t other, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+                           if (other == element) return false;
+                           for (glm::dvec3 p : {a, b, c}) {
+                             if (std::abs(glm::dot(p - own[0], normal)) > tolerance) return false;
+                           }
+                           const double facing = glm::dot(mesh.normal[other], normal);
+                           if (facing > 0.0) {
+                             // Neighbours in the plane touch along edges (no area); faces over it
+                             // overlap.
+                             Polygon common = own_flat;
+                             const std::array<glm::dvec2, 3> corners{flat(a), flat(b), flat(c)};
+                             for (int k = 0; k < 3 && common.size() >= 3; ++k) {
+                               common = clip(common, corners[k], corners[(k + 1) % 3], 1.0);
+                             }
+                             if (common.size() >= 3) overlapped += area(common);
+                           } else if (!uncovered.empty() && uncovered.size() <= 256) {
+                             // Facing the element, the other runs clockwise in its coordinates:
+                             // reverse it.
+                             const std::array<glm::dvec2, 3> cut{flat(a), flat(c), flat(b)};
+                             next.clear();
+                             for (const Polygon& piece : uncovered) subtract(piece, cut, next);
+                             uncovered.swap(next);
+                           }
+                           return false;
+                         });
+  double left = 0.0;
+  for (const Polygon& piece : uncovered) left += area(piece);
+  // Past 256 pieces the subtraction gave up: count the element as not covered.
+  return {uncovered.size() <= 256 && left <= 1e-9 * own_area, std::min(1.0, overlapped / own_area)};
+}
+
+// Whether rays straight out of the element's front all meet the back of some element.
+bool inside_a_solid(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t element) {
+  const glm::dvec3 normal = mesh.normal[element];
+  const double lift = 1e-5 * std::sqrt(mesh.area[element]);  // clear of the covering faces
+  for (const TrianglePoint& point : kGauss7) {
+    const glm::dvec3 origin = point.barycentric.x * mesh.corner(element, 0) +
+                              point.barycentric.y * mesh.corner(element, 1) +
+                              point.barycentric.z * mesh.corner(element, 2) + lift * normal;
+    const std::optional<Hit> hit = bvh.intersect(origin, normal, INFINITY, element);
+    if (!hit || glm::dot(mesh.normal[hit->element], normal) <= 0.0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+CoincidentFaces find_coincident_faces(const ElementMesh& mesh) {
+  CoincidentFaces faces;
+  faces.sealed.assign(mesh.element_count(), false);
+  faces.own_share.assign(mesh.element_count(), 1.0);
+  if (mesh.element_count() == 0) return faces;
+  const Bvh bvh(mesh);
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    const PlaneContacts contacts = contacts_in_plane(mesh, bvh, e);
+    faces.sealed[e] = contacts.covered && inside_a_solid(mesh, bvh, e);
+    faces.own_share[e] = 1.0 - 0.5 * contacts.overlapped;
+  }
+  return faces;
+}
+
+}  // namespace rad

@@ -1,0 +1,105 @@
+#include "radiosity/form_factors/form_factor_cache.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace rad {
+
+FormFactorCache::FormFactorCache(FormFactorSource& source, std::size_t shooter_count,
+                                 std::size_t budget_bytes)
+    : source_(source), budget_(budget_bytes), entries_(shooter_count) {}
+
+std::size_t FormFactorCache::row_bytes(const FormFactorRow& row) {
+  return row.receivers.capacity() * sizeof(std::uint32_t) +
+         row.factors.capacity() * sizeof(double) + sizeof(Entry);
+}
+
+bool FormFactorCache::lookup(std::uint32_t shooter, int precision, FormFactorRow& row) {
+  Entry& entry = entries_[shooter];
+  if (!entry.present || entry.precision < precision) return false;
+  recency_.splice(recency_.begin(), recency_, entry.recency);
+  row.receivers.assign(entry.row.receivers.begin(), entry.row.receivers.end());
+  row.factors.assign(entry.row.factors.begin(), entry.row.factors.end());
+  row.blocked = entry.row.blocked;
+  ++reused_;
+  return true;
+}
+
+void FormFactorCache::keep(std::uint32_t shooter, int precision, const FormFactorRow& row) {
+  forget(shooter);  // a less exact row kept before
+  FormFactorRow kept;
+  kept.receivers.assign(row.receivers.begin(), row.receivers.end());
+  kept.factors.assign(row.factors.begin(), row.factors.end());
+  kept.blocked = row.blocked;
+  const std::size_t size = row_bytes(kept);
+  if (size > budget_) return;  // a row larger than the whole budget is not kept
+  evict_until_fits(size);
+  Entry& entry = entries_[shooter];
+  entry.row = std::move(kept);
+  entry.present = true;
+  entry.precision = precision;
+  recency_.push_front(shooter);
+  entry.recency = recency_.begin();
+  bytes_ += size;
+}
+
+void FormFactorCache::compute_row(std::uint32_t shooter, FormFactorRow& row) {
+  const int precision = source_.row_precision(1.0);
+  if (lookup(shooter, precision, row)) return;
+  source_.compute_row(shooter, row);
+  keep(shooter, precision, row);
+}
+
+void FormFactorCache::compute_rows(std::span<const std::uint32_t> shooters,
+                                   std::span<FormFactorRow> rows,
+                                   std::span<const double> importance) {
+  missing_.clear();
+  missing_importance_.clear();
+  for (std::size_t k = 0; k < shooters.size(); ++k) {
+    const double share = importance.empty() ? 1.0 : importance[k];
+    if (!lookup(shooters[k], source_.row_precision(share), rows[k])) {
+      missing_.push_back(static_cast<std::uint32_t>(k));
+      missing_importance_.push_back(share);
+    }
+  }
+  if (missing_.empty()) return;
+  std::vector<std::uint32_t> missing_shooters;
+  for (std::uint32_t k : missing_) missing_shooters.push_back(shooters[k]);
+  missing_rows_.resize(std::max(missing_rows_.size(), missing_.size()));
+  source_.compute_rows(missing_shooters, std::span(missing_rows_.data(), missing_.size()),
+                       missing_importance_);
+  for (std::size_t m = 0; m < missing_.size(); ++m) {
+    std::swap(rows[missing_[m]], missing_rows_[m]);
+    keep(missing_shooters[m], source_.row_precision(missing_importance_[m]), rows[missing_[m]]);
+  }
+}
+
+void FormFactorCache::forget(std::uint32_t shooter) {
+  Entry& entry = entries_[shooter];
+  if (!entry.present) return;
+  bytes_ -= row_bytes(entry.row);
+  recency_.erase(entry.recency);
+  entry.row = FormFactorRow{};
+  entry.present = false;
+}
+
+void FormFactorCache::evict_until_fits(std::size_t incoming) {
+  while (!recency_.empty() && bytes_ + incoming > budget_) {
+    Entry& oldest = entries_[recency_.back()];
+    bytes_ -= row_bytes(oldest.row);
+    oldest.row = FormFactorRow{};
+    oldest.present = false;
+    recency_.pop_back();
+  }
+}
+
+void FormFactorCache::clear() {
+  for (std::uint32_t shooter : recency_) {
+    entries_[shooter].row = FormFactorRow{};
+    entries_[shooter].present = false;
+  }
+  recency_.clear();
+  bytes_ = 0;
+}
+
+}  // namespace rad

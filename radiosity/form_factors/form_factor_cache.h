@@ -1,0 +1,68 @@
+#pragma once
+// Form factors depend only on geometry, and a progressive solve shoots most elements more than
+// once: FormFactorCache keeps the rows it has been given, least recently used first out when
+// they pass a memory budget, and answers repeated shooters without asking the source again
+// (no hemicube is rendered). Rows are sparse: only the receivers the shooter sees. Each row is
+// kept with its precision (the source's row_precision()), and a shot that needs a more exact
+// row than the one kept gets a new one: a row computed coarsely for a weak shot never serves a
+// later, stronger shot of the same shooter.
+
+#include <cstddef>
+#include <cstdint>
+#include <list>
+#include <vector>
+
+#include "radiosity/form_factors/form_factors.h"
+
+namespace rad {
+
+class FormFactorCache final : public FormFactorSource {
+ public:
+  // The source must outlive the cache. `budget_bytes` bounds the rows kept.
+  FormFactorCache(FormFactorSource& source, std::size_t shooter_count,
+                  std::size_t budget_bytes = kDefaultBudget);
+
+  // Enough for every row of a few thousand elements; small enough that a 100,000-element
+  // scene stays well under 300 MB in all.
+  static constexpr std::size_t kDefaultBudget = std::size_t(96) << 20;
+
+  void compute_row(std::uint32_t shooter, FormFactorRow& row) override;
+  // Rows not kept (or kept less exactly than now needed) are asked of the source together, as
+  // one batch.
+  using FormFactorSource::compute_rows;
+  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                    std::span<const double> importance) override;
+  int row_precision(double importance) const override { return source_.row_precision(importance); }
+  std::size_t preferred_batch() const override { return source_.preferred_batch(); }
+  std::uint64_t rows_computed() const override { return source_.rows_computed(); }
+  std::string_view name() const override { return source_.name(); }
+
+  std::uint64_t rows_reused() const { return reused_; }
+  std::size_t bytes() const { return bytes_; }
+  void clear();
+
+ private:
+  static std::size_t row_bytes(const FormFactorRow& row);
+  bool lookup(std::uint32_t shooter, int precision, FormFactorRow& row);
+  void keep(std::uint32_t shooter, int precision, const FormFactorRow& row);
+  void forget(std::uint32_t shooter);
+  void evict_until_fits(std::size_t incoming);
+
+  struct Entry {
+    FormFactorRow row;
+    bool present = false;
+    int precision = 0;
+    std::list<std::uint32_t>::iterator recency;
+  };
+  FormFactorSource& source_;
+  std::size_t budget_;
+  std::vector<Entry> entries_;
+  std::list<std::uint32_t> recency_;  // most recently used at the front
+  std::size_t bytes_ = 0;
+  std::uint64_t reused_ = 0;
+  std::vector<std::uint32_t> missing_;  // scratch for compute_rows
+  std::vector<double> missing_importance_;
+  std::vector<FormFactorRow> missing_rows_;
+};
+
+}  // namespace rad

@@ -1,0 +1,126 @@
+#include "radiosity/form_factors/near_field.h"
+
+#include <algorithm>
+
+#include "radiosity/form_factors/polygon_form_factor.h"
+
+namespace rad {
+
+NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner,
+                                         double reach)
+    : mesh_(mesh),
+      inner_(inner),
+      reach_(reach),
+      coincident_(find_coincident_faces(mesh)),
+      known_(mesh.patch_count()) {
+  auto longest = [](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+    return std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
+  };
+  longest_edge_.resize(mesh.element_count());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    longest_edge_[e] = longest(mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2));
+  }
+  patch_longest_edge_.resize(mesh.patch_count());
+  for (std::size_t p = 0; p < mesh.patch_count(); ++p) {
+    const auto& corners = mesh.patch_corners[p];
+    patch_longest_edge_[p] = longest(corners[0], corners[1], corners[2]);
+  }
+}
+
+void NearFieldCorrection::compute_row(std::uint32_t shooter, FormFactorRow& row) {
+  inner_.compute_row(shooter, row);
+  correct(shooter, row);
+}
+
+void NearFieldCorrection::compute_rows(std::span<const std::uint32_t> shooters,
+                                       std::span<FormFactorRow> rows,
+                                       std::span<const double> importance) {
+  inner_.compute_rows(shooters, rows, importance);
+  for (std::size_t k = 0; k < shooters.size(); ++k) correct(shooters[k], rows[k]);
+}
+
+void NearFieldCorrection::correct(std::uint32_t shooter, FormFactorRow& row) {
+  // What the source saw of a sealed element went through a crack at its contact with the
+  // surface pressed against it; the light stops at that surface.
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+    if (coincident_.sealed[row.receivers[k]]) continue;
+    row.receivers[kept] = row.receivers[k];
+    row.factors[kept++] = row.factors[k];
+  }
+  row.receivers.resize(kept);
+  row.factors.resize(kept);
+
+  // The source's row sum is what it measured of light leaving the shooter that lands anywhere;
+  // near receivers get their exact share of it and the far ones share the rest as measured.
+  const glm::dvec3 centre = mesh_.patch_centroid[shooter];
+  double total = 0.0, near_measured = 0.0, near_exact = 0.0;
+  near_.clear();
+  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+    const std::uint32_t receiver = row.receivers[k];
+    total += row.factors[k];
+    const double reach = reach_ * (patch_longest_edge_[shooter] + longest_edge_[receiver]);
+    const glm::dvec3 offset = mesh_.centroid[receiver] - centre;
+    if (glm::dot(offset, offset) < reach * reach) {
+      near_measured += row.factors[k];
+      row.factors[k] = near_factor(shooter, receiver, row.factors[k]);
+      near_exact += row.factors[k];
+      near_.push_back(k);
+    }
+  }
+  const double far_measured = total - near_measured;
+  if (near_.empty() || far_measured <= 0.0) return;
+  const double far_scale = std::max(0.0, total - near_exact) / far_measured;
+  std::size_t next_near = 0;
+  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+    if (next_near < near_.size() && near_[next_near] == k) {
+      ++next_near;
+    } else {
+      row.factors[k] *= far_scale;
+    }
+  }
+}
+
+double NearFieldCorrection::near_factor(std::uint32_t shooter, std::uint32_t receiver,
+                                        double measured) {
+  // The exact factor knows nothing of what lies between; the hemicube does. Its measure over
+  // what it would have measured with nothing in the way (the point-to-area factor from its eye)
+  // is the part of the receiver it saw: a receiver partly hidden, or sharing its pixels with a
+  // coplanar face over it, gets that part of its exact factor. A receiver seen nearly whole gets
+  // all of it, so that aliasing does not cost unoccluded pairs their reciprocity.
+  const Known& known = exact(shooter, receiver);
+  if (known.from_point > kResolvedPixels * inner_.pixel_factor()) {
+    const double seen = measured / known.from_point;
+    return seen >= kSeenWhole ? known.exact : known.exact * seen;
+  }
+  // Too small in the hemicube for its measure to say: all of its factor, but what it shares
+  // with a face over or under it only half, the other face getting the other half.
+  return coincident_.own_share[receiver] * known.exact;
+}
+
+const NearFieldCorrection::Known& NearFieldCorrection::exact(std::uint32_t shooter,
+                                                             std::uint32_t receiver) {
+  auto& known = known_[shooter];
+  for (const Known& pair : known) {
+    if (pair.receiver == receiver) return pair;
+  }
+  const auto& patch = mesh_.patch_corners[shooter];
+  const glm::dvec3 normal = mesh_.patch_normal[shooter];
+  const Triangle to{mesh_.corner(receiver, 0), mesh_.corner(receiver, 1),
+                    mesh_.corner(receiver, 2)};
+  const double factor = triangle_form_factor(Triangle{patch[0], patch[1], patch[2]}, normal, to,
+                                             mesh_.normal[receiver]);
+  // From the hemicube's eye (less its hair of lift), over the part of the receiver above the
+  // shooter's plane, and only where the receiver faces it.
+  const glm::dvec3 eye = mesh_.patch_centroid[shooter];
+  double from_point = 0.0;
+  if (glm::dot(mesh_.normal[receiver], eye - mesh_.centroid[receiver]) > 0.0) {
+    const std::vector<glm::dvec3> above = clip_polygon_to_hemisphere(eye, normal, to);
+    if (above.size() >= 3) from_point = point_to_polygon_form_factor(eye, normal, above);
+  }
+  known.push_back({receiver, factor, from_point});
+  ++exact_pairs_;
+  return known.back();
+}
+
+}  // namespace rad

@@ -1,0 +1,68 @@
+#pragma once
+// A hemicube gives the form factor from the shooter's centre to each receiver: right for
+// receivers far away, off by several percent for those within a few element sizes (the
+// proximity error; Baum, Rushmeier & Winget 1989). Those errors break reciprocity, and a
+// furnace shows them at once. NearFieldCorrection wraps any form-factor source and replaces
+// the factors of near receivers that the source saw with the exact area-to-area value
+// (element_form_factor.h), computed once per pair and kept.
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "radiosity/form_factors/coincident_faces.h"
+#include "radiosity/form_factors/element_form_factor.h"
+#include "radiosity/form_factors/form_factors.h"
+#include "radiosity/mesh/element_mesh.h"
+
+namespace rad {
+
+class NearFieldCorrection final : public FormFactorSource {
+ public:
+  // Receivers whose centroid is nearer than `reach` times the sum of the shooting patch's and the
+  // receiving element's longest edges count as near. The mesh and `inner` must outlive this.
+  NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner, double reach = 1.5);
+
+  void compute_row(std::uint32_t shooter, FormFactorRow& row) override;
+  using FormFactorSource::compute_rows;
+  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                    std::span<const double> importance) override;
+  // The exact near field does not depend on it; the rest of the row is the inner source's.
+  int row_precision(double importance) const override { return inner_.row_precision(importance); }
+  std::size_t preferred_batch() const override { return inner_.preferred_batch(); }
+  double pixel_factor() const override { return inner_.pixel_factor(); }
+  std::uint64_t rows_computed() const override { return inner_.rows_computed(); }
+  std::string_view name() const override { return inner_.name(); }
+
+  std::uint64_t exact_pairs_computed() const { return exact_pairs_; }
+
+ private:
+  struct Known {
+    std::uint32_t receiver;
+    double exact;       // area to area, unoccluded
+    double from_point;  // from the shooter's centre, unoccluded: what a hemicube would measure
+  };
+  // A hemicube that saw at least this part of a near receiver saw all of it.
+  static constexpr double kSeenWhole = 0.75;
+  // Below this many top-centre pixels' worth, a receiver's measure is too coarse to tell its
+  // part seen: the closed cube's unoccluded near pairs (N = 32, 64, 128) measured as little as
+  // 0.48 of their point factor below it, never less than 0.88 at or above it.
+  static constexpr double kResolvedPixels = 32.0;
+
+  void correct(std::uint32_t shooter, FormFactorRow& row);
+  double near_factor(std::uint32_t shooter, std::uint32_t receiver, double measured);
+  const Known& exact(std::uint32_t shooter, std::uint32_t receiver);
+
+  const ElementMesh& mesh_;
+  FormFactorSource& inner_;
+  double reach_;
+  std::vector<double> longest_edge_;        // per element
+  std::vector<double> patch_longest_edge_;  // per patch (the shooters)
+  CoincidentFaces coincident_;              // sealed and overlapping elements (coincident_faces.h)
+  // Per shooter, the exact factors found so far (a few neighbours each).
+  std::vector<std::vector<Known>> known_;
+  std::uint64_t exact_pairs_ = 0;
+  std::vector<std::size_t> near_;  // scratch: positions in the row of the near receivers
+};
+
+}  // namespace rad

@@ -1,0 +1,85 @@
+#pragma once
+// The solver's view of the geometry: every scene triangle split into small triangular elements of
+// constant radiosity, stored as structure-of-arrays so that a million elements stay compact.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "radiosity/scene/scene.h"
+
+namespace rad {
+
+struct MeshingOptions {
+  // Longest allowed element edge in scene units; 0 picks default_max_edge(scene).
+  double max_edge = 0.0;
+  // Longest allowed patch edge: patches shoot, elements receive (below). 0, or anything not
+  // above max_edge, makes every element its own patch.
+  double patch_max_edge = 0.0;
+  // Where patch_max_edge is 0: patches this many times the (resolved) max_edge; 0 or 1 for none.
+  double patch_edge_ratio = 0.0;
+  // Vertices weld across elements of one material whose normals differ by less than this angle.
+  double crease_angle_degrees = 60.0;
+};
+
+struct ElementMesh {
+  // Per element.
+  std::vector<double> area;
+  std::vector<glm::dvec3> normal;  // unit, on the front side
+  std::vector<glm::dvec3> centroid;
+  std::vector<glm::dvec3> reflectance;  // linear RGB, base colour times the texture's mean
+  std::vector<glm::dvec3> emission;     // radiosity emitted, linear RGB
+  std::vector<std::array<std::uint32_t, 3>> element_vertices;  // counter-clockwise from the front
+  std::vector<std::uint32_t> element_material;                 // index into Scene::materials
+  std::vector<std::uint32_t> element_source_triangle;          // index into the scene's triangles
+  // The corners' barycentric weights in the source triangle (of its corners 1 and 2), dyadic
+  // fractions and so exact: refinement (adaptive_refinement.h) derives its children's exact areas
+  // and texture means from them. Empty in meshes built by hand.
+  std::vector<std::array<glm::dvec2, 3>> element_weights;
+
+  // Per welded vertex; its adjacent elements as a compressed list:
+  // vertex_elements[vertex_element_offset[v] .. vertex_element_offset[v + 1]).
+  std::vector<glm::dvec3> vertex_position;
+  std::vector<std::uint32_t> vertex_element_offset;
+  std::vector<std::uint32_t> vertex_elements;
+
+  // Patches (two-level substructuring, Cohen, Greenberg, Immel & Brock 1986): pieces of the scene
+  // triangles at a coarser bound, each refined into the contiguous run of elements
+  // [patch_first_element[p], patch_first_element[p + 1]). Patches shoot, elements receive: the
+  // hemicubes follow the number of patches while the picture keeps the elements' detail. Where
+  // the bounds agree every element is its own patch and the fields below repeat the elements'.
+  std::vector<double> patch_area;
+  std::vector<glm::dvec3> patch_normal;
+  std::vector<glm::dvec3> patch_centroid;
+  std::vector<std::array<glm::dvec3, 3>> patch_corners;  // counter-clockwise from the front
+  std::vector<std::uint32_t> patch_first_element;        // patch_count() + 1 entries
+  std::vector<std::uint32_t> element_patch;
+
+  double max_edge = 0.0;               // the bound the mesh was built with
+  double patch_max_edge = 0.0;         // and that of its patches (max_edge when single-level)
+  double crease_angle_degrees = 60.0;  // the welding's, which refinement welds with again
+
+  std::size_t element_count() const { return area.size(); }
+  std::size_t patch_count() const { return patch_area.size(); }
+  bool single_level() const { return patch_count() == element_count(); }
+  std::size_t vertex_count() const { return vertex_position.size(); }
+  glm::dvec3 corner(std::size_t element, int k) const {
+    return vertex_position[element_vertices[element][k]];
+  }
+};
+
+// 1/16 of the scene's bounding-box diagonal.
+double default_max_edge(const Scene& scene);
+
+// Makes every element its own patch, for meshes built by hand (tests); mesh_scene does this
+// itself when the mesh is single-level.
+void use_elements_as_patches(ElementMesh& mesh);
+
+// Splits every triangle by longest-edge bisection until no edge exceeds the bound. Since an edge is
+// split only at its midpoint and only by its own length, two triangles sharing an edge split it at
+// the same points: the mesh conforms (no T-vertices) across shared edges.
+ElementMesh mesh_scene(const Scene& scene, const MeshingOptions& options = {});
+
+}  // namespace rad

@@ -1,0 +1,21 @@
+#pragma once
+// 8-bit RGBA images and PNG files (stb_image / stb_image_write). PNGs are written atomically.
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace rad {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;  // top row first
+};
+
+// Throws rad::InputError naming the path when it cannot be written.
+void write_png(const std::filesystem::path& path, const Image& image);
+// Throws rad::InputError naming the path when it cannot be read or decoded.
+Image read_png(const std::filesystem::path& path);
+
+}  // namespace rad

@@ -1,0 +1,37 @@
+#pragma once
+// The solver's results as files for other tools: the per-element CSV and the convergence log.
+// Both are written atomically.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "radiosity/mesh/element_mesh.h"
+
+namespace rad {
+
+// Header: id,cx,cy,cz,nx,ny,nz,area,rho_r,rho_g,rho_b,emit_r,emit_g,emit_b,b_r,b_g,b_b,
+// unshot_r,unshot_g,unshot_b. `radiosity` is the accumulated B without the ambient term.
+void write_elements_csv(const std::filesystem::path& path, const ElementMesh& mesh,
+                        const std::vector<glm::dvec3>& radiosity,
+                        const std::vector<glm::dvec3>& unshot);
+
+// Rows of shot,seconds,shooter,unshot_fraction,hemicubes.
+class ConvergenceLog {
+ public:
+  static constexpr const char* kHeader = "shot,seconds,shooter,unshot_fraction,hemicubes";
+  void add(std::uint64_t shot, double seconds, std::int64_t shooter, double unshot_fraction,
+           std::uint64_t hemicubes);
+  std::uint64_t last_shot() const { return last_shot_; }
+  bool empty() const { return text_.empty(); }
+  void write(const std::filesystem::path& path) const;
+
+ private:
+  std::string text_;
+  std::uint64_t last_shot_ = 0;
+};
+
+}  // namespace rad

@@ -1,0 +1,158 @@
+#include <cerrno>
+#include <climits>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string_view>
+
+#include "radiosity/common/errors.h"
+#include "radiosity/scene/gltf/gltf_reading.h"
+
+namespace rad::gltf {
+
+namespace {
+
+// tinygltf's errors span several lines and may quote a whole data URI; a user needs one short line.
+std::string one_line(const std::string& text) {
+  constexpr std::size_t kLongest = 300;
+  std::string line;
+  for (char c : text) {
+    if (c == '\n' || c == '\r') {
+      if (!line.empty() && line.back() != ' ') line += "; ";
+    } else {
+      line += c;
+    }
+  }
+  while (!line.empty() && (line.back() == ' ' || line.back() == ';' || line.back() == '.')) {
+    line.pop_back();
+  }
+  if (line.size() > kLongest) line = line.substr(0, kLongest) + "...";
+  return line.empty() ? "no reason given" : line;
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) {
+    if (!line.empty()) lines.push_back(one_line(line));
+  }
+  return lines;
+}
+
+std::string describe_image(const tinygltf::Image& image, int index) {
+  std::string text = "image " + std::to_string(index);
+  if (!image.name.empty()) text += " \"" + image.name + "\"";
+  if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) text += " (" + image.uri + ")";
+  return text;
+}
+
+// tinygltf passes an image stored in a buffer view to this loader without checking that the view
+// lies inside its buffer, so those images are only decoded later by decoded_image().
+// `problem` (a std::string) receives the message for an image that fails to decode.
+bool decode_image_unless_in_buffer_view(tinygltf::Image* image, int index, std::string* error,
+                                        std::string* warning, int width, int height,
+                                        const unsigned char* bytes, int size, void* problem) {
+  if (image->bufferView >= 0) return true;
+  if (tinygltf::LoadImageData(image, index, error, warning, width, height, bytes, size, nullptr)) {
+    return true;
+  }
+  *static_cast<std::string*>(problem) =
+      describe_image(*image, index) +
+      " cannot be decoded (not a PNG or JPEG, or damaged); replace it or re-export the file";
+  return false;
+}
+
+}  // namespace
+
+void GltfFile::refuse(const std::string& problem) const {
+  throw InputError(name + ": " + problem);
+}
+
+GltfFile parse_gltf(const std::filesystem::path& path) {
+  GltfFile file;
+  file.name = path.string();
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) {
+    file.refuse("is a directory, not a glTF file; give the path of a .gltf or .glb file");
+  }
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) {
+    file.refuse(std::string("cannot open the file (") + std::strerror(errno) + "); check the path");
+  }
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(stream)),
+                                         std::istreambuf_iterator<char>());
+  if (stream.bad()) file.refuse("cannot read the file; check that it is readable");
+  if (bytes.size() > UINT_MAX) file.refuse("is larger than the 4 GiB glTF allows");
+
+  tinygltf::TinyGLTF reader;
+  std::string image_problem;
+  reader.SetImageLoader(&decode_image_unless_in_buffer_view, &image_problem);
+  std::string error;
+  std::string warning;
+  const std::string base_dir = path.parent_path().string();
+  const auto size = static_cast<unsigned int>(bytes.size());
+  // Choose by content: files named .glb that hold JSON (and the reverse) are common enough.
+  const bool is_glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  const bool loaded =
+      is_glb
+          ? reader.LoadBinaryFromMemory(&file.model, &error, &warning, bytes.data(), size, base_dir)
+          : reader.LoadASCIIFromString(&file.model, &error, &warning,
+                                       reinterpret_cast<const char*>(bytes.data()), size, base_dir);
+  if (!loaded) {
+    if (!image_problem.empty()) file.refuse(image_problem);
+    // Compressed meshes leave accessors without data or buffers shorter than declared, which
+    // tinygltf reports as a broken file before any extension could be checked; name the
+    // compression instead, as the user must re-export without it.
+    for (const char* compression :
+         {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"}) {
+      const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+      if (text.find(compression) != std::string_view::npos) {
+        file.refuse(std::string("uses the extension ") + compression +
+                    " (compressed meshes), which this loader does not decode; re-export "
+                    "without mesh compression");
+      }
+    }
+    const bool file_missing = error.find("File not found") != std::string::npos;
+    file.refuse(
+        std::string(is_glb ? "cannot read this GLB file: " : "cannot read this glTF file: ") +
+        one_line(error) +
+        (file_missing ? "; put the missing file next to the glTF file or re-export with "
+                        "embedded buffers"
+                      : "; check it with the Khronos glTF validator or re-export it"));
+  }
+  file.parser_warnings = split_lines(warning);
+  return file;
+}
+
+const tinygltf::Image& decoded_image(GltfFile& file, int index) {
+  tinygltf::Image& image = file.model.images.at(static_cast<std::size_t>(index));
+  if (image.image.empty() && image.bufferView >= 0) {
+    const std::span<const unsigned char> bytes =
+        checked_buffer_view(file, image.bufferView, describe_image(image, index));
+    std::string error;
+    std::string warning;
+    if (bytes.size() > INT_MAX ||
+        !tinygltf::LoadImageData(&image, index, &error, &warning, 0, 0, bytes.data(),
+                                 static_cast<int>(bytes.size()), nullptr)) {
+      file.refuse(describe_image(image, index) + " in bufferView " +
+                  std::to_string(image.bufferView) +
+                  " cannot be decoded (not a PNG or JPEG, or damaged); re-export the file");
+    }
+  }
+  if (image.image.empty()) {
+    file.refuse(describe_image(image, index) +
+                " could not be loaded (missing or unreadable file); put it next to the glTF "
+                "file or re-export with embedded textures");
+  }
+  return image;
+}
+
+std::string describe_primitive(const GltfFile& file, int mesh, int primitive) {
+  const std::string& name = file.model.meshes.at(static_cast<std::size_t>(mesh)).name;
+  const std::string mesh_text =
+      name.empty() ? "mesh " + std::to_string(mesh) : "mesh \"" + name + "\"";
+  return mesh_text + " primitive " + std::to_string(primitive);
+}
+
+}  // namespace rad::gltf

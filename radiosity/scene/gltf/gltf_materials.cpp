@@ -1,0 +1,313 @@
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <compare>
+#include <cstring>
+#include <map>
+
+#include "radiosity/scene/gltf/gltf_reading.h"
+
+namespace rad::gltf {
+
+namespace {
+
+double srgb_to_linear(double encoded) {
+  return encoded <= 0.04045 ? encoded / 12.92 : std::pow((encoded + 0.055) / 1.055, 2.4);
+}
+
+WrapMode wrap_mode(int gltf_wrap) {
+  switch (gltf_wrap) {
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+      return WrapMode::ClampToEdge;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+      return WrapMode::MirroredRepeat;
+    default:
+      return WrapMode::Repeat;
+  }
+}
+
+std::string describe_material(const tinygltf::Material& material, std::size_t index) {
+  return material.name.empty() ? "material " + std::to_string(index)
+                               : "material \"" + material.name + "\"";
+}
+
+// Colour textures are stored sRGB-encoded (glTF requires it for base colour and emission); the
+// solver works in linear light. Alpha is dropped: elements are opaque.
+std::vector<glm::vec3> linear_texels(const GltfFile& file, const tinygltf::Image& image,
+                                     const std::string& what) {
+  const std::size_t bytes_per_channel = image.bits == 16 ? 2 : 1;
+  const std::size_t channels = static_cast<std::size_t>(std::max(image.component, 0));
+  const std::size_t texel_count = static_cast<std::size_t>(image.width) * image.height;
+  if ((image.bits != 8 && image.bits != 16) || channels == 0 ||
+      image.image.size() < texel_count * channels * bytes_per_channel) {
+    file.refuse(what + " decoded to an unexpected pixel layout (" + std::to_string(image.bits) +
+                " bits, " + std::to_string(channels) + " channels); save it as 8-bit RGB PNG");
+  }
+  static const std::array<float, 256> kByteToLinear = [] {
+    std::array<float, 256> table{};
+    for (int i = 0; i < 256; ++i) table[i] = static_cast<float>(srgb_to_linear(i / 255.0));
+    return table;
+  }();
+  auto channel = [&](std::size_t texel, std::size_t c) {
+    const unsigned char* at = image.image.data() + (texel * channels + c) * bytes_per_channel;
+    if (bytes_per_channel == 1) return kByteToLinear[*at];
+    std::uint16_t value;
+    std::memcpy(&value, at, sizeof value);
+    return static_cast<float>(srgb_to_linear(value / 65535.0));
+  };
+  std::vector<glm::vec3> texels(texel_count);
+  for (std::size_t t = 0; t < texel_count; ++t) {
+    // One or two channels are grey (with alpha); three or four are RGB (with alpha).
+    texels[t] = channels >= 3 ? glm::vec3(channel(t, 0), channel(t, 1), channel(t, 2))
+                              : glm::vec3(channel(t, 0));
+  }
+  return texels;
+}
+
+// A factor glTF bounds to [0, 1]; a reflectance above 1 would let bounces add energy.
+glm::dvec3 unit_factor(const GltfFile& file, const std::vector<double>& values,
+                       glm::dvec3 if_absent, const std::string& what) {
+  if (values.empty()) return if_absent;
+  if (values.size() < 3) {
+    file.refuse(what + " has " + std::to_string(values.size()) + " numbers, fewer than RGB; " +
+                "fix the material and re-export");
+  }
+  glm::dvec3 factor(values[0], values[1], values[2]);
+  for (int c = 0; c < 3; ++c) {
+    if (!std::isfinite(factor[c]) || factor[c] < 0.0 || factor[c] > 1.0 + 1e-6) {
+      file.refuse(what + " has component " + std::to_string(factor[c]) +
+                  " outside [0, 1]; fix the material and re-export");
+    }
+  }
+  return glm::clamp(factor, 0.0, 1.0);
+}
+
+double emissive_strength(const GltfFile& file, const tinygltf::Material& material,
+                         const std::string& what) {
+  const auto extension = material.extensions.find("KHR_materials_emissive_strength");
+  if (extension == material.extensions.end() || !extension->second.IsObject()) return 1.0;
+  const tinygltf::Value& strength = extension->second.Get("emissiveStrength");
+  if (!strength.IsNumber()) return 1.0;
+  const double value = strength.GetNumberAsDouble();
+  if (!std::isfinite(value) || value < 0.0) {
+    file.refuse(what + " has emissiveStrength " + std::to_string(value) +
+                ", which must be a finite number >= 0; fix the material and re-export");
+  }
+  return value;
+}
+
+// The numbers of a JSON array of `length` numbers in an extension, or `if_absent` when missing.
+std::vector<double> numbers(const GltfFile& file, const tinygltf::Value& object, const char* key,
+                            std::vector<double> if_absent, const std::string& what) {
+  if (!object.Has(key)) return if_absent;
+  const tinygltf::Value& array = object.Get(key);
+  if (!array.IsArray() || array.ArrayLen() != if_absent.size()) {
+    file.refuse(what + " has a `" + key + "` that is not " + std::to_string(if_absent.size()) +
+                " numbers; fix the texture transform and re-export");
+  }
+  std::vector<double> values;
+  for (std::size_t i = 0; i < array.ArrayLen(); ++i) {
+    const tinygltf::Value& number = array.Get(static_cast<int>(i));
+    if (!number.IsNumber() || !std::isfinite(number.GetNumberAsDouble())) {
+      file.refuse(what + " has a `" + key + "` that is not " + std::to_string(if_absent.size()) +
+                  " finite numbers; fix the texture transform and re-export");
+    }
+    values.push_back(number.GetNumberAsDouble());
+  }
+  return values;
+}
+
+// The texture coordinates a texture reference reads: its texCoord set, with KHR_texture_transform
+// (offset, rotation, scale and a texCoord override) applied as the extension defines it,
+// T x R x S on (u, v, 1). The transform is affine, so transforming a triangle's corners
+// transforms every point inside it: the texture mean over the element stays exact.
+TextureCoordinates texture_coordinates(const GltfFile& file, const tinygltf::TextureInfo& info,
+                                       const std::string& user) {
+  TextureCoordinates coordinates;
+  coordinates.set = info.texCoord;
+  const auto extension = info.extensions.find("KHR_texture_transform");
+  if (extension == info.extensions.end() || !extension->second.IsObject()) return coordinates;
+  const tinygltf::Value& transform = extension->second;
+  const std::string what = user + " KHR_texture_transform";
+  const std::vector<double> offset = numbers(file, transform, "offset", {0.0, 0.0}, what);
+  const std::vector<double> scale = numbers(file, transform, "scale", {1.0, 1.0}, what);
+  double rotation = 0.0;
+  if (transform.Has("rotation")) {
+    const tinygltf::Value& angle = transform.Get("rotation");
+    if (!angle.IsNumber() || !std::isfinite(angle.GetNumberAsDouble())) {
+      file.refuse(what + " has a rotation that is not a finite number; re-export the file");
+    }
+    rotation = angle.GetNumberAsDouble();
+  }
+  if (transform.Has("texCoord")) {
+    const tinygltf::Value& set = transform.Get("texCoord");
+    if (!set.IsInt() || set.GetNumberAsInt() < 0) {
+      file.refuse(what + " has a texCoord that is not an integer >= 0; re-export the file");
+    }
+    coordinates.set = set.GetNumberAsInt();
+  }
+  const double c = std::cos(rotation);
+  const double s = std::sin(rotation);
+  // Column-major, as glm stores it: columns are the images of u, v and the offset.
+  coordinates.transform = glm::dmat3(c * scale[0], -s * scale[0], 0.0,  //
+                                     s * scale[1], c * scale[1], 0.0,   //
+                                     offset[0], offset[1], 1.0);
+  return coordinates;
+}
+
+// The alpha channel of an image as a grey texture (alpha is stored linearly, not as sRGB), or
+// an empty one when the image has no alpha.
+std::vector<glm::vec3> alpha_texels(const tinygltf::Image& image) {
+  const std::size_t channels = static_cast<std::size_t>(std::max(image.component, 0));
+  if (channels != 2 && channels != 4) return {};
+  const std::size_t bytes_per_channel = image.bits == 16 ? 2 : 1;
+  const std::size_t texel_count = static_cast<std::size_t>(image.width) * image.height;
+  std::vector<glm::vec3> texels(texel_count);
+  for (std::size_t t = 0; t < texel_count; ++t) {
+    const unsigned char* at =
+        image.image.data() + (t * channels + channels - 1) * bytes_per_channel;
+    float alpha = *at / 255.0f;
+    if (bytes_per_channel == 2) {
+      std::uint16_t value;
+      std::memcpy(&value, at, sizeof value);
+      alpha = value / 65535.0f;
+    }
+    texels[t] = glm::vec3(alpha);
+  }
+  return texels;
+}
+
+// Converts each glTF texture on first use; textures with the same image and wrap modes (glTF
+// textures differing only in filtering, or listed twice) share one entry in Scene::textures.
+class TextureTable {
+ public:
+  TextureTable(GltfFile& file, Scene& scene) : file_(file), scene_(scene) {}
+
+  int scene_texture(const tinygltf::TextureInfo& info, const std::string& user) {
+    const auto& textures = file_.model.textures;
+    if (info.index < 0 || static_cast<std::size_t>(info.index) >= textures.size()) {
+      file_.refuse(user + " refers to texture " + std::to_string(info.index) +
+                   ", which does not exist; re-export the file");
+    }
+    if (info.texCoord < 0) {
+      file_.refuse(user + " has texCoord " + std::to_string(info.texCoord) +
+                   "; re-export the file");
+    }
+    const tinygltf::Texture& texture = textures[static_cast<std::size_t>(info.index)];
+    const std::string what = "texture " + std::to_string(info.index) + " (used by " + user + ")";
+    if (texture.source < 0 ||
+        static_cast<std::size_t>(texture.source) >= file_.model.images.size()) {
+      file_.refuse(what + " has no image this loader can read (PNG or JPEG through `source`); " +
+                   "re-export with PNG or JPEG textures");
+    }
+    tinygltf::Sampler sampler;
+    if (texture.sampler >= 0) {
+      if (static_cast<std::size_t>(texture.sampler) >= file_.model.samplers.size()) {
+        file_.refuse(what + " refers to sampler " + std::to_string(texture.sampler) +
+                     ", which does not exist; re-export the file");
+      }
+      sampler = file_.model.samplers[static_cast<std::size_t>(texture.sampler)];
+    }
+    const Key key{texture.source, wrap_mode(sampler.wrapS), wrap_mode(sampler.wrapT)};
+    if (const auto known = known_.find(key); known != known_.end()) return known->second;
+
+    const tinygltf::Image& image = decoded_image(file_, texture.source);
+    Texture converted;
+    converted.name = !image.name.empty()  ? image.name
+                     : !image.uri.empty() ? image.uri.substr(0, 100)
+                                          : "image " + std::to_string(texture.source);
+    converted.width = image.width;
+    converted.height = image.height;
+    converted.texels = linear_texels(file_, image, what);
+    converted.wrap_s = key.wrap_s;
+    converted.wrap_t = key.wrap_t;
+    scene_.textures.push_back(std::move(converted));
+    const int index = static_cast<int>(scene_.textures.size() - 1);
+    known_.emplace(key, index);
+    image_of_.push_back(texture.source);
+    return index;
+  }
+
+  // The alpha of scene texture `index` with its wrap modes, or an empty Texture without alpha.
+  Texture alpha_of(int index) {
+    const Texture& colour = scene_.textures[static_cast<std::size_t>(index)];
+    Texture alpha;
+    alpha.name = colour.name + " (alpha)";
+    alpha.texels = alpha_texels(decoded_image(file_, image_of_[static_cast<std::size_t>(index)]));
+    if (alpha.texels.empty()) return alpha;
+    alpha.width = colour.width;
+    alpha.height = colour.height;
+    alpha.wrap_s = colour.wrap_s;
+    alpha.wrap_t = colour.wrap_t;
+    return alpha;
+  }
+
+ private:
+  struct Key {
+    int image;
+    WrapMode wrap_s;
+    WrapMode wrap_t;
+    auto operator<=>(const Key&) const = default;
+  };
+  GltfFile& file_;
+  Scene& scene_;
+  std::map<Key, int> known_;
+  std::vector<int> image_of_;  // glTF image per scene texture
+};
+
+}  // namespace
+
+MaterialReadings convert_materials(GltfFile& file, Scene& scene) {
+  TextureTable textures(file, scene);
+  MaterialReadings readings;
+  const auto& materials = file.model.materials;
+  for (std::size_t m = 0; m < materials.size(); ++m) {
+    const tinygltf::Material& source = materials[m];
+    const std::string what = describe_material(source, m);
+    Material material;
+    material.name = source.name.empty() ? "material " + std::to_string(m) : source.name;
+    const tinygltf::PbrMetallicRoughness& pbr = source.pbrMetallicRoughness;
+    material.base_color =
+        unit_factor(file, pbr.baseColorFactor, glm::dvec3(1.0), what + " baseColorFactor");
+    material.emission =
+        unit_factor(file, source.emissiveFactor, glm::dvec3(0.0), what + " emissiveFactor") *
+        emissive_strength(file, source, what);
+    MaterialReading reading;
+    if (pbr.baseColorTexture.index >= 0) {
+      const std::string user = what + " as base colour";
+      material.base_color_texture = textures.scene_texture(pbr.baseColorTexture, user);
+      reading.base_color = texture_coordinates(file, pbr.baseColorTexture, user);
+    }
+    if (source.emissiveTexture.index >= 0) {
+      const std::string user = what + " as emission";
+      material.emissive_texture = textures.scene_texture(source.emissiveTexture, user);
+      reading.emissive = texture_coordinates(file, source.emissiveTexture, user);
+    }
+    // An unlit material shows its base colour as it is; for radiosity it is an ordinary diffuse
+    // surface of that colour, which is how this program's own baked output loads back.
+    reading.vertex_color_is_reflectance = source.extensions.count("KHR_materials_unlit") == 0;
+    if (source.alphaMode == "MASK") {
+      reading.mask = true;
+      reading.alpha_cutoff = source.alphaCutoff;
+      reading.alpha_factor = pbr.baseColorFactor.size() == 4 ? pbr.baseColorFactor[3] : 1.0;
+      if (!std::isfinite(reading.alpha_cutoff) || reading.alpha_cutoff < 0.0) {
+        file.refuse(what + " has alphaCutoff " + std::to_string(reading.alpha_cutoff) +
+                    ", which must be a number >= 0; fix the material and re-export");
+      }
+      if (material.base_color_texture >= 0) {
+        Texture alpha = textures.alpha_of(material.base_color_texture);
+        if (!alpha.texels.empty()) {
+          readings.alpha_textures.push_back(std::move(alpha));
+          reading.alpha_texture = static_cast<int>(readings.alpha_textures.size() - 1);
+        }
+      }
+    } else if (source.alphaMode == "BLEND") {
+      scene.warnings.push_back(what + " is alphaMode BLEND; it is treated as opaque");
+    }
+    scene.materials.push_back(std::move(material));
+    readings.materials.push_back(reading);
+  }
+  return readings;
+}
+
+}  // namespace rad::gltf

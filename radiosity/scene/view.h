@@ -1,0 +1,34 @@
+#pragma once
+// Where the eye is and what it sees. Positions on the GPU are stored relative to an origin near
+// the scene (the bounding-box centre) so that scenes far from the world origin keep float
+// precision.
+
+#include <cstddef>
+
+#include <glm/glm.hpp>
+
+#include "radiosity/scene/scene.h"
+
+namespace rad {
+
+struct View {
+  glm::dvec3 position{0.0};
+  glm::dvec3 forward{0.0, 0.0, -1.0};
+  glm::dvec3 up{0.0, 1.0, 0.0};
+  double yfov = 0.8;  // perspective
+  // Orthographic: the view is 2 ymag high (and 2 ymag x the image's aspect wide) instead.
+  bool orthographic = false;
+  double ymag = 1.0;
+  double znear = 0.01;
+  double zfar = 100.0;
+};
+
+// The view through `camera` (an index into scene.cameras), or a framing of the bounds when the
+// scene has no cameras. Near and far come from the camera where given, else from the scene's size.
+View camera_view(const Scene& scene, const Camera& camera);
+View initial_view(const Scene& scene, double aspect, std::size_t camera = 0);
+
+// World-to-clip for positions relative to `origin`, with the image's aspect ratio.
+glm::mat4 view_projection(const View& view, double aspect, glm::dvec3 origin);
+
+}  // namespace rad

@@ -1,0 +1,264 @@
+#include "radiosity/solve/progressive_solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+#include <stdexcept>
+#include <utility>
+
+#include "radiosity/common/errors.h"
+
+namespace rad {
+namespace {
+
+double channel_sum(glm::dvec3 v) {
+  return v.x + v.y + v.z;
+}
+double abs_channel_sum(glm::dvec3 v) {
+  return std::abs(v.x) + std::abs(v.y) + std::abs(v.z);
+}
+
+}  // namespace
+
+const char* to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::Running:
+      return "running";
+    case StopReason::Converged:
+      return "converged";
+    case StopReason::MaxShots:
+      return "shot limit reached";
+    case StopReason::TimeLimit:
+      return "time limit reached";
+    case StopReason::NothingToShoot:
+      return "no unshot energy left";
+  }
+  return "?";
+}
+
+ProgressiveSolver::ProgressiveSolver(const ElementMesh& mesh, FormFactorSource& form_factors,
+                                     bool overshoot, std::vector<glm::dvec3> direct_irradiance)
+    : mesh_(mesh),
+      form_factors_(form_factors),
+      overshoot_(overshoot),
+      direct_irradiance_(std::move(direct_irradiance)) {
+  if (mesh.element_patch.size() != mesh.element_count() ||
+      mesh.patch_first_element.size() != mesh.patch_count() + 1) {
+    throw std::invalid_argument(
+        "ProgressiveSolver: the mesh has no patches (mesh_scene makes them; a mesh built by "
+        "hand needs use_elements_as_patches)");
+  }
+  if (!direct_irradiance_.empty() && direct_irradiance_.size() != mesh.element_count()) {
+    throw std::invalid_argument("ProgressiveSolver: one direct irradiance per element expected");
+  }
+  glm::dvec3 weighted_reflectance{0.0};
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    total_area_ += mesh.area[e];
+    weighted_reflectance += mesh.area[e] * mesh.reflectance[e];
+  }
+  mean_reflectance_ = total_area_ > 0.0 ? weighted_reflectance / total_area_ : glm::dvec3(0.0);
+  reset();
+  if (!(emitted_power_ > 0.0)) {
+    throw InputError(
+        "nothing emits light: every element's emission is zero and no light or sky reaches "
+        "any surface, so there is nothing to solve; give a material an emissiveFactor, add a "
+        "KHR_lights_punctual light or a sky");
+  }
+}
+
+void ProgressiveSolver::reset() {
+  const std::size_t count = mesh_.element_count();
+  radiosity_ = mesh_.emission;
+  if (!direct_irradiance_.empty()) {
+    // The lights' and the sky's first bounce: to the solver, light these elements emit.
+    for (std::size_t e = 0; e < count; ++e) {
+      radiosity_[e] += mesh_.reflectance[e] * direct_irradiance_[e];
+    }
+  }
+  unshot_ = radiosity_;
+  ledger_ = EnergyLedger{};
+  for (std::size_t e = 0; e < count; ++e) ledger_.emitted += mesh_.area[e] * radiosity_[e];
+  const std::size_t patches = mesh_.patch_count();
+  queue_ = ShooterQueue(patches);
+  patch_unshot_power_.resize(patches);
+  patch_reflectance_.resize(patches);
+  for (std::uint32_t p = 0; p < patches; ++p) {
+    patch_unshot_power_[p] = patch_unshot_sum(p);
+    queue_.set(p, unshot_power(p));
+    glm::dvec3 reflected_area{0.0};
+    for (std::uint32_t e = mesh_.patch_first_element[p]; e < mesh_.patch_first_element[p + 1];
+         ++e) {
+      reflected_area += mesh_.area[e] * mesh_.reflectance[e];
+    }
+    patch_reflectance_[p] = reflected_area / mesh_.patch_area[p];
+  }
+  emitted_power_ = channel_sum(ledger_.emitted);
+  shots_ = 0;
+  elapsed_seconds_ = 0.0;
+  last_shooter_.reset();
+}
+
+double ProgressiveSolver::unshot_power(std::size_t patch) const {
+  return abs_channel_sum(patch_unshot_power_[patch]);
+}
+
+glm::dvec3 ProgressiveSolver::patch_unshot_sum(std::uint32_t patch) const {
+  glm::dvec3 sum{0.0};
+  for (std::uint32_t e = mesh_.patch_first_element[patch]; e < mesh_.patch_first_element[patch + 1];
+       ++e) {
+    sum += unshot_[e] * mesh_.area[e];
+  }
+  return sum;
+}
+
+double ProgressiveSolver::unshot_fraction() const {
+  return emitted_power_ > 0.0 ? queue_.total() / emitted_power_ : 0.0;
+}
+
+std::size_t ProgressiveSolver::shoot(std::size_t limit) {
+  // Take the strongest elements off the queue one by one, then put them back as they were.
+  const std::size_t batch =
+      std::min(limit, std::max<std::size_t>(1, form_factors_.preferred_batch()));
+  batch_shooters_.clear();
+  while (batch_shooters_.size() < batch && queue_.top_power() > 0.0) {
+    const auto shooter = static_cast<std::uint32_t>(queue_.top());
+    batch_shooters_.push_back(shooter);
+    queue_.set(shooter, 0.0);
+  }
+  for (std::uint32_t shooter : batch_shooters_) queue_.set(shooter, unshot_power(shooter));
+  if (batch_shooters_.empty()) return 0;
+
+  // How much each shot matters to the answer, so that the source may compute weak shots' rows
+  // less exactly: the light it carries against all the light there is to spread.
+  batch_importance_.clear();
+  for (std::uint32_t shooter : batch_shooters_) {
+    batch_importance_.push_back(unshot_power(shooter) / emitted_power_);
+  }
+  batch_rows_.resize(std::max(batch_rows_.size(), batch_shooters_.size()));
+  form_factors_.compute_rows(batch_shooters_, std::span(batch_rows_.data(), batch_shooters_.size()),
+                             batch_importance_);
+  for (std::size_t k = 0; k < batch_shooters_.size(); ++k) {
+    apply(batch_shooters_[k], batch_rows_[k]);
+  }
+  return batch_shooters_.size();
+}
+
+void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
+  const std::uint32_t first = mesh_.patch_first_element[shooter];
+  const std::uint32_t last = mesh_.patch_first_element[shooter + 1];
+  const double shooter_area = mesh_.patch_area[shooter];
+  // A patch of one element shoots exactly its dB, not dB rounded through its power.
+  glm::dvec3 shot_radiosity =
+      last - first == 1 ? unshot_[first] : patch_unshot_sum(shooter) / shooter_area;
+  if (overshoot_) {
+    // What the others' unshot radiosity would give the shooter if they all shot now. Only a
+    // channel with unshot light overshoots: one that overshot before (below zero) shoots its
+    // debt back exactly, which clears it. Overshooting there too could cancel the debt against
+    // the estimate and shoot nothing, again and again, while the debt stays on the queue.
+    glm::dvec3 incoming{0.0};
+    for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+      incoming += row.factors[k] * unshot_[row.receivers[k]];
+    }
+    const glm::dvec3 estimate = patch_reflectance_[shooter] * incoming;
+    for (int c = 0; c < 3; ++c) {
+      if (shot_radiosity[c] > 0.0) shot_radiosity[c] += std::max(0.0, estimate[c]);
+    }
+  }
+
+  const glm::dvec3 shot_power = shot_radiosity * shooter_area;
+  double row_sum = 0.0;
+  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+    const std::uint32_t receiver = row.receivers[k];
+    const double factor = row.factors[k];
+    row_sum += factor;
+    const glm::dvec3 arriving_power = shot_power * factor;
+    const glm::dvec3 reflected_power = mesh_.reflectance[receiver] * arriving_power;
+    const glm::dvec3 added = reflected_power / mesh_.area[receiver];
+    radiosity_[receiver] += added;
+    unshot_[receiver] += added;
+    const std::uint32_t patch = mesh_.element_patch[receiver];
+    patch_unshot_power_[patch] += reflected_power;
+    queue_.set(patch, unshot_power(patch));
+    ledger_.received += arriving_power;
+    ledger_.reflected += reflected_power;
+  }
+  ledger_.shot += shot_power;
+  ledger_.escaped += shot_power * (1.0 - row_sum);
+
+  for (std::uint32_t e = first; e < last; ++e) unshot_[e] -= shot_radiosity;
+  // Summed afresh, so that a patch that shot all it had is exactly zero, not a rounding residue.
+  patch_unshot_power_[shooter] = patch_unshot_sum(shooter);
+  queue_.set(shooter, unshot_power(shooter));
+  ++shots_;
+  last_shooter_ = shooter;
+}
+
+StopReason ProgressiveSolver::run(const SolverOptions& options,
+                                  const std::function<void(const ProgressiveSolver&)>& progress) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start =
+      Clock::now() -
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(elapsed_seconds_));
+  for (;;) {
+    if (unshot_fraction() <= options.stop_unshot) return StopReason::Converged;
+    if (options.max_shots > 0 && shots_ >= options.max_shots) return StopReason::MaxShots;
+    if (options.time_limit_seconds > 0.0 && elapsed_seconds_ >= options.time_limit_seconds) {
+      return StopReason::TimeLimit;
+    }
+    const std::size_t limit = options.max_shots > 0 ? options.max_shots - shots_
+                                                    : std::numeric_limits<std::size_t>::max();
+    const std::size_t shot = shoot(limit);
+    elapsed_seconds_ = std::chrono::duration<double>(Clock::now() - start).count();
+    if (shot == 0) return StopReason::NothingToShoot;
+    if (progress) progress(*this);
+  }
+}
+
+glm::dvec3 ProgressiveSolver::ambient() const {
+  if (!(total_area_ > 0.0)) return glm::dvec3(0.0);
+  glm::dvec3 unshot_power{0.0};
+  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
+    unshot_power += unshot_[e] * mesh_.area[e];
+  }
+  const glm::dvec3 interreflection = 1.0 / (1.0 - glm::min(mean_reflectance_, glm::dvec3(0.999)));
+  return glm::max(interreflection * unshot_power / total_area_, glm::dvec3(0.0));
+}
+
+std::vector<glm::dvec3> ProgressiveSolver::radiosity_with_ambient() const {
+  const glm::dvec3 ambient_radiosity = ambient();
+  std::vector<glm::dvec3> values(radiosity_.size());
+  for (std::size_t e = 0; e < values.size(); ++e) {
+    values[e] = radiosity_[e] + mesh_.reflectance[e] * ambient_radiosity;
+  }
+  return values;
+}
+
+std::vector<std::string> clamp_reflectance(ElementMesh& mesh,
+                                           const std::vector<Material>& materials, double limit) {
+  std::set<std::uint32_t> clamped_materials;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    glm::dvec3& rho = mesh.reflectance[e];
+    if (rho.x >= 1.0 || rho.y >= 1.0 || rho.z >= 1.0) {
+      rho = glm::min(rho, glm::dvec3(limit));
+      clamped_materials.insert(mesh.element_material[e]);
+    }
+  }
+  std::vector<std::string> warnings;
+  for (std::uint32_t m : clamped_materials) {
+    const std::string name = m < materials.size() && !materials[m].name.empty()
+                                 ? "'" + materials[m].name + "'"
+                                 : "#" + std::to_string(m);
+    char limit_text[32];
+    std::snprintf(limit_text, sizeof limit_text, "%g", limit);
+    warnings.push_back("material " + name +
+                       " reflects 100% or more of the light it receives, "
+                       "which cannot converge; its reflectance is clamped to " +
+                       limit_text +
+                       " (lower its baseColorFactor below 1 to choose the value yourself)");
+  }
+  return warnings;
+}
+
+}  // namespace rad

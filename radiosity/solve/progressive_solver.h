@@ -1,0 +1,127 @@
+#pragma once
+// Progressive refinement radiosity (Cohen, Chen, Wallace & Greenberg 1988), in RGB.
+//
+// Every element keeps its accumulated radiosity B and its unshot radiosity dB. Patches shoot and
+// elements receive (element_mesh.h; a single-level mesh has one element per patch). Each shot
+// takes the patch i with the most unshot power (the sum of dB x area over its elements), asks
+// the form-factor source for its row F(i -> j) to the elements j, and hands every receiver
+//     dB_j += rho_j * S_i * F_ij * A_i / A_j,   B_j += the same,
+// where S_i is the radiosity shot: the patch's mean dB, plus with overshooting an estimate of the
+// unshot radiosity still to arrive at i (Feda & Purgathofer 1992), rho_i * sum_j F_ij dB_j, read
+// off the same row, in the channels where dB is positive. The patch's elements' dB drop by S_i
+// (below zero when it overshot), so later shots correct the overshoot; at convergence B solves
+// B = E + rho F B either way.
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "radiosity/form_factors/form_factors.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/solve/shooter_queue.h"
+
+namespace rad {
+
+struct SolverOptions {
+  double stop_unshot = 1e-3;        // stop when unshot power <= this fraction of the emitted power
+  std::uint64_t max_shots = 0;      // 0: no limit
+  double time_limit_seconds = 0.0;  // 0: no limit
+  bool overshoot = true;
+};
+
+enum class StopReason { Running, Converged, MaxShots, TimeLimit, NothingToShoot };
+const char* to_string(StopReason reason);
+
+// Power bookkeeping in double, per channel (power = radiosity x area). Invariants, up to
+// rounding: shot = received + escaped, and emitted + reflected = shot + unshot.
+struct EnergyLedger {
+  glm::dvec3 emitted{0.0};  // emission, plus the first bounce of the lights and the sky
+  glm::dvec3 shot{0.0};
+  glm::dvec3 received{0.0};   // reaching receivers, before their reflectance
+  glm::dvec3 escaped{0.0};    // leaving the scene (hemicube pixels that see nothing)
+  glm::dvec3 reflected{0.0};  // received x reflectance: what was added to B and dB
+};
+
+class ProgressiveSolver {
+ public:
+  // `direct_irradiance` (empty, or one per element) is the light each element receives from
+  // outside the mesh, lights and sky (radiosity/lights.h): its first bounce rho H starts out as
+  // radiosity and unshot radiosity next to the emission, and counts as emitted power. Throws
+  // InputError when nothing emits and nothing is lit. The mesh (with its patches) and the source
+  // must outlive it; the source's rows are per patch.
+  ProgressiveSolver(const ElementMesh& mesh, FormFactorSource& form_factors, bool overshoot,
+                    std::vector<glm::dvec3> direct_irradiance = {});
+
+  // Shoots from the patches with the most unshot power: as many as the form-factor source
+  // renders at once (its preferred batch), at most `limit`, in order of power. Returns how many
+  // shot; 0 when no element has unshot power left. Each shot is applied as if alone, so a batch
+  // changes only which elements are chosen, never the energy balance. The source is told each
+  // shooter's importance (form_factors.h): its unshot power over the power emitted.
+  std::size_t shoot(std::size_t limit = SIZE_MAX);
+
+  // Shoots until a stop rule holds. `progress` (may be empty) is called after every shot.
+  StopReason run(const SolverOptions& options,
+                 const std::function<void(const ProgressiveSolver&)>& progress = {});
+
+  // Back to the start: B = dB = E + rho H, with the mesh's reflectance as it is now.
+  void reset();
+
+  const ElementMesh& mesh() const { return mesh_; }
+  std::uint64_t shots() const { return shots_; }
+  // The patch that shot last.
+  std::optional<std::uint32_t> last_shooter() const { return last_shooter_; }
+  double unshot_fraction() const;
+  double elapsed_seconds() const { return elapsed_seconds_; }
+  const std::vector<glm::dvec3>& radiosity() const { return radiosity_; }
+  const std::vector<glm::dvec3>& unshot() const { return unshot_; }
+  const std::vector<glm::dvec3>& direct_irradiance() const { return direct_irradiance_; }
+  const EnergyLedger& ledger() const { return ledger_; }
+  const FormFactorSource& form_factors() const { return form_factors_; }
+
+  // Cohen et al.'s ambient term: the unshot power spread evenly, reflected by the average
+  // reflectance 1 / (1 - rho_avg) times. Displayed as B + rho * ambient; never negative.
+  glm::dvec3 ambient() const;
+  std::vector<glm::dvec3> radiosity_with_ambient() const;
+
+ private:
+  double unshot_power(std::size_t patch) const;
+  void apply(std::uint32_t shooter, const FormFactorRow& row);
+  glm::dvec3 patch_unshot_sum(std::uint32_t patch) const;
+
+  const ElementMesh& mesh_;
+  FormFactorSource& form_factors_;
+  bool overshoot_;
+  std::vector<glm::dvec3> direct_irradiance_;  // empty: none
+  std::vector<glm::dvec3> radiosity_;
+  std::vector<glm::dvec3> unshot_;
+  std::vector<glm::dvec3> patch_unshot_power_;  // per patch: sum of dB x area of its elements
+  // Per patch, the area-weighted mean of its elements' reflectance, as reset() found it (a
+  // material edit changes the mesh's reflectance and then resets).
+  std::vector<glm::dvec3> patch_reflectance_;
+  ShooterQueue queue_;  // of patches
+  EnergyLedger ledger_;
+  double emitted_power_ = 0.0;  // all channels together, for the unshot fraction
+  glm::dvec3 mean_reflectance_{0.0};
+  double total_area_ = 0.0;
+  std::uint64_t shots_ = 0;
+  double elapsed_seconds_ = 0.0;
+  std::optional<std::uint32_t> last_shooter_;
+  std::vector<std::uint32_t> batch_shooters_;
+  std::vector<double> batch_importance_;  // per batch shooter: its unshot power / emitted
+  std::vector<FormFactorRow> batch_rows_;
+};
+
+// Reflectance of 1 or more can never converge in a closed scene (energy would grow without
+// bound), and glTF's default white is exactly 1. Such channels are clamped to `limit`; the
+// returned warnings name each material that was changed.
+std::vector<std::string> clamp_reflectance(ElementMesh& mesh,
+                                           const std::vector<Material>& materials,
+                                           double limit = 0.99);
+
+}  // namespace rad

@@ -1,0 +1,79 @@
+#include "renderer/display/display_pass.h"
+
+#include <stdexcept>
+#include <string>
+
+#include <glm/gtc/type_ptr.hpp>
+
+namespace rad::gl {
+
+ToneMap parse_tone_map(std::string_view name) {
+  if (name == "clamp" || name == "none") return ToneMap::Clamp;
+  if (name == "reinhard") return ToneMap::Reinhard;
+  if (name == "aces") return ToneMap::Aces;
+  throw std::invalid_argument("unknown tone map '" + std::string(name) +
+                              "'; use clamp, reinhard or aces");
+}
+
+DisplayPass::DisplayPass() : program_({"display.vert", "display.frag"}) {}
+
+void DisplayPass::set_view(const GpuMesh& mesh, const View& view, double aspect) const {
+  const glm::mat4 clip_from_mesh = view_projection(view, aspect, mesh.origin());
+  glUniformMatrix4fv(program_.uniform("view_projection"), 1, GL_FALSE,
+                     glm::value_ptr(clip_from_mesh));
+  const glm::vec3 eye(view.position - mesh.origin());
+  glUniform3fv(program_.uniform("eye"), 1, glm::value_ptr(eye));
+}
+
+void DisplayPass::draw(const GpuMesh& mesh, const View& view, double aspect,
+                       const DisplaySettings& settings) const {
+  glClearColor(settings.background.r, settings.background.g, settings.background.b, 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  // Elements are one-sided for the solver, but the viewer may look at their backs (an open
+  // scene from outside); drawing both sides avoids holes in the picture.
+  glDisable(GL_CULL_FACE);
+
+  program_.use();
+  set_view(mesh, view, aspect);
+  glUniform1f(program_.uniform("exposure"), settings.exposure);
+  glUniform1i(program_.uniform("tone_map"), static_cast<GLint>(settings.tone_map));
+  glUniform1f(program_.uniform("gamma"), settings.gamma);
+  glUniform1f(program_.uniform("headlight"), settings.headlight);
+  glUniform4f(program_.uniform("overlay"), 0.0f, 0.0f, 0.0f, 0.0f);
+  mesh.draw();
+  glUseProgram(0);
+}
+
+void DisplayPass::draw_wireframe(const GpuMesh& mesh, const View& view, double aspect,
+                                 glm::vec4 color) const {
+  program_.use();
+  set_view(mesh, view, aspect);
+  glUniform4fv(program_.uniform("overlay"), 1, glm::value_ptr(color));
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glEnable(GL_POLYGON_OFFSET_LINE);
+  glPolygonOffset(-1.0f, -1.0f);  // lines win over the faces they lie on
+  glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+  mesh.draw();
+  glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  glDisable(GL_POLYGON_OFFSET_LINE);
+  glDepthFunc(GL_LESS);
+  glUseProgram(0);
+}
+
+void DisplayPass::draw_elements(const GpuMesh& mesh, std::size_t first, std::size_t count,
+                                const View& view, double aspect, glm::vec4 color) const {
+  program_.use();
+  set_view(mesh, view, aspect);
+  glUniform4fv(program_.uniform("overlay"), 1, glm::value_ptr(color));
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  mesh.draw_elements(first, count);
+  glDepthFunc(GL_LESS);
+  glUseProgram(0);
+}
+
+}  // namespace rad::gl

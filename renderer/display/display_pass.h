@@ -1,0 +1,44 @@
+#pragma once
+// Draws a GpuMesh with its per-vertex radiosity: exposure, tone mapping, sRGB encoding.
+
+#include <string_view>
+
+#include <glm/glm.hpp>
+
+#include "radiosity/scene/view.h"
+#include "renderer/display/gpu_mesh.h"
+#include "renderer/gl/shader_program.h"
+
+namespace rad::gl {
+
+enum class ToneMap { Clamp, Reinhard, Aces };
+// Parses "clamp" (or "none"), "reinhard" or "aces"; throws std::invalid_argument otherwise.
+ToneMap parse_tone_map(std::string_view name);
+
+struct DisplaySettings {
+  float exposure = 1.0f;
+  ToneMap tone_map = ToneMap::Clamp;
+  float gamma = 0.0f;      // 0: the exact sRGB curve; otherwise 1/gamma power
+  float headlight = 0.0f;  // 0..1: shade by the view angle (for unlit views of the geometry)
+  glm::vec3 background{0.0f};
+};
+
+class DisplayPass {
+ public:
+  DisplayPass();
+  // Clears the bound framebuffer and draws the mesh seen from `view`.
+  void draw(const GpuMesh& mesh, const View& view, double aspect,
+            const DisplaySettings& settings) const;
+  // Over what draw() left: the element edges as lines, in one colour.
+  void draw_wireframe(const GpuMesh& mesh, const View& view, double aspect, glm::vec4 color) const;
+  // Over what draw() left: the elements first .. first + count - 1 (a patch) in one colour.
+  void draw_elements(const GpuMesh& mesh, std::size_t first, std::size_t count, const View& view,
+                     double aspect, glm::vec4 color) const;
+
+ private:
+  void set_view(const GpuMesh& mesh, const View& view, double aspect) const;
+
+  ShaderProgram program_;
+};
+
+}  // namespace rad::gl

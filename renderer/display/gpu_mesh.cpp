@@ -1,0 +1,64 @@
+#include "renderer/display/gpu_mesh.h"
+
+#include <stdexcept>
+#include <vector>
+
+namespace rad::gl {
+namespace {
+constexpr GLuint kPositionAttribute = 0;
+constexpr GLuint kColorAttribute = 1;
+}  // namespace
+
+GpuMesh::GpuMesh(const ElementMesh& mesh, glm::dvec3 origin)
+    : origin_(origin), vertex_count_(mesh.vertex_count()) {
+  std::vector<glm::vec3> positions(mesh.vertex_count());
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    positions[v] = glm::vec3(mesh.vertex_position[v] - origin);
+  }
+  static_assert(sizeof(mesh.element_vertices[0]) == 3 * sizeof(GLuint));
+  index_count_ = static_cast<GLsizei>(mesh.element_count() * 3);
+
+  glCreateBuffers(1, &positions_);
+  glNamedBufferStorage(positions_, positions.size() * sizeof(glm::vec3), positions.data(), 0);
+  glCreateBuffers(1, &colors_);
+  glNamedBufferStorage(colors_, positions.size() * sizeof(glm::vec3), nullptr,
+                       GL_DYNAMIC_STORAGE_BIT);
+  glCreateBuffers(1, &indices_);
+  glNamedBufferStorage(indices_, index_count_ * sizeof(GLuint), mesh.element_vertices.data(), 0);
+
+  glCreateVertexArrays(1, &vao_);
+  glVertexArrayVertexBuffer(vao_, 0, positions_, 0, sizeof(glm::vec3));
+  glVertexArrayVertexBuffer(vao_, 1, colors_, 0, sizeof(glm::vec3));
+  glVertexArrayElementBuffer(vao_, indices_);
+  for (GLuint attribute : {kPositionAttribute, kColorAttribute}) {
+    glEnableVertexArrayAttrib(vao_, attribute);
+    glVertexArrayAttribFormat(vao_, attribute, 3, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(vao_, attribute, attribute);
+  }
+}
+
+GpuMesh::~GpuMesh() {
+  glDeleteVertexArrays(1, &vao_);
+  const GLuint buffers[] = {positions_, colors_, indices_};
+  glDeleteBuffers(3, buffers);
+}
+
+void GpuMesh::set_colors(std::span<const glm::vec3> colors) {
+  if (colors.size() != vertex_count_) {
+    throw std::invalid_argument("GpuMesh::set_colors: one colour per vertex expected");
+  }
+  glNamedBufferSubData(colors_, 0, colors.size_bytes(), colors.data());
+}
+
+void GpuMesh::draw() const {
+  draw_elements(0, static_cast<std::size_t>(index_count_) / 3);
+}
+
+void GpuMesh::draw_elements(std::size_t first, std::size_t count) const {
+  glBindVertexArray(vao_);
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * count), GL_UNSIGNED_INT,
+                 reinterpret_cast<const void*>(3 * first * sizeof(GLuint)));
+  glBindVertexArray(0);
+}
+
+}  // namespace rad::gl

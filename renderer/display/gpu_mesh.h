@@ -1,0 +1,40 @@
+#pragma once
+// The element mesh on the GPU for display: welded vertex positions (relative to an origin), one
+// colour per vertex that the solver's results stream into, and the element triangles.
+
+#include <span>
+
+#include <glm/glm.hpp>
+
+#include "radiosity/mesh/element_mesh.h"
+#include "renderer/gl/gl.h"
+
+namespace rad::gl {
+
+class GpuMesh {
+ public:
+  GpuMesh(const ElementMesh& mesh, glm::dvec3 origin);
+  ~GpuMesh();
+  GpuMesh(const GpuMesh&) = delete;
+  GpuMesh& operator=(const GpuMesh&) = delete;
+
+  // One colour per welded vertex, in linear radiosity units; a single buffer update.
+  void set_colors(std::span<const glm::vec3> colors);
+  void draw() const;
+  // Only elements [first, first + count), in the mesh's element order.
+  void draw_elements(std::size_t first, std::size_t count) const;
+
+  glm::dvec3 origin() const { return origin_; }
+  std::size_t vertex_count() const { return vertex_count_; }
+
+ private:
+  glm::dvec3 origin_;
+  std::size_t vertex_count_ = 0;
+  GLsizei index_count_ = 0;
+  GLuint vao_ = 0;
+  GLuint positions_ = 0;
+  GLuint colors_ = 0;
+  GLuint indices_ = 0;
+};
+
+}  // namespace rad::gl

@@ -1,0 +1,510 @@
+#include "renderer/hemicube/hemicube.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include <time.h>
+
+#include "radiosity/common/errors.h"
+#include "renderer/gl/gl_context.h"
+
+namespace rad::gl {
+
+namespace {
+
+// Each face's frustum as four planes in the shooter's frame (x, y, z) = (t, b, n), eye at the
+// origin: a point is outside a plane when dot(plane, point) > 0. Faces in the layout's order:
+// top, +t, -t, +b, -b; the side faces' fourth plane is the horizon (z < 0).
+constexpr float kFacePlanes[5][4][3] = {
+    {{1, 0, -1}, {-1, 0, -1}, {0, 1, -1}, {0, -1, -1}},
+    {{-1, 1, 0}, {-1, -1, 0}, {-1, 0, 1}, {0, 0, -1}},
+    {{1, 1, 0}, {1, -1, 0}, {1, 0, 1}, {0, 0, -1}},
+    {{1, -1, 0}, {-1, -1, 0}, {0, -1, 1}, {0, 0, -1}},
+    {{1, 1, 0}, {-1, 1, 0}, {0, 1, 1}, {0, 0, -1}},
+};
+
+// Outcode bits: 4f + k, outside plane k of face f; kBelowHorizon, below the shooter's plane.
+constexpr std::uint32_t kBelowHorizon = 1u << 20;
+
+// The bits that keep a triangle out of face f when all its corners have one: the face's four
+// planes, and for the hierarchy's culling the top face also the horizon (the side faces have it
+// as their fourth). What lies wholly below the horizon draws nothing (the vertex shader clips it
+// away), so the top face skips it too.
+constexpr std::uint32_t face_mask(int f) {
+  return 0xfu << (4 * f);
+}
+constexpr std::uint32_t hierarchy_face_mask(int f) {
+  return face_mask(f) | (f == 0 ? kBelowHorizon : 0u);
+}
+
+std::uint32_t outcode(glm::vec3 v) {
+  std::uint32_t code = v.z < 0.0f ? kBelowHorizon : 0u;
+  for (int f = 0; f < 5; ++f) {
+    for (int k = 0; k < 4; ++k) {
+      const float* plane = kFacePlanes[f][k];
+      if (plane[0] * v.x + plane[1] * v.y + plane[2] * v.z > 0.0f) code |= 1u << (4 * f + k);
+    }
+  }
+  return code;
+}
+
+// Leaves of the culling hierarchy: a node costs some 20 box-plane tests, an element in a leaf
+// that a face's edge crosses three vertex outcodes, one in a leaf wholly inside a face a bit set.
+// Measured on the Cornell box at 110,748 elements (BENCHMARKS.md).
+constexpr std::uint32_t kCullingLeafSize = 32;
+
+// This thread's processor time: the culling's cost, not the machine's load.
+double thread_seconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+// Both ways of culling compute a vertex's outcode with this, in the same float arithmetic.
+std::uint32_t vertex_outcode(glm::vec3 position, glm::vec3 eye, glm::vec3 t, glm::vec3 b,
+                             glm::vec3 n) {
+  const glm::vec3 d = position - eye;
+  return outcode({glm::dot(d, t), glm::dot(d, b), glm::dot(d, n)});
+}
+
+// The shooter's frame as columns t, b, n: n its normal, t and b spanning its plane, turned by
+// `angle` about n.
+glm::dmat3 shooter_frame(glm::dvec3 normal, double angle) {
+  // Any tangent works; pick the axis least aligned with the normal for a well-conditioned cross.
+  const glm::dvec3 axis = std::abs(normal.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  const glm::dvec3 t0 = glm::normalize(glm::cross(axis, normal));
+  const glm::dvec3 b0 = glm::cross(normal, t0);
+  const glm::dvec3 t = std::cos(angle) * t0 + std::sin(angle) * b0;
+  return glm::dmat3(t, glm::cross(normal, t), normal);
+}
+
+}  // namespace
+
+// Clip from origin-relative positions for a face looking along `forward` with `up`: a 90-degree
+// frustum, reversed Z (depth = near / distance, so float depth is precise at every range) and
+// no far plane.
+glm::mat4 face_view_projection(glm::dvec3 forward, glm::dvec3 up, glm::dvec3 eye, double near) {
+  const glm::dvec3 right = glm::cross(forward, up);
+  glm::dmat4 view(1.0);
+  for (int column = 0; column < 3; ++column) {
+    view[column][0] = right[column];
+    view[column][1] = up[column];
+    view[column][2] = -forward[column];
+  }
+  view[3] = glm::dvec4(-glm::dot(right, eye), -glm::dot(up, eye), glm::dot(forward, eye), 1.0);
+  glm::dmat4 projection(0.0);
+  projection[0][0] = 1.0;
+  projection[1][1] = 1.0;
+  projection[3][2] = near;  // clip z = near
+  projection[2][3] = -1.0;  // clip w = -view z = distance along forward
+  return glm::mat4(projection * view);
+}
+
+namespace {
+
+// The driver keeps every queued hemicube's binned triangles until the read-back; in a large
+// scene a batch would hold hundreds of megabytes for little gain (the triangles, not the fixed
+// costs, dominate there).
+std::size_t batch_size(int requested, std::size_t element_count) {
+  constexpr std::size_t kTrianglesInFlight = 200000;
+  const std::size_t affordable =
+      std::max<std::size_t>(1, kTrianglesInFlight / std::max<std::size_t>(1, element_count));
+  return std::min<std::size_t>(static_cast<std::size_t>(std::clamp(requested, 1, 16)), affordable);
+}
+
+int checked_resolution(int resolution) {
+  if (resolution < 16 || resolution > 1024) {
+    throw InputError("hemicube resolution " + std::to_string(resolution) +
+                     " is outside 16..1024; use --hemicube 128");
+  }
+  return resolution;
+}
+
+// N, then with adaptive resolution N/2 and N/4 while they stay at or above the smallest.
+std::vector<HemicubeLayout> make_layouts(const HemicubeOptions& options) {
+  std::vector<HemicubeLayout> layouts;
+  layouts.emplace_back(checked_resolution(options.resolution));
+  if (!options.adaptive_resolution) return layouts;
+  for (int divisor : {2, 4}) {
+    const int resolution = options.resolution / divisor;
+    if (resolution < HemicubeOptions::kSmallestAdaptiveResolution) break;
+    layouts.emplace_back(resolution);
+  }
+  return layouts;
+}
+
+}  // namespace
+
+Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options)
+    : mesh_(mesh),
+      options_(options),
+      layouts_(make_layouts(options)),
+      batch_(batch_size(options.batch, mesh.element_count())),
+      program_(options.single_draw ? ShaderProgram({"hemicube_layered.vert",
+                                                    "hemicube_layered.geom", "hemicube.frag"})
+                                   : ShaderProgram({"hemicube.vert", "hemicube.frag"})),
+      random_(options.seed) {
+  const std::size_t count = mesh.element_count();
+  glm::dvec3 low(INFINITY), high(-INFINITY);
+  for (const glm::dvec3& p : mesh.vertex_position) {
+    low = glm::min(low, p);
+    high = glm::max(high, p);
+  }
+  origin_ = mesh.vertex_count() ? 0.5 * (low + high) : glm::dvec3(0.0);
+
+  vertex_positions_.resize(mesh.vertex_count());
+  for (std::size_t v = 0; v < vertex_positions_.size(); ++v) {
+    vertex_positions_[v] = glm::vec3(mesh.vertex_position[v] - origin_);
+  }
+  vertex_outside_.resize(mesh.vertex_count());
+  if (options.hierarchical_culling) {
+    hierarchy_ = std::make_unique<Bvh>(mesh, kCullingLeafSize);
+    vertex_stamp_.assign(mesh.vertex_count(), 0);
+    for (auto& bits : face_bits_) bits.assign((count + 63) / 64, 0);
+    const double diagonal = mesh.vertex_count() ? glm::length(high - low) : 0.0;
+    box_margin_ = 1e-5 * diagonal;
+  }
+  slot_level_.assign(batch_, 0);
+  drawn_elements_.resize(batch_);
+  face_ends_.resize(batch_);
+  for (auto& elements : drawn_elements_) elements.reserve(count);
+  drawn_indices_.reserve(3 * count);
+  factor_by_element_.assign(count, 0.0);
+  const HemicubeLayout& layout = layouts_.front();
+  const int atlas_width = layout.width() * static_cast<int>(batch_);
+  items_.resize(static_cast<std::size_t>(atlas_width) * layout.height());
+
+  geometry_ = std::make_unique<ItemGeometry>(vertex_positions_, std::span<const std::uint32_t>());
+  target_ = std::make_unique<ItemBuffer>(atlas_width, layout.height(), "hemicube");
+  view_projection_location_ =
+      program_.uniform(options.single_draw ? "face_view_projection" : "view_projection");
+  horizon_location_ = program_.uniform("horizon");
+  first_triangle_location_ = program_.uniform("first_triangle");
+  if (options.single_draw) {
+    glCreateBuffers(1, &face_masks_);
+    face_mask_scratch_.assign(count, 0);
+  }
+}
+
+Hemicube::~Hemicube() {
+  if (face_masks_ != 0) glDeleteBuffers(1, &face_masks_);
+}
+
+std::size_t Hemicube::level(double importance) const {
+  std::size_t level = 0;
+  if (importance < options_.half_resolution_below) level = 1;
+  if (importance < options_.quarter_resolution_below) level = 2;
+  return std::min(level, layouts_.size() - 1);
+}
+
+void Hemicube::compute_row(std::uint32_t shooter, FormFactorRow& row) {
+  compute_rows(std::span(&shooter, 1), std::span(&row, 1), {});
+}
+
+void Hemicube::compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                            std::span<const double> importance) {
+  if (shooters.size() > batch_) {
+    throw std::invalid_argument("Hemicube::compute_rows: more shooters than the batch holds");
+  }
+  const int slots = static_cast<int>(shooters.size());
+  if (slots == 0) return;
+  // Every slot's column is N wide; a coarser hemicube fills the lower left of its own, and only
+  // the rows the tallest one needs are read back.
+  const int width = layouts_.front().width() * slots;
+  int height = 0;
+  for (int slot = 0; slot < slots; ++slot) {
+    slot_level_[slot] = importance.empty() ? 0 : level(importance[slot]);
+    height = std::max(height, layouts_[slot_level_[slot]].height());
+  }
+
+  target_->bind_and_clear();
+  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_GREATER);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glEnable(GL_CLIP_DISTANCE0);
+  glEnable(GL_SCISSOR_TEST);
+  program_.use();
+  glBindVertexArray(geometry_->vertex_array());
+
+  for (int slot = 0; slot < slots; ++slot) {
+    render(shooters[slot], layouts_[slot_level_[slot]], slot);
+    // Start rasterising this hemicube while the next one is culled and submitted.
+    glFlush();
+  }
+
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_CLIP_DISTANCE0);
+  glDepthFunc(GL_LESS);
+  glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, items_.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+
+  for (int slot = 0; slot < slots; ++slot) {
+    rows[slot].clear();
+    accumulate(slot, slots, layouts_[slot_level_[slot]], rows[slot]);
+    ++rows_computed_;
+  }
+}
+
+void Hemicube::cull(const glm::dmat3& frame, glm::dvec3 eye, int slot) {
+  // On llvmpipe a hemicube costs what its triangles cost: each goes only to the faces whose
+  // frustum it may touch, and those wholly below the shooter's horizon go nowhere.
+  const double start = thread_seconds();
+  if (hierarchy_) {
+    cull_hierarchy(frame, eye, slot);
+  } else {
+    cull_every_element(frame, eye, slot);
+  }
+  const std::vector<std::uint32_t>& elements = drawn_elements_[slot];
+  drawn_indices_.clear();
+  for (std::uint32_t element : elements) {
+    const auto& corners = mesh_.element_vertices[element];
+    drawn_indices_.insert(drawn_indices_.end(), corners.begin(), corners.end());
+  }
+  drawn_triangles_ = elements.size();
+  cull_seconds_ += thread_seconds() - start;
+}
+
+void Hemicube::cull_every_element(const glm::dmat3& frame, glm::dvec3 eye, int slot) {
+  const glm::vec3 t(frame[0]), b(frame[1]), n(frame[2]), e(eye);
+  for (std::size_t v = 0; v < vertex_positions_.size(); ++v) {
+    vertex_outside_[v] = vertex_outcode(vertex_positions_[v], e, t, b, n);
+  }
+  std::vector<std::uint32_t>& elements = drawn_elements_[slot];
+  elements.clear();
+  const std::size_t count = mesh_.element_count();
+  for (int f = 0; f < 5; ++f) {
+    for (std::size_t element = 0; element < count; ++element) {
+      const auto& corners = mesh_.element_vertices[element];
+      const std::uint32_t outside =
+          vertex_outside_[corners[0]] & vertex_outside_[corners[1]] & vertex_outside_[corners[2]];
+      if ((outside & face_mask(f)) == 0) elements.push_back(static_cast<std::uint32_t>(element));
+    }
+    face_ends_[slot][f] = elements.size();
+  }
+}
+
+void Hemicube::cull_hierarchy(const glm::dmat3& frame, glm::dvec3 eye, int slot) {
+  // The planes of kFacePlanes in mesh coordinates (a point p is outside plane i when
+  // dot(normal[i], p - eye) > 0), and the horizon last, numbered as in an outcode.
+  constexpr int kHorizon = 20;
+  std::array<glm::dvec3, 21> normal;
+  for (int f = 0; f < 5; ++f) {
+    for (int k = 0; k < 4; ++k) {
+      const float* plane = kFacePlanes[f][k];
+      normal[4 * f + k] = frame * glm::dvec3(plane[0], plane[1], plane[2]);
+    }
+  }
+  normal[kHorizon] = -frame[2];
+  std::array<glm::dvec3, 21> abs_normal;
+  for (int i = 0; i < 21; ++i) abs_normal[i] = glm::abs(normal[i]);
+  const glm::dvec3 eye_in_mesh = eye + origin_;  // the hierarchy's boxes are not origin-relative
+
+  // A box's state: bits 0..20 (as in an outcode), the planes it lies inside for certain, which
+  // its subtree need not test again; bit kFaceShift + f, face f may show some of its triangles.
+  // A face whose planes the box lies inside shows all of them, and they need no test.
+  constexpr int kFaceShift = 24;
+  constexpr std::uint32_t kPlanes = (1u << 21) - 1;
+  auto certain_faces = [&](std::uint32_t state) {
+    std::uint32_t certain = 0;
+    for (int f = 0; f < 5; ++f) {
+      if ((state & hierarchy_face_mask(f)) == hierarchy_face_mask(f)) certain |= 1u << f;
+    }
+    return certain;
+  };
+  auto classify = [&](const glm::dvec3& low, const glm::dvec3& high, std::uint32_t state) {
+    std::uint32_t faces = state >> kFaceShift;
+    const std::uint32_t undecided = faces & ~certain_faces(state);
+    if (undecided == 0) return state;
+    std::uint32_t untested = 0;
+    for (int f = 0; f < 5; ++f) {
+      if (undecided & (1u << f)) untested |= hierarchy_face_mask(f);
+    }
+    untested &= ~state;
+    const glm::dvec3 centre = 0.5 * (low + high) - eye_in_mesh;
+    const glm::dvec3 half = 0.5 * (high - low);
+    std::uint32_t inside = state & kPlanes, outside = 0;
+    for (std::uint32_t bits = untested; bits != 0; bits &= bits - 1) {
+      const int i = std::countr_zero(bits);
+      const double middle = glm::dot(normal[i], centre);
+      const double spread = glm::dot(abs_normal[i], half);
+      if (middle - spread > box_margin_) outside |= 1u << i;
+      if (middle + spread < -box_margin_) inside |= 1u << i;
+    }
+    for (int f = 0; f < 5; ++f) {
+      if ((undecided & (1u << f)) && (outside & hierarchy_face_mask(f))) faces &= ~(1u << f);
+    }
+    return faces == 0 ? 0u : inside | faces << kFaceShift;
+  };
+
+  if (++stamp_ == 0) {  // wrapped: forget every outcode
+    std::fill(vertex_stamp_.begin(), vertex_stamp_.end(), 0u);
+    stamp_ = 1;
+  }
+  const glm::vec3 t(frame[0]), b(frame[1]), n(frame[2]), e(eye);
+  auto code = [&](std::uint32_t v) {
+    if (vertex_stamp_[v] != stamp_) {
+      vertex_stamp_[v] = stamp_;
+      vertex_outside_[v] = vertex_outcode(vertex_positions_[v], e, t, b, n);
+    }
+    return vertex_outside_[v];
+  };
+  auto visit = [&](std::span<const std::uint32_t> leaf, std::uint32_t state) {
+    const std::uint32_t faces = state >> kFaceShift;
+    const std::uint32_t undecided = faces & ~certain_faces(state);
+    for (int f = 0; f < 5; ++f) {
+      if ((faces & (1u << f)) == 0) continue;
+      std::vector<std::uint64_t>& bits = face_bits_[f];
+      const bool test = (undecided & (1u << f)) != 0;
+      for (std::uint32_t element : leaf) {
+        if (test) {
+          const auto& corners = mesh_.element_vertices[element];
+          const std::uint32_t outside = code(corners[0]) & code(corners[1]) & code(corners[2]);
+          if (outside & hierarchy_face_mask(f)) continue;
+        }
+        bits[element / 64] |= std::uint64_t{1} << (element % 64);
+      }
+    }
+  };
+  hierarchy_->cull(0x1fu << kFaceShift, classify, visit);
+
+  // Each face's elements in index order, as the per-element test lists them: the z-buffer keeps
+  // the first of two fragments at equal depth, so the order decides coplanar overlaps.
+  std::vector<std::uint32_t>& elements = drawn_elements_[slot];
+  elements.clear();
+  for (int f = 0; f < 5; ++f) {
+    std::vector<std::uint64_t>& bits = face_bits_[f];
+    for (std::size_t word = 0; word < bits.size(); ++word) {
+      for (std::uint64_t w = bits[word]; w != 0; w &= w - 1) {
+        elements.push_back(static_cast<std::uint32_t>(64 * word + std::countr_zero(w)));
+      }
+      bits[word] = 0;
+    }
+    face_ends_[slot][f] = elements.size();
+  }
+}
+
+void Hemicube::merge_faces(int slot) {
+  std::vector<std::uint32_t>& elements = drawn_elements_[slot];
+  std::size_t first = 0;
+  for (int f = 0; f < 5; ++f) {
+    for (std::size_t k = first; k < face_ends_[slot][f]; ++k) {
+      face_mask_scratch_[elements[k]] |= static_cast<std::uint8_t>(1u << f);
+    }
+    first = face_ends_[slot][f];
+  }
+  // Each face's list is in element order, so the merged list is too, and so is every face's
+  // share of it: the z-buffer breaks ties between the same triangles in the same order.
+  std::sort(elements.begin(), elements.end());
+  elements.erase(std::unique(elements.begin(), elements.end()), elements.end());
+  face_masks_list_.clear();
+  drawn_indices_.clear();
+  for (std::uint32_t element : elements) {
+    face_masks_list_.push_back(face_mask_scratch_[element]);
+    face_mask_scratch_[element] = 0;
+    const auto& corners = mesh_.element_vertices[element];
+    drawn_indices_.insert(drawn_indices_.end(), corners.begin(), corners.end());
+  }
+}
+
+void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int slot) {
+  // The shooter is a patch (the elements' own in a single-level mesh).
+  const glm::dvec3 normal = mesh_.patch_normal[shooter];
+  const double angle = options_.random_rotation ? std::uniform_real_distribution<double>(
+                                                      0.0, 2.0 * std::numbers::pi)(random_)
+                                                : 0.0;
+  const glm::dmat3 frame = shooter_frame(normal, angle);
+
+  // The eye sits a hair above the shooter so that coplanar neighbours fall below its horizon
+  // (no self-shadowing), and the near plane is closer than any neighbour sharing an edge. Both
+  // scale with the shooter's own size, which keeps them right from millimetres to kilometres.
+  const double near = kNearFraction * std::sqrt(mesh_.patch_area[shooter]);
+  const glm::dvec3 eye = mesh_.patch_centroid[shooter] - origin_ + normal * (0.5 * near);
+
+  cull(frame, eye, slot);
+  if (options_.single_draw) merge_faces(slot);
+  glNamedBufferData(geometry_->index_buffer(), drawn_indices_.size() * sizeof(std::uint32_t),
+                    drawn_indices_.data(), GL_STREAM_DRAW);
+
+  const glm::dvec4 horizon(normal, -glm::dot(normal, eye));
+  glUniform4f(horizon_location_, float(horizon.x), float(horizon.y), float(horizon.z),
+              float(horizon.w));
+  const int column = slot * layouts_.front().width();
+  if (options_.single_draw) {
+    std::array<glm::mat4, 5> clip_from_mesh;
+    for (int f = 0; f < 5; ++f) {
+      const HemicubeFace& face = layout.faces()[f];
+      clip_from_mesh[f] = face_view_projection(frame * face.forward, frame * face.up, eye, near);
+      const auto viewport = layout.viewport(f);
+      glViewportIndexedf(f, float(column + viewport[0]), float(viewport[1]), float(viewport[2]),
+                         float(viewport[3]));
+      glScissorIndexed(f, column, face.first_row, layout.width(), face.rows);
+    }
+    glUniformMatrix4fv(view_projection_location_, 5, GL_FALSE, &clip_from_mesh[0][0][0]);
+    glNamedBufferData(face_masks_, face_masks_list_.size() * sizeof(std::uint32_t),
+                      face_masks_list_.data(), GL_STREAM_DRAW);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, face_masks_);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(drawn_indices_.size()), GL_UNSIGNED_INT,
+                   nullptr);
+    return;
+  }
+  std::size_t first_triangle = 0;
+  for (int f = 0; f < 5; ++f) {
+    const std::size_t triangles = face_ends_[slot][f] - first_triangle;
+    if (triangles == 0) continue;
+    const HemicubeFace& face = layout.faces()[f];
+    const glm::mat4 clip_from_mesh =
+        face_view_projection(frame * face.forward, frame * face.up, eye, near);
+    glUniformMatrix4fv(view_projection_location_, 1, GL_FALSE, &clip_from_mesh[0][0]);
+    const auto viewport = layout.viewport(f);
+    glViewport(column + viewport[0], viewport[1], viewport[2], viewport[3]);
+    glScissor(column, face.first_row, layout.width(), face.rows);
+    glUniform1ui(first_triangle_location_, static_cast<GLuint>(first_triangle));
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * triangles), GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(3 * first_triangle * sizeof(std::uint32_t)));
+    first_triangle += triangles;
+  }
+}
+
+void Hemicube::accumulate(int slot, int slots, const HemicubeLayout& layout, FormFactorRow& row) {
+  const std::vector<double>& delta = layout.delta_form_factors();
+  const std::size_t width = layout.width();
+  const std::size_t column_width = layouts_.front().width();
+  const std::size_t stride = column_width * slots;
+  const std::vector<std::uint32_t>& drawn = drawn_elements_[slot];
+  seen_elements_.clear();
+  for (std::size_t y = 0; y < static_cast<std::size_t>(layout.height()); ++y) {
+    const std::uint32_t* items = &items_[y * stride + slot * column_width];
+    const double* deltas = &delta[y * width];
+    for (std::size_t x = 0; x < width; ++x) {
+      const std::uint32_t item = items[x];
+      if (item == 0 || deltas[x] == 0.0) continue;
+      if (item == kBackFaceItem) {
+        row.blocked += deltas[x];
+        continue;
+      }
+      const std::uint32_t element = drawn[item - 1];
+      if (factor_by_element_[element] == 0.0) seen_elements_.push_back(element);
+      factor_by_element_[element] += deltas[x];
+    }
+  }
+  row.receivers.reserve(seen_elements_.size());
+  row.factors.reserve(seen_elements_.size());
+  for (std::uint32_t element : seen_elements_) {
+    row.receivers.push_back(element);
+    row.factors.push_back(factor_by_element_[element]);
+    factor_by_element_[element] = 0.0;
+  }
+}
+
+}  // namespace rad::gl

@@ -1,0 +1,160 @@
+#pragma once
+// Form factors by the GPU hemicube (Cohen & Greenberg 1985): the elements are rendered with a
+// z-buffer into the five faces of a hemicube on the shooter, as an item buffer of element ids,
+// and each pixel adds its delta form factor to the element it shows.
+//
+// Data flows one way: construct once per mesh (GL context current), then compute_rows() per
+// batch of shots. All GL objects are private; the solver sees only FormFactorSource. The caller
+// owns the context and any lock around its use (the viewer's: app/worker/driver_lock.h).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "radiosity/form_factors/form_factors.h"
+#include "radiosity/form_factors/hemicube_layout.h"
+#include "radiosity/mesh/bvh.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "renderer/gl/gl.h"
+#include "renderer/gl/shader_program.h"
+#include "renderer/hemicube/item_buffer.h"
+
+namespace rad::gl {
+
+struct HemicubeOptions {
+  int resolution = 128;  // N: the top face is N x N pixels, each side face N x N/2
+  // Turn the hemicube about the normal by a random angle each shot, so the aliasing of small
+  // receivers does not line up from one shot to the next.
+  bool random_rotation = false;
+  std::uint64_t seed = 1;
+  // Hemicubes rendered side by side before one read-back: the set-up of one overlaps the
+  // rasterising of another, and the read-back and state changes are paid once. On llvmpipe,
+  // batches of 4 measured 5-30% more hemicubes per second than single ones (BENCHMARKS.md).
+  int batch = 4;
+  // Cull through a bounding volume hierarchy of the elements, which drops whole subtrees behind
+  // the shooter or outside a face at once and tests single triangles only where a face's edge
+  // passes, instead of testing every triangle against every face. The rows are the same bit for
+  // bit; off only to compare.
+  bool hierarchical_culling = true;
+  // Per-shot resolution: a shot carrying little light (importance, FormFactorSource) renders a
+  // coarser hemicube, N/2 below `half_resolution_below` and N/4 below
+  // `quarter_resolution_below`, never below kSmallestAdaptiveResolution (nor above N). On the
+  // Cornell box (3,152 elements, N = 128) these thresholds solved to 1e-3 in about 2/3 of the
+  // time for 3.5% more error against the exact solution (BENCHMARKS.md); 1e-2 and 1e-3 cost 11%.
+  bool adaptive_resolution = false;
+  double half_resolution_below = 3e-3;
+  double quarter_resolution_below = 3e-4;
+  // Render each hemicube in one draw, its five faces through a viewport array (a geometry shader
+  // sends each triangle to the faces the CPU's culling found it may touch), instead of one draw
+  // per face. The rows are the same bit for bit. For GPUs, where draw calls and the idle time
+  // between them cost; llvmpipe pays per triangle and pixel, and its geometry shaders are slow.
+  bool single_draw = false;
+  static constexpr int kSmallestAdaptiveResolution = 32;
+};
+
+// Clip from mesh-relative positions for a 90-degree square view from `eye` along `forward`
+// with `up` (image x along forward x up): reversed Z, depth = near / distance along forward, no
+// far plane. The hemicube's faces use it, and so do the point lights' cubes (light_buffers.h).
+glm::mat4 face_view_projection(glm::dvec3 forward, glm::dvec3 up, glm::dvec3 eye, double near);
+
+class Hemicube final : public FormFactorSource {
+ public:
+  // Throws InputError when the resolution is outside 16..1024.
+  Hemicube(const ElementMesh& mesh, const HemicubeOptions& options);
+  ~Hemicube() override;
+  Hemicube(const Hemicube&) = delete;
+  Hemicube& operator=(const Hemicube&) = delete;
+
+  void compute_row(std::uint32_t shooter, FormFactorRow& row) override;
+  using FormFactorSource::compute_rows;
+  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                    std::span<const double> importance) override;
+  // The resolution a shot of this importance renders at.
+  int row_precision(double importance) const override {
+    return layouts_[level(importance)].resolution();
+  }
+  std::size_t preferred_batch() const override { return batch_; }
+  std::uint64_t rows_computed() const override { return rows_computed_; }
+  std::string_view name() const override { return "hemicube"; }
+  // A top-face pixel of side 2/N at unit distance: (2/N)^2 / pi.
+  double pixel_factor() const override {
+    const double side = 2.0 / options_.resolution;
+    return side * side / std::numbers::pi;
+  }
+
+  // The full resolution's.
+  const HemicubeLayout& layout() const { return layouts_.front(); }
+  // Triangles drawn in the last shot, summed over the five faces, after culling.
+  std::size_t last_drawn_triangles() const { return drawn_triangles_; }
+  // Processor time spent culling, summed over all shots.
+  double cull_seconds() const { return cull_seconds_; }
+
+ private:
+  // Which of layouts_ a shot of this importance uses.
+  std::size_t level(double importance) const;
+  // Fill the slot's draw lists; `frame` has the shooter's t, b and n as its columns.
+  void cull(const glm::dmat3& frame, glm::dvec3 eye, int slot);
+  void cull_every_element(const glm::dmat3& frame, glm::dvec3 eye, int slot);
+  void cull_hierarchy(const glm::dmat3& frame, glm::dvec3 eye, int slot);
+  // Draws the hemicube of `shooter` into atlas column `slot`.
+  void render(std::uint32_t shooter, const HemicubeLayout& layout, int slot);
+  // single_draw: the slot's per-face lists become one list in element order, each element with
+  // the faces it goes to (face_masks_list_), and the draw's indices follow it.
+  void merge_faces(int slot);
+  void accumulate(int slot, int slots, const HemicubeLayout& layout, FormFactorRow& row);
+
+  const ElementMesh& mesh_;
+  HemicubeOptions options_;
+  // The resolutions shots may use, finest (N) first; each slot's column of the atlas is N wide.
+  std::vector<HemicubeLayout> layouts_;
+  std::vector<std::size_t> slot_level_;  // per slot of the batch being rendered
+  std::size_t batch_;
+  ShaderProgram program_;
+  glm::dvec3 origin_;
+  // The near plane (and twice the eye's lift off the shooter) as a fraction of the shooter's
+  // size: well inside any neighbour, far above float round-off.
+  static constexpr double kNearFraction = 1e-3;
+
+  std::vector<glm::vec3> vertex_positions_;    // welded, relative to origin_
+  std::vector<std::uint32_t> vertex_outside_;  // per vertex: the frustum planes it is outside
+  // Hierarchical culling: the elements' hierarchy; per vertex, the shot whose outcode
+  // vertex_outside_ holds (only the vertices of triangles near a face's edge get one); per
+  // face, a bit per element drawn, so that each face lists its elements in index order.
+  std::unique_ptr<Bvh> hierarchy_;
+  std::vector<std::uint32_t> vertex_stamp_;
+  std::uint32_t stamp_ = 0;
+  std::array<std::vector<std::uint64_t>, 5> face_bits_;
+  // Boxes are tested in double, single triangles in float as before: a box counts as outside a
+  // plane only by this much more (a sliver of the scene's size, far above float round-off), so
+  // that it never drops a triangle the per-triangle test would draw.
+  double box_margin_ = 0.0;
+  double cull_seconds_ = 0.0;
+  // Per slot of the batch: the elements drawn into each face, the faces one after another
+  // (an item-buffer value k + 1 is the k-th of these), and where each face's run ends.
+  std::vector<std::vector<std::uint32_t>> drawn_elements_;
+  std::vector<std::array<std::size_t, 5>> face_ends_;
+  std::vector<std::uint32_t> drawn_indices_;  // scratch: the vertex indices of one slot
+  std::size_t drawn_triangles_ = 0;
+  std::vector<std::uint32_t> items_;       // the read-back atlas: element id + 1, or 0
+  std::vector<double> factor_by_element_;  // scratch, all zero between shots
+  std::vector<std::uint32_t> seen_elements_;
+  std::mt19937_64 random_;
+  std::uint64_t rows_computed_ = 0;
+
+  // Each shot re-specifies the geometry's index buffer, so a batch's earlier draws keep theirs.
+  std::unique_ptr<ItemGeometry> geometry_;
+  std::unique_ptr<ItemBuffer> target_;  // the batch's hemicubes side by side
+  GLint view_projection_location_ = -1;
+  GLint horizon_location_ = -1;
+  GLint first_triangle_location_ = -1;
+  GLuint face_masks_ = 0;                        // single_draw: the shader's per-triangle faces
+  std::vector<std::uint32_t> face_masks_list_;   // single_draw: one mask per drawn element
+  std::vector<std::uint8_t> face_mask_scratch_;  // per element, zero between shots
+};
+
+}  // namespace rad::gl

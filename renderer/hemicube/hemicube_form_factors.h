@@ -1,0 +1,46 @@
+#pragma once
+// The form factors the solver uses by default, assembled in one place: the GPU hemicube, its
+// near field made exact (radiosity/near_field.h), and rows kept for repeated shooters
+// (radiosity/form_factor_cache.h). The GL context must be current while it is used.
+
+#include <cstddef>
+
+#include "radiosity/form_factors/form_factor_cache.h"
+#include "radiosity/form_factors/near_field.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "renderer/hemicube/hemicube.h"
+
+namespace rad::gl {
+
+class HemicubeFormFactors final : public FormFactorSource {
+ public:
+  HemicubeFormFactors(const ElementMesh& mesh, const HemicubeOptions& options,
+                      std::size_t cache_budget_bytes = FormFactorCache::kDefaultBudget)
+      : hemicube_(mesh, options),
+        near_field_(mesh, hemicube_),
+        cache_(near_field_, mesh.patch_count(), cache_budget_bytes) {}
+
+  void compute_row(std::uint32_t shooter, FormFactorRow& row) override {
+    cache_.compute_row(shooter, row);
+  }
+  using FormFactorSource::compute_rows;
+  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                    std::span<const double> importance) override {
+    cache_.compute_rows(shooters, rows, importance);
+  }
+  int row_precision(double importance) const override { return cache_.row_precision(importance); }
+  std::size_t preferred_batch() const override { return cache_.preferred_batch(); }
+  // Hemicubes actually rendered (repeated shooters need none).
+  std::uint64_t rows_computed() const override { return hemicube_.rows_computed(); }
+  std::string_view name() const override { return "hemicube"; }
+
+  const Hemicube& hemicube() const { return hemicube_; }
+  const FormFactorCache& cache() const { return cache_; }
+
+ private:
+  Hemicube hemicube_;
+  NearFieldCorrection near_field_;
+  FormFactorCache cache_;
+};
+
+}  // namespace rad::gl

@@ -1,0 +1,250 @@
+#include "renderer/lights/light_buffers.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "radiosity/common/errors.h"
+#include "renderer/gl/gl_context.h"
+#include "renderer/hemicube/hemicube.h"
+
+namespace rad::gl {
+
+namespace {
+
+// The six faces of a point light's cube, (forward, up); together their 90-degree frusta cover
+// every direction once.
+constexpr std::array<std::pair<glm::dvec3, glm::dvec3>, 6> kCubeFaces = {{
+    {{1, 0, 0}, {0, 0, 1}},
+    {{-1, 0, 0}, {0, 0, 1}},
+    {{0, 1, 0}, {0, 0, 1}},
+    {{0, -1, 0}, {0, 0, 1}},
+    {{0, 0, 1}, {0, 1, 0}},
+    {{0, 0, -1}, {0, 1, 0}},
+}};
+
+// The near plane as a fraction of the scene's diagonal: reversed Z keeps float depth precise
+// however small it is, and only a surface closer than this to the light is cut away.
+constexpr double kNearFraction = 1e-6;
+
+// Solid angle of the rectangle [x0, x1] x [y0, y1] on the plane at distance 1 from the eye,
+// from the closed form for a rectangle with a corner at the foot of the perpendicular,
+// atan(x y / sqrt(1 + x^2 + y^2)), by inclusion and exclusion. The six faces sum to 4 pi.
+double rectangle_solid_angle(double x0, double x1, double y0, double y1) {
+  auto corner = [](double x, double y) { return std::atan(x * y / std::sqrt(1 + x * x + y * y)); };
+  return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
+}
+
+int checked_resolution(int resolution, const char* what) {
+  if (resolution < 16 || resolution > 4096) {
+    throw InputError(std::string(what) + " resolution " + std::to_string(resolution) +
+                     " is outside 16..4096");
+  }
+  return resolution;
+}
+
+// Pixels are counted by their centres, so an element edge that runs along a pixel row gains
+// or loses up to half a pixel all along it, while a slanted edge averages out. Scenes are full
+// of axis-aligned edges: the views are turned by a fixed, odd rotation so that few such edges
+// line up with the pixel grid (this took the worst element's error under a point light from
+// 3.4% to about 1%).
+glm::dvec3 turned(glm::dvec3 v) {
+  static const glm::dmat3 rotation(
+      glm::rotate(glm::dmat4(1.0), 0.5, glm::normalize(glm::dvec3(1.0, 2.0, 3.0))));
+  return rotation * v;
+}
+
+// A unit vector perpendicular to unit `v`, turned away from the axes.
+glm::dvec3 perpendicular(glm::dvec3 v) {
+  const glm::dvec3 axis = std::abs(v.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  const glm::dvec3 first = glm::normalize(glm::cross(axis, v));
+  const double angle = 0.4;
+  return std::cos(angle) * first + std::sin(angle) * glm::cross(v, first);
+}
+
+}  // namespace
+
+LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& options)
+    : mesh_(mesh), options_(options), program_({"hemicube.vert", "hemicube.frag"}) {
+  const int cube = checked_resolution(options.cube_resolution, "point light cube");
+  const int parallel = checked_resolution(options.parallel_resolution, "directional light");
+  glm::dvec3 low(INFINITY), high(-INFINITY);
+  for (const glm::dvec3& p : mesh.vertex_position) {
+    low = glm::min(low, p);
+    high = glm::max(high, p);
+  }
+  origin_ = mesh.vertex_count() ? 0.5 * (low + high) : glm::dvec3(0.0);
+  low_ = mesh.vertex_count() ? low - origin_ : glm::dvec3(0.0);
+  high_ = mesh.vertex_count() ? high - origin_ : glm::dvec3(0.0);
+
+  pixel_solid_angle_.resize(static_cast<std::size_t>(cube) * cube);
+  const double pixel = 2.0 / cube;
+  for (int y = 0; y < cube; ++y) {
+    for (int x = 0; x < cube; ++x) {
+      pixel_solid_angle_[static_cast<std::size_t>(y) * cube + x] = rectangle_solid_angle(
+          -1 + x * pixel, -1 + (x + 1) * pixel, -1 + y * pixel, -1 + (y + 1) * pixel);
+    }
+  }
+
+  std::vector<glm::vec3> positions(mesh.vertex_count());
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    positions[v] = glm::vec3(mesh.vertex_position[v] - origin_);
+  }
+  // Element e is triangle e of the draw, so an item value is the element id + 1.
+  std::vector<std::uint32_t> indices;
+  indices.reserve(3 * mesh.element_count());
+  for (const auto& corners : mesh.element_vertices) {
+    indices.insert(indices.end(), corners.begin(), corners.end());
+  }
+  geometry_ = std::make_unique<ItemGeometry>(positions, indices);
+
+  // One atlas serves both: the cube's six faces side by side, or the directional view.
+  atlas_width_ = std::max(6 * cube, parallel);
+  atlas_height_ = std::max(cube, parallel);
+  target_ = std::make_unique<ItemBuffer>(atlas_width_, atlas_height_, "light buffers");
+  view_projection_location_ = program_.uniform("view_projection");
+  horizon_location_ = program_.uniform("horizon");
+  first_triangle_location_ = program_.uniform("first_triangle");
+}
+
+LightBuffers::~LightBuffers() = default;
+
+void LightBuffers::clear() {
+  target_->bind_and_clear();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size) {
+  // State set and restored inside each pass.
+  glBindFramebuffer(GL_FRAMEBUFFER, target_->framebuffer());
+  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_GREATER);  // reversed Z: larger is nearer
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glEnable(GL_SCISSOR_TEST);
+  glViewport(x, y, size, size);
+  glScissor(x, y, size, size);
+  program_.use();
+  glUniformMatrix4fv(view_projection_location_, 1, GL_FALSE, &clip_from_mesh[0][0]);
+  glUniform4f(horizon_location_, 0.0f, 0.0f, 0.0f, 1.0f);  // clips nothing (and is off)
+  glUniform1ui(first_triangle_location_, 0);
+  glBindVertexArray(geometry_->vertex_array());
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * mesh_.element_count()), GL_UNSIGNED_INT,
+                 nullptr);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  glDisable(GL_SCISSOR_TEST);
+  glDepthFunc(GL_LESS);
+  glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void LightBuffers::read_back(int width, int height, bool with_depth) {
+  const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  items_.resize(pixels);
+  glBindFramebuffer(GL_FRAMEBUFFER, target_->framebuffer());
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, items_.data());
+  if (with_depth) {
+    depths_.resize(pixels);
+    glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depths_.data());
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void LightBuffers::add_point_flux(glm::dvec3 position, const Intensity& intensity,
+                                  std::vector<glm::dvec3>& flux) {
+  const int n = options_.cube_resolution;
+  const double near = kNearFraction * std::max(glm::length(high_ - low_), 1e-30);
+  const glm::dvec3 eye = position - origin_;
+  clear();
+  for (std::size_t f = 0; f < kCubeFaces.size(); ++f) {
+    const glm::dvec3 forward = turned(kCubeFaces[f].first), up = turned(kCubeFaces[f].second);
+    draw(face_view_projection(forward, up, eye, near), static_cast<int>(f) * n, 0, n);
+  }
+  read_back(6 * n, n, true);
+
+  const double pixel = 2.0 / n;
+  const std::size_t stride = 6 * static_cast<std::size_t>(n);
+  for (std::size_t f = 0; f < kCubeFaces.size(); ++f) {
+    const glm::dvec3 forward = turned(kCubeFaces[f].first), up = turned(kCubeFaces[f].second);
+    const glm::dvec3 right = glm::cross(forward, up);
+    for (int y = 0; y < n; ++y) {
+      const double v = -1 + (y + 0.5) * pixel;
+      for (int x = 0; x < n; ++x) {
+        const std::size_t at = y * stride + f * n + x;
+        const std::uint32_t item = items_[at];
+        if (item == 0 || item == kBackFaceItem || !(depths_[at] > 0.0f)) continue;
+        // Through the pixel's centre: depth = near / (distance along forward).
+        const double u = -1 + (x + 0.5) * pixel;
+        const glm::dvec3 ray = forward + u * right + v * up;
+        const double length = glm::length(ray);
+        const double distance = near / depths_[at] * length;
+        flux[item - 1] += intensity(ray / length, distance) *
+                          pixel_solid_angle_[static_cast<std::size_t>(y) * n + x];
+      }
+    }
+  }
+}
+
+void LightBuffers::add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminance,
+                                     std::vector<glm::dvec3>& flux) {
+  const int m = options_.parallel_resolution;
+  const glm::dvec3 forward = glm::normalize(direction);
+  const glm::dvec3 up = perpendicular(forward);
+  const glm::dvec3 right = glm::cross(forward, up);
+  // The bounds' extent across the beam and along it, in the light's frame.
+  glm::dvec3 low(INFINITY), high(-INFINITY);
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::dvec3 p((corner & 1) ? high_.x : low_.x, (corner & 2) ? high_.y : low_.y,
+                       (corner & 4) ? high_.z : low_.z);
+    const glm::dvec3 q(glm::dot(right, p), glm::dot(up, p), glm::dot(forward, p));
+    low = glm::min(low, q);
+    high = glm::max(high, q);
+  }
+  const glm::dvec3 size = high - low;
+  // A square view a little wider than the scene, so that nothing lies on its edge.
+  const double margin = 1e-3 * std::max({size.x, size.y, size.z, 1e-30});
+  const double half = 0.5 * std::max(size.x, size.y) + margin;
+  const glm::dvec2 centre = 0.5 * glm::dvec2(low.x + high.x, low.y + high.y);
+  const double depth_low = low.z - margin, depth_span = size.z + 2 * margin;
+  // Rows: x = (right . p - centre) / half, y likewise along up; depth from 1 at the light's
+  // side of the bounds to 0 at the far side (reversed, like the cube); w = 1.
+  glm::dmat4 clip_from_mesh(0.0);
+  for (int c = 0; c < 3; ++c) {
+    clip_from_mesh[c][0] = right[c] / half;
+    clip_from_mesh[c][1] = up[c] / half;
+    clip_from_mesh[c][2] = -forward[c] / depth_span;
+  }
+  clip_from_mesh[3] =
+      glm::dvec4(-centre.x / half, -centre.y / half, 1.0 + depth_low / depth_span, 1.0);
+  clear();
+  draw(glm::mat4(clip_from_mesh), 0, 0, m);
+  read_back(m, m, false);
+
+  const double pixel_side = 2.0 * half / m;
+  const glm::dvec3 per_pixel = illuminance * (pixel_side * pixel_side);
+  for (const std::uint32_t item : items_) {
+    if (item != 0 && item != kBackFaceItem) flux[item - 1] += per_pixel;
+  }
+}
+
+std::vector<glm::dvec3> direct_irradiance(const ElementMesh& mesh,
+                                          const std::vector<PunctualLight>& lights,
+                                          std::optional<glm::dvec3> sky, FormFactorSource& rows,
+                                          const LightBufferOptions& options) {
+  std::vector<glm::dvec3> irradiance(mesh.element_count(), glm::dvec3(0.0));
+  if (!lights.empty()) {
+    LightBuffers buffers(mesh, options);
+    irradiance = light_irradiance(mesh, lights, buffers);
+  }
+  if (sky) add_sky_irradiance(mesh, *sky, rows, irradiance);
+  return irradiance;
+}
+
+}  // namespace rad::gl

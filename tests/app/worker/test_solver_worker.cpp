@@ -1,0 +1,187 @@
+// The viewer's worker/UI hand-off under stress: many snapshots taken while commands storm in
+// (pause, run, step, reset, settings, material edits), with the worker's GL context an OSMesa
+// one so no display is needed. Built with -fsanitize=thread in the tsan preset.
+#include <chrono>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "app/worker/solver_worker.h"
+#include "renderer/gl/gl_context.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+
+std::shared_ptr<const rad::app::SolverSnapshot> wait_for(const rad::app::SolverWorker& worker,
+                                                         rad::app::WorkerState state,
+                                                         std::chrono::seconds timeout = 60s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    auto snapshot = worker.latest();
+    if (snapshot->state == state || std::chrono::steady_clock::now() > deadline) return snapshot;
+    std::this_thread::sleep_for(2ms);
+  }
+}
+
+rad::app::SolverSettings coarse() {
+  rad::app::SolverSettings settings;
+  settings.max_edge = 150.0;
+  settings.hemicube = 32;
+  return settings;
+}
+
+std::unique_ptr<rad::gl::Context> worker_context() {
+  auto context = rad::gl::create_osmesa_context();
+  context->release_current();
+  return context;
+}
+
+TEST(SolverWorker, ConvergesAndPublishesConsistentSnapshots) {
+  rad::app::SolverWorker worker(worker_context(), coarse());
+  worker.open(RADIOSITY_ASSETS_DIR "/cornell_box.gltf");
+  std::uint64_t last_generation = 0;
+  std::shared_ptr<const rad::app::SolverSnapshot> snapshot;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  do {
+    snapshot = worker.latest();
+    ASSERT_GE(snapshot->generation, last_generation) << "snapshots only move forward";
+    last_generation = snapshot->generation;
+    if (snapshot->mesh) {
+      const std::size_t vertices = snapshot->mesh->vertex_count();
+      ASSERT_EQ(snapshot->radiosity.size(), vertices);
+      ASSERT_EQ(snapshot->radiosity_with_ambient.size(), vertices);
+      ASSERT_EQ(snapshot->unshot.size(), vertices);
+      ASSERT_EQ(snapshot->surface.size(), vertices);
+    }
+  } while (snapshot->state != rad::app::WorkerState::Converged &&
+           std::chrono::steady_clock::now() < deadline);
+  EXPECT_EQ(snapshot->state, rad::app::WorkerState::Converged);
+  EXPECT_LE(snapshot->unshot_fraction, 1e-3);
+  EXPECT_GT(snapshot->history.size(), 2u);
+}
+
+TEST(SolverWorker, SurvivesACommandStorm) {
+  rad::app::SolverWorker worker(worker_context(), coarse());
+  worker.open(RADIOSITY_ASSETS_DIR "/cornell_box.gltf");
+  ASSERT_NE(wait_for(worker, rad::app::WorkerState::Running)->mesh, nullptr);
+  rad::app::SolverSettings settings = coarse();
+  for (int round = 0; round < 200; ++round) {
+    switch (round % 7) {
+      case 0:
+        worker.pause();
+        break;
+      case 1:
+        worker.step(3);
+        break;
+      case 2:
+        worker.run();
+        break;
+      case 3:
+        worker.reset();
+        break;
+      case 4:
+        settings.hemicube = round % 2 ? 32 : 16;
+        worker.apply(settings);
+        break;
+      case 5:
+        worker.set_material(0, glm::dvec3(0.5 + 0.001 * round), glm::dvec3(0.0));
+        break;
+      case 6:
+        worker.latest();
+        break;
+    }
+    const auto snapshot = worker.latest();
+    if (snapshot->mesh) {
+      ASSERT_EQ(snapshot->radiosity.size(), snapshot->mesh->vertex_count());
+    }
+  }
+  // After the storm it still converges, with the last settings.
+  worker.run();
+  const auto done = wait_for(worker, rad::app::WorkerState::Converged);
+  EXPECT_EQ(done->state, rad::app::WorkerState::Converged);
+  EXPECT_EQ(done->settings.hemicube, settings.hemicube);
+}
+
+TEST(SolverWorker, MaterialEditReSolvesFromCachedFormFactors) {
+  rad::app::SolverWorker worker(worker_context(), coarse());
+  worker.open(RADIOSITY_ASSETS_DIR "/cornell_box.gltf");
+  const auto first = wait_for(worker, rad::app::WorkerState::Converged);
+  ASSERT_EQ(first->state, rad::app::WorkerState::Converged);
+  // Material 0 is the white of the walls: make it darker.
+  worker.set_material(0, glm::dvec3(0.3), glm::dvec3(0.0));
+  std::shared_ptr<const rad::app::SolverSnapshot> second;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  do {
+    second = worker.latest();
+    std::this_thread::sleep_for(2ms);
+  } while (!(second->state == rad::app::WorkerState::Converged &&
+             second->generation > first->generation && second->shots < first->shots) &&
+           std::chrono::steady_clock::now() < deadline);
+  ASSERT_EQ(second->state, rad::app::WorkerState::Converged);
+  EXPECT_LT(second->new_hemicubes, first->new_hemicubes / 4)
+      << "form factors depend on geometry only: most rows come from the cache";
+  // Darker walls, darker picture.
+  double before = 0.0, after = 0.0;
+  for (std::size_t v = 0; v < first->radiosity.size(); ++v) {
+    before += first->radiosity[v].x;
+    after += second->radiosity[v].x;
+  }
+  EXPECT_LT(after, 0.9 * before);
+}
+
+TEST(SolverWorker, ABadFileKeepsTheSceneAndSaysWhy) {
+  rad::app::SolverWorker worker(worker_context(), coarse());
+  worker.open(RADIOSITY_ASSETS_DIR "/cornell_box.gltf");
+  const auto before = wait_for(worker, rad::app::WorkerState::Converged);
+  worker.open(RADIOSITY_TEST_DATA_DIR "/bad/malformed_json.gltf");
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  std::shared_ptr<const rad::app::SolverSnapshot> after;
+  do {
+    after = worker.latest();
+    std::this_thread::sleep_for(2ms);
+  } while (after->message.empty() && std::chrono::steady_clock::now() < deadline);
+  EXPECT_NE(after->message.find("malformed_json.gltf"), std::string::npos) << after->message;
+  EXPECT_EQ(after->scene, before->scene) << "the scene already loaded stays";
+}
+
+TEST(SolverWorker, ASceneWithoutLightOpensUnderASkyThatTheUserCanChange) {
+  rad::app::SolverWorker worker(worker_context(), coarse());
+  worker.open(RADIOSITY_TEST_DATA_DIR "/no_emitter.gltf");  // a grey floor (rho = 0.5) alone
+  const auto first = wait_for(worker, rad::app::WorkerState::Converged);
+  ASSERT_EQ(first->state, rad::app::WorkerState::Converged) << first->message;
+  ASSERT_TRUE(first->sky.has_value());
+  EXPECT_EQ(*first->sky, glm::dvec3(1.0));
+  EXPECT_NE(first->message.find("sky"), std::string::npos) << first->message;
+  // The floor sees the whole sky: B = rho S.
+  for (const glm::vec3& b : first->radiosity) EXPECT_NEAR(b.x, 0.5f, 1e-6f);
+
+  worker.set_sky(glm::dvec3(2.0, 1.0, 0.0));
+  std::shared_ptr<const rad::app::SolverSnapshot> second;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  do {
+    second = worker.latest();
+    std::this_thread::sleep_for(2ms);
+  } while (!(second->state == rad::app::WorkerState::Converged && second->sky &&
+             second->sky->x == 2.0) &&
+           std::chrono::steady_clock::now() < deadline);
+  ASSERT_EQ(second->state, rad::app::WorkerState::Converged);
+  for (const glm::vec3& b : second->radiosity) {
+    EXPECT_NEAR(b.x, 1.0f, 1e-6f);
+    EXPECT_NEAR(b.y, 0.5f, 1e-6f);
+    EXPECT_EQ(b.z, 0.0f);
+  }
+
+  worker.set_sky(std::nullopt);  // now nothing lights it: it says so and keeps the picture
+  std::shared_ptr<const rad::app::SolverSnapshot> third;
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  do {
+    third = worker.latest();
+    std::this_thread::sleep_for(2ms);
+  } while (third->message.find("nothing lights") == std::string::npos &&
+           std::chrono::steady_clock::now() < until);
+  EXPECT_NE(third->message.find("nothing lights"), std::string::npos) << third->message;
+  EXPECT_EQ(third->state, rad::app::WorkerState::Paused);
+}
+
+}  // namespace

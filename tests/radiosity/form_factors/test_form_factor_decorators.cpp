@@ -1,0 +1,217 @@
+// The exact area-to-area triangle form factor, the near-field correction and the row cache.
+#include <gtest/gtest.h>
+
+#include "radiosity/form_factors/element_form_factor.h"
+#include "radiosity/form_factors/form_factor_cache.h"
+#include "radiosity/form_factors/near_field.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "tests/support/analytic_form_factors.h"
+#include "tests/support/scene_builder.h"
+
+namespace {
+
+using glm::dvec3;
+
+// F between unit squares, each as two triangles: the sum over receiving triangles of the
+// area-weighted mean over shooting triangles.
+double squares_form_factor(const rad::Triangle from[2], dvec3 from_normal,
+                           const rad::Triangle to[2], dvec3 to_normal,
+                           const rad::AreaQuadrature& quadrature = {}) {
+  double total = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      total += 0.5 * rad::triangle_form_factor(from[i], from_normal, to[j], to_normal, quadrature);
+    }
+  }
+  return total;
+}
+
+TEST(TriangleFormFactor, PerpendicularSquaresSharingAnEdge) {
+  // Howell C-14 with the singular shared edge: the adaptive rule holds 1e-3 relative.
+  const rad::Triangle floor[2] = {{dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(1, 1, 0)},
+                                  {dvec3(0, 0, 0), dvec3(1, 1, 0), dvec3(0, 1, 0)}};
+  const rad::Triangle wall[2] = {{dvec3(0, 0, 0), dvec3(0, 0, 1), dvec3(1, 0, 1)},
+                                 {dvec3(0, 0, 0), dvec3(1, 0, 1), dvec3(1, 0, 0)}};
+  const double exact = rad::test::perpendicular_rectangles_common_edge(1, 1, 1);
+  EXPECT_NEAR(squares_form_factor(floor, dvec3(0, 0, 1), wall, dvec3(0, 1, 0)) / exact, 1.0, 1e-3);
+  // Reciprocity: equal areas, equal factors.
+  EXPECT_NEAR(squares_form_factor(wall, dvec3(0, 1, 0), floor, dvec3(0, 0, 1)) / exact, 1.0, 1e-3);
+}
+
+TEST(TriangleFormFactor, ParallelSquaresAndOneSidedness) {
+  const rad::Triangle bottom[2] = {{dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(1, 1, 0)},
+                                   {dvec3(0, 0, 0), dvec3(1, 1, 0), dvec3(0, 1, 0)}};
+  const rad::Triangle top[2] = {{dvec3(0, 0, 1), dvec3(1, 1, 1), dvec3(1, 0, 1)},
+                                {dvec3(0, 0, 1), dvec3(0, 1, 1), dvec3(1, 1, 1)}};
+  const double exact = rad::test::parallel_opposed_rectangles(1, 1, 1);
+  EXPECT_NEAR(squares_form_factor(bottom, dvec3(0, 0, 1), top, dvec3(0, 0, -1)) / exact, 1.0, 1e-4);
+  // The same squares with the receiver facing away receive nothing.
+  EXPECT_EQ(squares_form_factor(bottom, dvec3(0, 0, 1), top, dvec3(0, 0, 1)), 0.0);
+}
+
+// A source that answers a fixed row and counts how often it was asked.
+class FixedRows final : public rad::FormFactorSource {
+ public:
+  explicit FixedRows(std::size_t receivers) : receivers_(receivers) {}
+  void compute_row(std::uint32_t shooter, rad::FormFactorRow& row) override {
+    row.clear();
+    for (std::uint32_t j = 0; j < receivers_; ++j) {
+      if (j == shooter) continue;
+      row.receivers.push_back(j);
+      row.factors.push_back(1.0 / (1.0 + shooter + j));
+    }
+    ++rows_;
+  }
+  std::uint64_t rows_computed() const override { return rows_; }
+  std::string_view name() const override { return "fixed"; }
+
+ private:
+  std::size_t receivers_;
+  std::uint64_t rows_ = 0;
+};
+
+TEST(FormFactorCache, GivesTheSameRowsWithoutAskingAgain) {
+  FixedRows source(50);
+  rad::FormFactorCache cache(source, 50);
+  rad::FormFactorRow first, again, direct;
+  cache.compute_row(7, first);
+  cache.compute_row(7, again);
+  source.compute_row(7, direct);
+  EXPECT_EQ(first.receivers, direct.receivers);
+  EXPECT_EQ(first.factors, direct.factors);
+  EXPECT_EQ(again.factors, direct.factors);
+  EXPECT_EQ(cache.rows_reused(), 1u);
+  EXPECT_EQ(source.rows_computed(), 2u) << "one by the cache, one by the test";
+}
+
+TEST(FormFactorCache, EvictsTheLeastRecentlyUsedUnderItsBudget) {
+  FixedRows source(100);
+  // Room for about three rows of 99 receivers (12 bytes each plus bookkeeping).
+  rad::FormFactorCache cache(source, 100, 3 * 99 * 12 + 3 * 200);
+  rad::FormFactorRow row;
+  for (std::uint32_t shooter : {0u, 1u, 2u}) cache.compute_row(shooter, row);
+  cache.compute_row(0, row);  // 0 becomes the most recent; 1 is now the oldest
+  cache.compute_row(3, row);  // evicts 1
+  EXPECT_LE(cache.bytes(), 3 * 99 * 12 + 3 * 200u);
+  const std::uint64_t asked = source.rows_computed();
+  cache.compute_row(0, row);
+  cache.compute_row(2, row);
+  EXPECT_EQ(source.rows_computed(), asked) << "0 and 2 were kept";
+  cache.compute_row(1, row);
+  EXPECT_EQ(source.rows_computed(), asked + 1) << "1 was evicted";
+}
+
+// A source whose precision grows with importance, in three steps, as the adaptive hemicube's
+// resolution does; each row records the precision it was computed at in its one factor.
+class GradedRows final : public rad::FormFactorSource {
+ public:
+  void compute_row(std::uint32_t shooter, rad::FormFactorRow& row) override {
+    const double one = 1.0;
+    compute_rows(std::span(&shooter, 1), std::span(&row, 1), std::span(&one, 1));
+  }
+  using rad::FormFactorSource::compute_rows;
+  void compute_rows(std::span<const std::uint32_t> shooters, std::span<rad::FormFactorRow> rows,
+                    std::span<const double> importance) override {
+    for (std::size_t k = 0; k < shooters.size(); ++k) {
+      rows[k].clear();
+      rows[k].receivers.push_back(shooters[k] + 1);
+      rows[k].factors.push_back(row_precision(importance.empty() ? 1.0 : importance[k]));
+      ++rows_;
+    }
+  }
+  int row_precision(double importance) const override {
+    return importance >= 0.1 ? 128 : importance >= 0.01 ? 64 : 32;
+  }
+  std::uint64_t rows_computed() const override { return rows_; }
+  std::string_view name() const override { return "graded"; }
+
+ private:
+  std::uint64_t rows_ = 0;
+};
+
+TEST(FormFactorCache, ComputesAgainWhenAShotNeedsAMoreExactRow) {
+  GradedRows source;
+  rad::FormFactorCache cache(source, 10);
+  rad::FormFactorRow row;
+  auto shoot = [&](std::uint32_t shooter, double importance) {
+    cache.compute_rows(std::span(&shooter, 1), std::span(&row, 1), std::span(&importance, 1));
+    return row.factors.at(0);
+  };
+  EXPECT_EQ(shoot(3, 0.001), 32.0);
+  EXPECT_EQ(shoot(3, 0.005), 32.0) << "as exact as needed: kept";
+  EXPECT_EQ(source.rows_computed(), 1u);
+  EXPECT_EQ(shoot(3, 0.5), 128.0) << "a coarse row never serves a strong shot";
+  EXPECT_EQ(source.rows_computed(), 2u);
+  EXPECT_EQ(shoot(3, 0.001), 128.0) << "the exact row serves weaker shots too";
+  EXPECT_EQ(source.rows_computed(), 2u);
+  EXPECT_EQ(cache.rows_reused(), 2u);
+  const std::size_t one_row = cache.bytes();
+  EXPECT_EQ(shoot(4, 0.02), 64.0);
+  EXPECT_EQ(shoot(4, 0.2), 128.0);
+  EXPECT_EQ(cache.bytes(), 2 * one_row) << "the replaced row's bytes are given back";
+  cache.compute_row(5, row);  // no importance: full precision
+  EXPECT_EQ(row.factors.at(0), 128.0);
+}
+
+TEST(NearFieldCorrection, ReplacesNearFactorsAndKeepsTheRowSum) {
+  // Two squares meeting at an edge, finely meshed; a point-sampled source that gives every
+  // receiver the same share, as a crude stand-in for a hemicube.
+  rad::Scene scene;
+  const auto material = rad::test::add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_square_z(scene, 0.0, true, material);
+  rad::test::add_quad(scene, {0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}, material);
+  rad::MeshingOptions options;
+  options.max_edge = 0.3;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, options);
+
+  class Uniform final : public rad::FormFactorSource {
+   public:
+    explicit Uniform(const rad::ElementMesh& mesh) : mesh_(mesh) {}
+    void compute_row(std::uint32_t shooter, rad::FormFactorRow& row) override {
+      row.clear();
+      for (std::uint32_t j = 0; j < mesh_.element_count(); ++j) {
+        if (glm::dot(mesh_.normal[j], mesh_.normal[shooter]) > 0.5) continue;  // coplanar
+        row.receivers.push_back(j);
+        row.factors.push_back(0.2 / 8.0);
+      }
+      ++rows_;
+    }
+    std::uint64_t rows_computed() const override { return rows_; }
+    std::string_view name() const override { return "uniform"; }
+
+   private:
+    const rad::ElementMesh& mesh_;
+    std::uint64_t rows_ = 0;
+  } uniform(mesh);
+
+  rad::NearFieldCorrection corrected(mesh, uniform, 1.5);
+  rad::FormFactorRow row, raw;
+  // A floor element touching the shared edge.
+  std::uint32_t shooter = 0;
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.normal[e].z > 0.5 && mesh.centroid[e].y < mesh.centroid[shooter].y) shooter = e;
+  }
+  corrected.compute_row(shooter, row);
+  uniform.compute_row(shooter, raw);
+  EXPECT_NEAR(row.sum(), raw.sum(), 1e-12) << "the measured total is kept";
+  EXPECT_GT(corrected.exact_pairs_computed(), 0u);
+  // Near receivers now carry their exact factor.
+  auto triangle = [&](std::uint32_t e) {
+    return rad::Triangle{mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2)};
+  };
+  int near = 0;
+  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+    const std::uint32_t j = row.receivers[k];
+    const double exact = rad::triangle_form_factor(triangle(shooter), mesh.normal[shooter],
+                                                   triangle(j), mesh.normal[j]);
+    if (row.factors[k] == exact) ++near;
+  }
+  EXPECT_GT(near, 0);
+  EXPECT_LT(near, static_cast<int>(row.receivers.size()));
+  // Asking again reuses the exact values already found.
+  const std::uint64_t pairs = corrected.exact_pairs_computed();
+  corrected.compute_row(shooter, row);
+  EXPECT_EQ(corrected.exact_pairs_computed(), pairs);
+}
+
+}  // namespace

@@ -1,0 +1,257 @@
+// The glTF features real exporters write, one fixture each from scripts/make_coverage_data.py
+// (whose comments give the values asserted here): sparse, quantized and interleaved accessors,
+// vertex colours, UV sets, texture transforms, wrap modes, morph targets, skins, scenes,
+// orthographic cameras, extensions and alpha modes.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+#include "radiosity/common/errors.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
+#include "radiosity/scene/scene.h"
+#include "radiosity/scene/view.h"
+#include "tests/support/vector_match.h"
+
+namespace rad {
+namespace {
+
+const std::filesystem::path kCoverage = std::filesystem::path(RADIOSITY_TEST_DATA_DIR) / "coverage";
+
+using test::Near;
+
+void expect_triangle(const Scene& scene, std::size_t t, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+  ASSERT_LT(t, scene.triangle_count());
+  EXPECT_TRUE(Near(scene.corner_position[3 * t], a)) << "triangle " << t << " corner 0";
+  EXPECT_TRUE(Near(scene.corner_position[3 * t + 1], b)) << "triangle " << t << " corner 1";
+  EXPECT_TRUE(Near(scene.corner_position[3 * t + 2], c)) << "triangle " << t << " corner 2";
+}
+
+// One element per triangle, so that each element's reflectance is its whole triangle's.
+ElementMesh one_element_per_triangle(const Scene& scene) {
+  MeshingOptions options;
+  options.max_edge = 100.0;
+  return mesh_scene(scene, options);
+}
+
+// The area-weighted mean reflectance of the elements cut from source triangle `t`.
+glm::dvec3 mean_reflectance(const ElementMesh& mesh, std::size_t t) {
+  glm::dvec3 sum(0.0);
+  double area = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_source_triangle[e] != t) continue;
+    sum += mesh.area[e] * mesh.reflectance[e];
+    area += mesh.area[e];
+  }
+  return sum / area;
+}
+
+bool any_warning_mentions(const Scene& scene, const std::string& words) {
+  return std::any_of(scene.warnings.begin(), scene.warnings.end(),
+                     [&](const std::string& w) { return w.find(words) != std::string::npos; });
+}
+
+TEST(GltfSparse, SubstitutesIntoABufferViewAndIntoZeros) {
+  const Scene scene = load_gltf(kCoverage / "sparse.gltf");
+  ASSERT_EQ(scene.triangle_count(), 3u);
+  expect_triangle(scene, 0, {0, 0, 0}, {1, 0, 0}, {2, 2, 0});
+  expect_triangle(scene, 1, {0, 0, 0}, {2, 2, 0}, {0, 1, 0});
+  expect_triangle(scene, 2, {0, 0, 5}, {1, 0, 5}, {0, 1, 5});
+  EXPECT_TRUE(scene.warnings.empty());
+}
+
+TEST(GltfInterleaved, StridedPositionsColoursAndNormalizedUvs) {
+  const Scene scene = load_gltf(kCoverage / "interleaved.gltf");
+  ASSERT_EQ(scene.triangle_count(), 2u);
+  expect_triangle(scene, 1, {0, 0, 0}, {1, 1, 0}, {0, 1, 0});
+  ASSERT_EQ(scene.corner_base_color_uv.size(), 6u);
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[1], {1, 0}));
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[5], {0, 32768.0 / 65535.0}));
+  ASSERT_EQ(scene.corner_color.size(), 6u);
+  EXPECT_TRUE(Near(scene.corner_color[4], {0, 0, 1}));  // vertex 2, blue
+  const ElementMesh mesh = one_element_per_triangle(scene);
+  ASSERT_EQ(mesh.element_count(), 2u);
+  // A white texture: the reflectance is the mean of the corner colours.
+  EXPECT_TRUE(Near(mesh.reflectance[0], glm::dvec3(1.0 / 3.0), 1e-6));
+  EXPECT_TRUE(Near(mesh.reflectance[1], {2.0 / 3.0, 1.0 / 3.0, 2.0 / 3.0}, 1e-6));
+}
+
+TEST(GltfQuantization, IntegerPositionsAndUvsDequantizeThroughTheNodeTransform) {
+  const Scene scene = load_gltf(kCoverage / "quantized.gltf");  // requires KHR_mesh_quantization
+  ASSERT_EQ(scene.triangle_count(), 4u);
+  expect_triangle(scene, 0, {0, 0, 0}, {1, 0, 0}, {1, 1, 0});
+  expect_triangle(scene, 1, {0, 0, 0}, {1, 1, 0}, {0, 1, 0});
+  expect_triangle(scene, 2, {3, 0, 0}, {4, 0, 0}, {3, 1, 0});
+  expect_triangle(scene, 3, {3, 0, 0}, {3, 0, -1}, {4, 0, 0});
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[2], {1, 1}));   // normalized u16 65535
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[10], {2, 2}));  // plain u8, vertex 3
+  const ElementMesh mesh = one_element_per_triangle(scene);
+  EXPECT_NEAR(mesh.area[0] + mesh.area[1], 1.0, 1e-12);
+  EXPECT_NEAR(mesh.area[3], 0.5, 1e-12);
+}
+
+TEST(GltfVertexColours, MultiplyTheBaseColourExceptUnderUnlit) {
+  const Scene scene = load_gltf(kCoverage / "vertex_colours.gltf");
+  ASSERT_EQ(scene.triangle_count(), 4u);
+  const ElementMesh mesh = one_element_per_triangle(scene);
+  ASSERT_EQ(mesh.element_count(), 4u);
+  const glm::dvec3 base(0.9, 0.6, 0.3);
+  EXPECT_TRUE(Near(mesh.reflectance[0], base / 3.0, 1e-6));  // u8 red, green, blue corners
+  EXPECT_TRUE(Near(mesh.reflectance[1], base * glm::dvec3(1, 0.5, 0.25), 1e-6));  // float RGB
+  EXPECT_TRUE(Near(mesh.reflectance[2], base, 1e-12));                            // no COLOR_0
+  EXPECT_TRUE(Near(mesh.reflectance[3], base, 1e-12));  // unlit: COLOR_0 is baked light
+  // Finer elements each take the mean of their own part; together they keep the triangle's.
+  MeshingOptions fine;
+  fine.max_edge = 0.1;
+  const ElementMesh finer = mesh_scene(scene, fine);
+  EXPECT_GT(finer.element_count(), 100u);
+  EXPECT_TRUE(Near(mean_reflectance(finer, 0), base / 3.0, 1e-12));
+}
+
+TEST(GltfTexcoords, TheTexturesTexCoordChoosesTheSet) {
+  const Scene scene = load_gltf(kCoverage / "two_uv_sets.gltf");
+  ASSERT_EQ(scene.corner_base_color_uv.size(), 6u);
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[0], {0.25, 0}));
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[1], {0.75, 0}));
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[2], {0.75, 0.5}));
+}
+
+TEST(GltfTextureTransform, OffsetRotationScaleAndTexCoordOverride) {
+  const Scene scene = load_gltf(kCoverage / "texture_transform.gltf");
+  EXPECT_FALSE(any_warning_mentions(scene, "KHR_texture_transform"));
+  ASSERT_EQ(scene.corner_base_color_uv.size(), 6u);
+  // (u, v) from TEXCOORD_1 becomes (3 v + 0.5, -2 u + 0.25).
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[0], {0.5, 0.25}));
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[1], {0.5, -1.75}));
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[2], {3.5, -1.75}));
+  EXPECT_TRUE(Near(scene.corner_base_color_uv[5], {3.5, 0.25}));
+  ASSERT_EQ(scene.corner_emissive_uv.size(), 6u);  // untransformed TEXCOORD_0: zeros
+  EXPECT_TRUE(Near(scene.corner_emissive_uv[2], {0, 0}));
+}
+
+TEST(GltfWrapModes, RepeatClampAndMirrorDifferBeyondTheImage) {
+  const Scene scene = load_gltf(kCoverage / "wrap_modes.gltf");
+  ASSERT_EQ(scene.textures.size(), 3u);
+  EXPECT_EQ(scene.textures[0].wrap_s, WrapMode::Repeat);
+  EXPECT_EQ(scene.textures[1].wrap_s, WrapMode::ClampToEdge);
+  EXPECT_EQ(scene.textures[2].wrap_s, WrapMode::MirroredRepeat);
+  // At u = 1.6: repeat reads u = 0.6, clamp u = 1, mirror u = 0.4 (texel centres 0.25, 0.75).
+  EXPECT_NEAR(scene.textures[0].sample({1.6, 0.5}).x, 0.7, 1e-6);
+  EXPECT_NEAR(scene.textures[1].sample({1.6, 0.5}).x, 1.0, 1e-6);
+  EXPECT_NEAR(scene.textures[2].sample({1.6, 0.5}).x, 0.3, 1e-6);
+  // The elements' means over u in [1, 1.5] (the stratified mean is a midpoint rule: 1e-2).
+  MeshingOptions options;
+  options.max_edge = 0.25;
+  const ElementMesh mesh = mesh_scene(scene, options);
+  const double expected[] = {0.25, 1.0, 0.875};
+  for (std::size_t quad = 0; quad < 3; ++quad) {
+    const glm::dvec3 mean =
+        0.5 * (mean_reflectance(mesh, 2 * quad) + mean_reflectance(mesh, 2 * quad + 1));
+    EXPECT_NEAR(mean.x, expected[quad], 1e-2) << "quad " << quad;
+  }
+}
+
+TEST(GltfMorphTargets, RestPoseUsesTheMeshOrNodeWeights) {
+  const Scene scene = load_gltf(kCoverage / "morph_target.gltf");
+  ASSERT_EQ(scene.triangle_count(), 2u);
+  expect_triangle(scene, 0, {0, 0, 0}, {1, 0, 0}, {0, 1, 1});  // mesh weight 0.5
+  expect_triangle(scene, 1, {5, 0, 0}, {6, 0, 0}, {5, 1, 2});  // node weight 1
+  const ElementMesh mesh = one_element_per_triangle(scene);
+  EXPECT_NEAR(mesh.area[0], std::sqrt(0.5), 1e-12);  // edges (1, 0, 0) and (0, 1, 1)
+}
+
+TEST(GltfSkins, DrawnWithTheNodesTransformAndOneWarning) {
+  const Scene scene = load_gltf(kCoverage / "skinned.gltf");
+  ASSERT_EQ(scene.triangle_count(), 1u);
+  expect_triangle(scene, 0, {0, 0, 3}, {1, 0, 3}, {0, 1, 3});
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_NE(scene.warnings[0].find("skinned"), std::string::npos) << scene.warnings[0];
+  EXPECT_NE(scene.warnings[0].find("joints are ignored"), std::string::npos);
+}
+
+TEST(GltfScenes, DefaultSceneChosenSceneAndAMissingOne) {
+  const Scene large = load_gltf(kCoverage / "two_scenes.gltf");  // the file's `scene`: 1
+  ASSERT_EQ(large.triangle_count(), 2u);
+  EXPECT_DOUBLE_EQ(large.corner_position[0].z, 1.0);
+  const Scene small = load_gltf(kCoverage / "two_scenes.gltf", LoadOptions{0});
+  ASSERT_EQ(small.triangle_count(), 1u);
+  expect_triangle(small, 0, {0, 0, 0}, {1, 0, 0}, {0, 1, 0});
+  try {
+    load_gltf(kCoverage / "two_scenes.gltf", LoadOptions{2});
+    FAIL() << "scene 2 does not exist";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("two_scenes.gltf"), std::string::npos) << message;
+    EXPECT_NE(message.find("it has 2 scenes"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos);
+  }
+}
+
+TEST(GltfCameras, OrthographicCameraAndItsProjection) {
+  const Scene scene = load_gltf(kCoverage / "orthographic.gltf");
+  ASSERT_EQ(scene.cameras.size(), 2u);
+  const Camera& plan = scene.cameras[0];
+  EXPECT_EQ(plan.name, "Plan");
+  EXPECT_TRUE(plan.orthographic);
+  EXPECT_DOUBLE_EQ(plan.xmag, 2.0);
+  EXPECT_DOUBLE_EQ(plan.ymag, 1.0);
+  EXPECT_DOUBLE_EQ(plan.aspect, 2.0);
+  EXPECT_TRUE(Near(plan.forward, {0, -1, 0}, 1e-9));
+  EXPECT_TRUE(Near(plan.up, {0, 0, -1}, 1e-9));
+  EXPECT_EQ(find_camera(scene, "Persp"), 1u);
+  EXPECT_EQ(find_camera(scene, "0"), 0u);
+  EXPECT_THROW(find_camera(scene, "2"), InputError);
+  EXPECT_THROW(find_camera(scene, "Nope"), InputError);
+
+  // The floor's corners land on the corners of the orthographic view, whatever their depth.
+  const View view = initial_view(scene, 2.0, 0);
+  EXPECT_TRUE(view.orthographic);
+  const glm::mat4 clip = view_projection(view, 2.0, glm::dvec3(0.0));
+  const glm::vec4 far_right = clip * glm::vec4(2, 0, -1, 1);
+  EXPECT_NEAR(far_right.x / far_right.w, 1.0, 1e-6);
+  EXPECT_NEAR(far_right.y / far_right.w, 1.0, 1e-6);
+  const glm::vec4 near_left = clip * glm::vec4(-2, 0, 1, 1);
+  EXPECT_NEAR(near_left.x / near_left.w, -1.0, 1e-6);
+  EXPECT_NEAR(near_left.y / near_left.w, -1.0, 1e-6);
+  EXPECT_FALSE(initial_view(scene, 2.0, 1).orthographic);
+}
+
+TEST(GltfExtensions, RequiredUnsupportedIsRefusedByName) {
+  try {
+    load_gltf(kCoverage / "required_unsupported.gltf");
+    FAIL() << "EXT_mesh_gpu_instancing is required and unsupported";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("required_unsupported.gltf"), std::string::npos) << message;
+    EXPECT_NE(message.find("requires the extension EXT_mesh_gpu_instancing"), std::string::npos)
+        << message;
+  }
+}
+
+TEST(GltfExtensions, OptionalUnknownOnesAreWarnedAboutOnceEach) {
+  const Scene scene = load_gltf(kCoverage / "optional_unknown.gltf");
+  ASSERT_EQ(scene.warnings.size(), 2u);
+  EXPECT_NE(scene.warnings[0].find("EXT_made_up_extension"), std::string::npos);
+  EXPECT_NE(scene.warnings[1].find("KHR_materials_specular"), std::string::npos);
+  EXPECT_EQ(scene.triangle_count(), 1u);
+}
+
+TEST(GltfAlphaModes, MaskLeavesOutTrianglesBelowTheCutoffBlendIsOpaque) {
+  const Scene scene = load_gltf(kCoverage / "alpha_modes.gltf");
+  // Kept: the opaque half of the cutout texture (x = 2), "Solid" (x = 6), "Glass" (x = 8).
+  ASSERT_EQ(scene.triangle_count(), 3u);
+  EXPECT_DOUBLE_EQ(scene.corner_position[0].x, 2.0);
+  EXPECT_DOUBLE_EQ(scene.corner_position[3].x, 6.0);
+  EXPECT_DOUBLE_EQ(scene.corner_position[6].x, 8.0);
+  EXPECT_TRUE(any_warning_mentions(scene, "left out 3 triangle(s)"));
+  EXPECT_TRUE(any_warning_mentions(scene, "material \"Glass\" is alphaMode BLEND"));
+  EXPECT_EQ(scene.warnings.size(), 2u);
+}
+
+}  // namespace
+}  // namespace rad

@@ -1,0 +1,317 @@
+// The progressive refinement solver on small scenes with known form factors (no GL): against a
+// direct solve, the energy budget, the ambient term, the stop rules and reflectance clamping.
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "radiosity/common/errors.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/solve/direct_solver.h"
+#include "radiosity/solve/progressive_solver.h"
+#include "radiosity/solve/shooter_queue.h"
+
+namespace {
+
+using glm::dvec3;
+
+// A dense, reciprocal form-factor matrix as a FormFactorSource.
+class MatrixFormFactors final : public rad::FormFactorSource {
+ public:
+  explicit MatrixFormFactors(std::vector<std::vector<double>> f) : f_(std::move(f)) {}
+  void compute_row(std::uint32_t shooter, rad::FormFactorRow& row) override {
+    row.clear();
+    for (std::uint32_t j = 0; j < f_.size(); ++j) {
+      if (f_[shooter][j] > 0.0) {
+        row.receivers.push_back(j);
+        row.factors.push_back(f_[shooter][j]);
+      }
+    }
+    ++rows_;
+  }
+  std::uint64_t rows_computed() const override { return rows_; }
+  std::string_view name() const override { return "matrix"; }
+  double operator()(std::size_t i, std::size_t j) const { return f_[i][j]; }
+
+ private:
+  std::vector<std::vector<double>> f_;
+  std::uint64_t rows_ = 0;
+};
+
+// Only the per-element fields the solver reads; geometry does not matter with a given matrix.
+rad::ElementMesh make_elements(const std::vector<double>& areas, const std::vector<dvec3>& rho,
+                               const std::vector<dvec3>& emission) {
+  rad::ElementMesh mesh;
+  mesh.area = areas;
+  mesh.reflectance = rho;
+  mesh.emission = emission;
+  mesh.normal.assign(areas.size(), dvec3(0, 0, 1));
+  mesh.centroid.assign(areas.size(), dvec3(0.0));
+  mesh.element_material.assign(areas.size(), 0);
+  rad::use_elements_as_patches(mesh);
+  return mesh;
+}
+
+// A random "enclosure": symmetric exchange areas G_ij = A_i F_ij, rows summing to at most 1.
+struct RandomScene {
+  rad::ElementMesh mesh;
+  std::vector<std::vector<double>> f;
+};
+
+RandomScene random_scene(std::size_t n, unsigned seed, double max_rho, bool closed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> area(n);
+  for (double& a : area) a = 0.2 + 2.0 * unit(random);
+  std::vector<std::vector<double>> g(n, std::vector<double>(n, 0.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j)
+      g[i][j] = g[j][i] = unit(random) < 0.7 ? unit(random) : 0;
+  }
+  // Scale so that every row of F = G / A sums to at most 1 (exactly 1 if closed).
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double row = 0.0;
+    for (double v : g[i]) row += v;
+    worst = std::max(worst, row / area[i]);
+  }
+  std::vector<std::vector<double>> f(n, std::vector<double>(n, 0.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) f[i][j] = g[i][j] / worst / area[i];
+  }
+  if (closed) {
+    // Choosing each area as its row of exchange areas makes every row of F sum to exactly 1
+    // while G stays symmetric, so reciprocity still holds.
+    for (std::size_t i = 0; i < n; ++i) {
+      double row = 0.0;
+      for (double v : g[i]) row += v;
+      area[i] = row / worst;
+      for (std::size_t j = 0; j < n; ++j) f[i][j] = g[i][j] / worst / area[i];
+    }
+  }
+  std::vector<dvec3> rho(n), emission(n, dvec3(0.0));
+  for (dvec3& r : rho) r = dvec3(unit(random), unit(random), unit(random)) * max_rho;
+  emission[0] = dvec3(10.0, 5.0, 1.0);
+  emission[n / 2] = dvec3(0.5, 1.0, 2.0);
+  return {make_elements(area, rho, emission), f};
+}
+
+// B = E + rho F B solved outright (radiosity/direct_solver.h) to round-off.
+std::vector<dvec3> direct_solve(const rad::ElementMesh& mesh,
+                                const std::vector<std::vector<double>>& f) {
+  MatrixFormFactors source(f);
+  const rad::DirectSolution solution =
+      rad::solve_direct(mesh, rad::compute_form_factor_matrix(mesh, source), 1e-15);
+  EXPECT_LE(solution.residual, 1e-15);
+  return solution.radiosity;
+}
+
+double max_relative_error(const std::vector<dvec3>& a, const std::vector<dvec3>& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      worst = std::max(worst, std::abs(a[i][c] - b[i][c]) / std::max(std::abs(b[i][c]), 1e-12));
+    }
+  }
+  return worst;
+}
+
+TEST(ShooterQueue, TracksMaximumAndSumLikeAScan) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (std::size_t n : {1u, 2u, 5u, 64u, 1000u}) {
+    rad::ShooterQueue queue(n);
+    std::vector<double> power(n, 0.0);
+    for (int step = 0; step < 5000; ++step) {
+      const std::size_t e = random() % n;
+      power[e] = unit(random) < 0.1 ? 0.0 : unit(random);
+      queue.set(e, power[e]);
+      const auto best = std::max_element(power.begin(), power.end());
+      ASSERT_EQ(queue.top_power(), *best);
+      ASSERT_EQ(power[queue.top()], *best);
+      double sum = 0.0;
+      for (double p : power) sum += p;
+      ASSERT_NEAR(queue.total(), sum, 1e-12 * std::max(1.0, sum));
+    }
+  }
+}
+
+class SolverAgainstDirect : public testing::TestWithParam<bool> {};
+
+TEST_P(SolverAgainstDirect, ConvergesToTheDirectSolution) {
+  const bool overshoot = GetParam();
+  RandomScene scene = random_scene(40, 3, 0.9, false);
+  MatrixFormFactors form_factors(scene.f);
+  rad::ProgressiveSolver solver(scene.mesh, form_factors, overshoot);
+  rad::SolverOptions options;
+  options.stop_unshot = 1e-12;
+  options.max_shots = 200000;
+  EXPECT_EQ(solver.run(options), rad::StopReason::Converged);
+  const auto exact = direct_solve(scene.mesh, scene.f);
+  EXPECT_LT(max_relative_error(solver.radiosity(), exact), 1e-9);
+}
+
+TEST_P(SolverAgainstDirect, KeepsTheEnergyBudgetAfterEveryShot) {
+  RandomScene scene = random_scene(30, 11, 0.95, false);
+  MatrixFormFactors form_factors(scene.f);
+  rad::ProgressiveSolver solver(scene.mesh, form_factors, GetParam());
+  for (int shot = 0; shot < 500 && solver.shoot(); ++shot) {
+    const rad::EnergyLedger& ledger = solver.ledger();
+    dvec3 unshot_power(0.0), gained_power(0.0);
+    for (std::size_t e = 0; e < scene.mesh.element_count(); ++e) {
+      unshot_power += solver.unshot()[e] * scene.mesh.area[e];
+      gained_power += (solver.radiosity()[e] - scene.mesh.emission[e]) * scene.mesh.area[e];
+    }
+    for (int c = 0; c < 3; ++c) {
+      const double scale = ledger.emitted[c] + std::abs(ledger.reflected[c]);
+      // Power shot = power received + power that left the scene.
+      ASSERT_NEAR(ledger.shot[c], ledger.received[c] + ledger.escaped[c], 1e-9 * scale);
+      // Emitted + reflected = shot + still unshot.
+      ASSERT_NEAR(ledger.emitted[c] + ledger.reflected[c], ledger.shot[c] + unshot_power[c],
+                  1e-9 * scale);
+      // What the accumulated radiosity gained is exactly what was reflected into it.
+      ASSERT_NEAR(gained_power[c], ledger.reflected[c], 1e-9 * scale);
+      ASSERT_TRUE(std::isfinite(solver.radiosity()[shot % 30][c]));
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Overshoot, SolverAgainstDirect, testing::Bool(),
+                         [](const auto& info) { return info.param ? "on" : "off"; });
+
+TEST(Solver, FurnaceGivesEmissionOverOneMinusReflectance) {
+  // A closed enclosure with uniform reflectance and emission: B = E / (1 - rho) everywhere.
+  RandomScene scene = random_scene(25, 5, 0.0, true);
+  for (std::size_t e = 0; e < scene.mesh.element_count(); ++e) {
+    scene.mesh.reflectance[e] = dvec3(0.9);
+    scene.mesh.emission[e] = dvec3(1.0);
+  }
+  for (bool overshoot : {false, true}) {
+    MatrixFormFactors form_factors(scene.f);
+    rad::ProgressiveSolver solver(scene.mesh, form_factors, overshoot);
+    rad::SolverOptions options;
+    options.stop_unshot = 1e-9;
+    ASSERT_EQ(solver.run(options), rad::StopReason::Converged);
+    for (const dvec3& b : solver.radiosity()) EXPECT_NEAR(b.x, 10.0, 1e-6);
+  }
+}
+
+TEST(Solver, OvershootingNeedsFewerShotsInAFurnace) {
+  RandomScene scene = random_scene(25, 5, 0.0, true);
+  for (std::size_t e = 0; e < scene.mesh.element_count(); ++e) {
+    scene.mesh.reflectance[e] = dvec3(0.9);
+    scene.mesh.emission[e] = e == 0 ? dvec3(1.0) : dvec3(0.0);
+  }
+  std::uint64_t shots[2];
+  for (bool overshoot : {false, true}) {
+    MatrixFormFactors form_factors(scene.f);
+    rad::ProgressiveSolver solver(scene.mesh, form_factors, overshoot);
+    rad::SolverOptions options;
+    options.stop_unshot = 1e-4;
+    ASSERT_EQ(solver.run(options), rad::StopReason::Converged);
+    shots[overshoot] = solver.shots();
+  }
+  EXPECT_LT(shots[1], shots[0]);
+}
+
+TEST(Solver, AmbientTermFillsInTheUnshotEnergy) {
+  // Before any shot, the ambient term is the emitted power spread over the area and reflected
+  // 1 / (1 - rho_avg) times.
+  const auto mesh = make_elements({1.0, 3.0}, {dvec3(0.5), dvec3(0.5)}, {dvec3(4.0), dvec3(0.0)});
+  MatrixFormFactors form_factors({{0.0, 0.75}, {0.25, 0.0}});
+  rad::ProgressiveSolver solver(mesh, form_factors, false);
+  const dvec3 expected = dvec3(4.0 * 1.0 / 4.0 / (1.0 - 0.5));
+  EXPECT_NEAR(solver.ambient().x, expected.x, 1e-12);
+  EXPECT_NEAR(solver.radiosity_with_ambient()[1].x, 0.5 * expected.x, 1e-12);
+  rad::SolverOptions options;
+  options.stop_unshot = 1e-12;
+  solver.run(options);
+  EXPECT_LT(solver.ambient().x, 1e-10) << "converged: nothing left to spread";
+}
+
+TEST(Solver, StopRulesAndReset) {
+  // A closed scene reflecting 99.9%: its unshot energy lasts well past the limits below.
+  RandomScene scene = random_scene(20, 9, 0.0, true);
+  for (dvec3& rho : scene.mesh.reflectance) rho = dvec3(0.999);
+  MatrixFormFactors form_factors(scene.f);
+  rad::ProgressiveSolver solver(scene.mesh, form_factors, true);
+  rad::SolverOptions options;
+  options.stop_unshot = 0.0;
+  options.max_shots = 17;
+  EXPECT_EQ(solver.run(options), rad::StopReason::MaxShots);
+  EXPECT_EQ(solver.shots(), 17u);
+  EXPECT_EQ(form_factors.rows_computed(), 17u);
+  options.max_shots = 0;
+  options.time_limit_seconds = 0.05;
+  EXPECT_EQ(solver.run(options), rad::StopReason::TimeLimit);
+  EXPECT_GE(solver.elapsed_seconds(), 0.05);
+  solver.reset();
+  EXPECT_EQ(solver.shots(), 0u);
+  EXPECT_DOUBLE_EQ(solver.unshot_fraction(), 1.0);
+  EXPECT_EQ(solver.radiosity()[0], scene.mesh.emission[0]);
+}
+
+TEST(Solver, RefusesASceneThatEmitsNothing) {
+  const auto mesh = make_elements({1.0}, {dvec3(0.5)}, {dvec3(0.0)});
+  MatrixFormFactors form_factors(std::vector<std::vector<double>>{{0.0}});
+  EXPECT_THROW(rad::ProgressiveSolver(mesh, form_factors, true), rad::InputError);
+}
+
+TEST(Solver, ClampsReflectanceOfOneAndNamesTheMaterial) {
+  auto mesh = make_elements({1.0, 1.0, 1.0}, {dvec3(1.0, 0.5, 0.5), dvec3(0.5), dvec3(1.2)},
+                            {dvec3(1.0), dvec3(0.0), dvec3(0.0)});
+  mesh.element_material = {0, 1, 0};
+  std::vector<rad::Material> materials(2);
+  materials[0].name = "Snow";
+  materials[1].name = "Grey";
+  const auto warnings = rad::clamp_reflectance(mesh, materials, 0.99);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("'Snow'"), std::string::npos) << warnings[0];
+  EXPECT_EQ(mesh.reflectance[0], dvec3(0.99, 0.5, 0.5));
+  EXPECT_EQ(mesh.reflectance[1], dvec3(0.5));
+  EXPECT_EQ(mesh.reflectance[2], dvec3(0.99));
+}
+
+}  // namespace
+
+TEST(DirectSolver, TwoElementsInClosedForm) {
+  // B1 = E1 + rho1 F12 B2 and B2 = rho2 F21 B1, so B1 = E1 / (1 - rho1 rho2 F12 F21).
+  const rad::ElementMesh mesh = make_elements({1.0, 2.0}, {dvec3(0.5), dvec3(0.8, 0.4, 0.2)},
+                                              {dvec3(1.0, 2.0, 3.0), dvec3(0.0)});
+  MatrixFormFactors source({{0.0, 0.6}, {0.3, 0.0}});
+  const rad::DirectSolution solution =
+      rad::solve_direct(mesh, rad::compute_form_factor_matrix(mesh, source), 1e-12);
+  for (int c = 0; c < 3; ++c) {
+    const double rho2 = mesh.reflectance[1][c];
+    const double b1 = mesh.emission[0][c] / (1.0 - 0.5 * rho2 * 0.6 * 0.3);
+    EXPECT_NEAR(solution.radiosity[0][c], b1, 1e-11 * b1);
+    EXPECT_NEAR(solution.radiosity[1][c], rho2 * 0.3 * b1, 1e-11 * b1);
+  }
+  EXPECT_LE(solution.residual, 1e-12);
+  EXPECT_GT(solution.sweeps, 3);
+}
+
+TEST(DirectSolver, MatrixFileRoundTripsAndRefusesAnotherKey) {
+  RandomScene scene = random_scene(25, 5, 0.8, true);
+  MatrixFormFactors source(scene.f);
+  const rad::FormFactorMatrix matrix = rad::compute_form_factor_matrix(scene.mesh, source);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("radiosity-matrix-" + std::to_string(::getpid()) + ".bin");
+  rad::save_form_factor_matrix(path, 42, matrix);
+  rad::FormFactorMatrix loaded;
+  ASSERT_TRUE(rad::load_form_factor_matrix(path, 42, 25, loaded));
+  ASSERT_EQ(loaded.rows.size(), 25u);
+  EXPECT_EQ(loaded.nonzeros(), matrix.nonzeros());
+  for (std::size_t i = 0; i < 25; ++i) {
+    EXPECT_EQ(loaded.rows[i].receivers, matrix.rows[i].receivers);
+    EXPECT_EQ(loaded.rows[i].factors, matrix.rows[i].factors);
+  }
+  EXPECT_FALSE(rad::load_form_factor_matrix(path, 43, 25, loaded)) << "another key";
+  EXPECT_FALSE(rad::load_form_factor_matrix(path, 42, 26, loaded)) << "another mesh";
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 5);
+  EXPECT_FALSE(rad::load_form_factor_matrix(path, 42, 25, loaded)) << "cut short";
+  std::filesystem::remove(path);
+}

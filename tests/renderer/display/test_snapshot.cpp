@@ -1,0 +1,85 @@
+// Headless pictures of the Cornell box: the bake's PNG against a golden image, and the two
+// headless backends against each other.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/output/vertex_colors.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
+#include "radiosity/scene/scene.h"
+#include "renderer/display/display_pass.h"
+#include "renderer/display/gpu_mesh.h"
+#include "renderer/display/snapshot.h"
+#include "renderer/gl/gl_context.h"
+#include "tests/support/image_compare.h"
+#include "tests/support/run_command.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kAssets = RADIOSITY_ASSETS_DIR;
+const fs::path kGolden = fs::path(RADIOSITY_TEST_DATA_DIR) / "golden";
+
+// Tolerance: at most 0.5% of the pixels may differ by more than 8 levels (of 255) in a channel,
+// and the mean difference stays under 1 level. Edges rasterised a little differently by another
+// Mesa version pass; a wrong camera, colour or missing wall does not.
+constexpr int kThreshold = 8;
+constexpr double kMaxFractionOver = 0.005;
+constexpr double kMaxMeanDifference = 1.0;
+
+void expect_matches(const rad::Image& actual, const rad::Image& expected) {
+  const auto difference = rad::test::compare_images(actual, expected, kThreshold);
+  ASSERT_TRUE(difference.same_size);
+  EXPECT_LE(difference.fraction_over, kMaxFractionOver);
+  EXPECT_LE(difference.mean_abs, kMaxMeanDifference);
+}
+
+TEST(Snapshot, ConvergedCornellBoxMatchesGolden) {
+  // A coarse mesh and a small hemicube keep the bake to a second or two; the golden image was
+  // made by this command and checked by eye.
+  const fs::path out = rad::test::scratch_directory("snapshot-test") / "cornell.png";
+  const auto result = rad::test::run_command(
+      std::string(RADIOSITY_BAKE_EXECUTABLE) + " " + (kAssets / "cornell_box.gltf").string() +
+      " --out-png " + out.string() + " --max-edge 100 --hemicube 64 --width 160 --quiet");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const rad::Image actual = rad::read_png(out);
+  expect_matches(actual, rad::read_png(kGolden / "cornell_converged_160.png"));
+
+  // Whatever the golden says, the picture is the Cornell box from Cornell's camera: the red
+  // wall on the left, the green one on the right, the light at the top centre, and the blocks'
+  // sides facing away from the light darker than the floor.
+  auto pixel = [&](int x, int y, int c) { return actual.rgba[4 * (y * actual.width + x) + c]; };
+  EXPECT_GT(pixel(8, 80, 0), 2 * pixel(8, 80, 1)) << "left wall is red";
+  EXPECT_GT(pixel(151, 80, 1), pixel(151, 80, 0) + 20) << "right wall is green";
+  EXPECT_EQ(pixel(80, 22, 1), 255) << "light at the top centre";
+  EXPECT_LT(pixel(110, 110, 1), pixel(80, 150, 1) / 2) << "the short block's front is in shade";
+}
+
+rad::Image render_cornell(rad::gl::HeadlessBackend backend) {
+  const rad::Scene scene = rad::load_gltf(kAssets / "cornell_box.gltf");
+  const rad::ElementMesh mesh = rad::mesh_scene(scene);
+  const auto context = rad::gl::create_headless_context(backend);
+  rad::gl::GpuMesh gpu_mesh(mesh, scene.bounds().center());
+  gpu_mesh.set_colors(rad::element_to_vertex_colors(mesh, rad::emission_plus_reflectance(mesh)));
+  rad::gl::DisplayPass display;
+  rad::gl::DisplaySettings settings;
+  settings.headlight = 0.6f;
+  return rad::gl::render_snapshot(display, gpu_mesh, rad::initial_view(scene, 1.0), settings, 96,
+                                  96);
+}
+
+TEST(Snapshot, OsmesaAndEglAgree) {
+  const rad::Image osmesa = render_cornell(rad::gl::HeadlessBackend::OSMesa);
+  rad::Image egl;
+  try {
+    egl = render_cornell(rad::gl::HeadlessBackend::Egl);
+  } catch (const rad::gl::GlError& error) {
+    GTEST_SKIP() << "no EGL here: " << error.what();
+  }
+  expect_matches(egl, osmesa);
+  EXPECT_GT(rad::test::mean_channel(osmesa, 0), 40.0) << "not black";
+}
+
+}  // namespace

@@ -1,0 +1,411 @@
+// Punctual lights and the uniform sky against closed forms: the inverse square cosine law under
+// a point light, the spot cone's falloff as KHR_lights_punctual defines it, E cos(theta) from a
+// directional light, the range cut-off, exact shadows, and a sky seen through the opening of a
+// box (the parallel-plate form factor). Irradiance is in program units (radiosity/lights.h):
+// lux / pi, so a light of pi candela 1 m above a surface gives it irradiance 1.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
+#include "radiosity/solve/lights.h"
+#include "radiosity/solve/progressive_solver.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
+#include "renderer/lights/light_buffers.h"
+#include "tests/support/analytic_form_factors.h"
+#include "tests/support/gl_test_context.h"
+#include "tests/support/scene_builder.h"
+
+namespace {
+
+using glm::dvec3;
+constexpr double kPi = std::numbers::pi;
+const std::filesystem::path kTestData = RADIOSITY_TEST_DATA_DIR;
+
+rad::ElementMesh mesh_of(const rad::Scene& scene, double max_edge) {
+  rad::MeshingOptions meshing;
+  meshing.max_edge = max_edge;
+  return rad::mesh_scene(scene, meshing);
+}
+
+// A size x size square centred on the origin in the plane z = 0, facing +z.
+rad::Scene floor_scene(double size, double reflectance = 0.5) {
+  rad::Scene scene;
+  const auto grey = rad::test::add_material(scene, "grey", dvec3(reflectance));
+  const double h = 0.5 * size;
+  rad::test::add_quad(scene, {-h, -h, 0}, {h, -h, 0}, {h, h, 0}, {-h, h, 0}, grey);
+  return scene;
+}
+
+rad::PunctualLight point_light(dvec3 position, double intensity) {
+  rad::PunctualLight light;
+  light.position = position;
+  light.intensity = intensity;
+  return light;
+}
+
+std::vector<dvec3> irradiance_of(const rad::ElementMesh& mesh,
+                                 const std::vector<rad::PunctualLight>& lights,
+                                 std::optional<dvec3> sky = std::nullopt) {
+  rad::test::shared_gl_context();
+  rad::gl::HemicubeOptions options;
+  options.resolution = 128;
+  rad::gl::HemicubeFormFactors rows(mesh, options);
+  return rad::gl::direct_irradiance(mesh, lights, sky, rows);
+}
+
+// The mean of f over the element: the centroid rule on 4^5 congruent sub-triangles.
+double element_mean(const rad::ElementMesh& mesh, std::size_t e,
+                    const std::function<double(dvec3)>& f) {
+  std::function<double(dvec3, dvec3, dvec3, int)> mean = [&](dvec3 a, dvec3 b, dvec3 c,
+                                                             int levels) {
+    if (levels == 0) return f((a + b + c) / 3.0);
+    const dvec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+    return 0.25 * (mean(a, ab, ca, levels - 1) + mean(ab, b, bc, levels - 1) +
+                   mean(ca, bc, c, levels - 1) + mean(ab, bc, ca, levels - 1));
+  };
+  return mean(mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2), 5);
+}
+
+// Irradiance in program units at floor point p from `light` (pi candela straight above p at
+// distance h gives 1): I cos(theta) / (pi d^2), with the spot falloff and the range window.
+double point_irradiance(const rad::PunctualLight& light, dvec3 p) {
+  const dvec3 to_point = p - light.position;
+  const double d = glm::length(to_point);
+  const double cos_incidence = -to_point.z / d;
+  return light.intensity * rad::spot_falloff(light, glm::dot(to_point / d, light.direction)) *
+         rad::range_window(light, d) * cos_incidence / (kPi * d * d);
+}
+
+struct Errors {
+  double worst_element = 0.0;  // relative, elements whose centroid is within `near_radius`
+  double worst_ring = 0.0;     // relative, area-weighted means over rings 0.5 wide (20+ elements)
+  double total = 0.0;          // relative error of sum(H A)
+};
+
+// Compares each element's irradiance with the mean of `expected_at` over it. Rings are about
+// `centre` in the plane z = 0 (the floor scenes).
+Errors compare(const rad::ElementMesh& mesh, const std::vector<dvec3>& irradiance,
+               const std::function<double(dvec3)>& expected_at, dvec3 centre = dvec3(0.0),
+               double near_radius = INFINITY) {
+  Errors errors;
+  struct Ring {
+    double got = 0.0, expected = 0.0;  // power
+    int elements = 0;
+  };
+  std::map<int, Ring> rings;
+  double got_total = 0.0, expected_total = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const double expected = element_mean(mesh, e, expected_at);
+    const double got = irradiance[e].x;
+    got_total += got * mesh.area[e];
+    expected_total += expected * mesh.area[e];
+    const double r = glm::length(glm::dvec2(mesh.centroid[e] - centre));
+    auto& ring = rings[static_cast<int>(r / 0.5)];
+    ring.got += got * mesh.area[e];
+    ring.expected += expected * mesh.area[e];
+    ++ring.elements;
+    if (expected > 0.0 && r < near_radius) {
+      errors.worst_element = std::max(errors.worst_element, std::abs(got / expected - 1.0));
+    }
+  }
+  for (const auto& [index, ring] : rings) {
+    // The last rings hold only the square's corners: a few elements, seen edge on.
+    if (ring.expected > 0.0 && ring.elements >= 20) {
+      errors.worst_ring = std::max(errors.worst_ring, std::abs(ring.got / ring.expected - 1.0));
+    }
+  }
+  errors.total = std::abs(got_total / expected_total - 1.0);
+  return errors;
+}
+
+TEST(Lights, PointLightAbovePlaneFollowsTheInverseSquareCosineLaw) {
+  // E(r) = I h / (h^2 + r^2)^(3/2) lux, here I = pi cd and h = 1: H = 1 / (1 + r^2)^(3/2).
+  const rad::Scene scene = floor_scene(8.0);
+  const rad::ElementMesh mesh = mesh_of(scene, 0.25);
+  const rad::PunctualLight light = point_light({0.1, -0.05, 1.0}, kPi);
+  const std::vector<dvec3> irradiance = irradiance_of(mesh, {light});
+  const Errors errors = compare(
+      mesh, irradiance, [&](dvec3 p) { return point_irradiance(light, p); }, light.position, 1.0);
+  // Each element's pixels, counted by their centres, miss or gain part of a pixel along its
+  // edges. Measured (N = 512): 0.93% at worst per element within 1 of the light's foot (where
+  // the elements are seen from above), 0.39% at worst per ring, 6e-6 over the whole floor.
+  EXPECT_LT(errors.worst_element, 0.015);
+  EXPECT_LT(errors.worst_ring, 0.01);
+  EXPECT_LT(errors.total, 1e-4);
+  for (const dvec3& h : irradiance) {
+    ASSERT_EQ(h.x, h.y);  // white light
+    ASSERT_EQ(h.x, h.z);
+  }
+
+  // The solver starts from the first bounce rho H, counts it as emitted, and a lone plane sends
+  // all of it away: B = rho H = 0.5 H at the end, and the ledger balances.
+  rad::gl::HemicubeOptions options;
+  options.resolution = 64;
+  rad::gl::HemicubeFormFactors rows(mesh, options);
+  rad::ProgressiveSolver solver(mesh, rows, true, irradiance);
+  EXPECT_NEAR(solver.unshot_fraction(), 1.0, 1e-12);
+  double emitted = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    emitted += 0.5 * irradiance[e].x * mesh.area[e];
+  }
+  EXPECT_NEAR(solver.ledger().emitted.x / emitted, 1.0, 1e-12);
+  rad::SolverOptions until;
+  until.stop_unshot = 1e-9;
+  EXPECT_EQ(solver.run(until), rad::StopReason::Converged);
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    ASSERT_NEAR(solver.radiosity()[e].x, 0.5 * irradiance[e].x, 1e-12);
+  }
+  const rad::EnergyLedger& ledger = solver.ledger();
+  EXPECT_NEAR(ledger.shot.x, ledger.received.x + ledger.escaped.x, 1e-9 * ledger.shot.x);
+  EXPECT_NEAR(ledger.shot.x, ledger.emitted.x, 1e-6 * ledger.emitted.x);
+}
+
+TEST(Lights, SpotConeIsFullInsideZeroOutsideAndFollowsTheSpecBetween) {
+  const rad::Scene scene = floor_scene(4.0);
+  const rad::ElementMesh mesh = mesh_of(scene, 0.2);
+  rad::PunctualLight spot = point_light({0.0, 0.0, 1.0}, kPi);
+  spot.type = rad::PunctualLight::Type::Spot;
+  spot.direction = {0.0, 0.0, -1.0};
+  spot.inner_cone_angle = 0.3;
+  spot.outer_cone_angle = 0.6;
+  const std::vector<dvec3> irradiance = irradiance_of(mesh, {spot});
+  double worst_inside = 0.0, worst_between = 0.0;
+  int inside = 0, between = 0, outside = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    double least = INFINITY, most = 0.0;  // corners' angles off the axis
+    for (int k = 0; k < 3; ++k) {
+      const dvec3 p = mesh.corner(e, k);
+      const double angle = std::atan(std::hypot(p.x, p.y));
+      least = std::min(least, angle);
+      most = std::max(most, angle);
+    }
+    if (least > spot.outer_cone_angle) {
+      ++outside;
+      EXPECT_EQ(irradiance[e], dvec3(0.0)) << "element " << e << " outside the outer cone";
+      continue;
+    }
+    const double expected =
+        element_mean(mesh, e, [&](dvec3 p) { return point_irradiance(spot, p); });
+    const double error = std::abs(irradiance[e].x / expected - 1.0);
+    if (most < spot.inner_cone_angle) {
+      ++inside;
+      // Inside the inner cone the falloff is exactly 1: the point light's law.
+      EXPECT_NEAR(element_mean(mesh, e,
+                               [&](dvec3 p) {
+                                 return point_irradiance(point_light(spot.position, kPi), p);
+                               }) /
+                      expected,
+                  1.0, 1e-12);
+      worst_inside = std::max(worst_inside, error);
+    } else if (expected > 0.05) {
+      // The falloff is read at each pixel's centre, and it changes fastest here; the faintest
+      // elements at the outer edge are left to the zero test above.
+      ++between;
+      worst_between = std::max(worst_between, error);
+    }
+  }
+  EXPECT_GT(inside, 20);
+  EXPECT_GT(between, 20);
+  EXPECT_GT(outside, 500);
+  // Measured (N = 512): 0.38% at worst inside, 0.83% between.
+  EXPECT_LT(worst_inside, 0.01);
+  EXPECT_LT(worst_between, 0.02);
+}
+
+TEST(Lights, DirectionalLightOnATiltedPlaneGivesECosTheta) {
+  // A 2 x 2 plane tilted by 50 degrees about x, under pi lux straight down: H = cos(50 deg).
+  const double tilt = 50.0 * kPi / 180.0;
+  rad::Scene scene;
+  const auto grey = rad::test::add_material(scene, "grey", dvec3(0.5));
+  const dvec3 across(2.0, 0.0, 0.0), up_slope(0.0, 2.0 * std::cos(tilt), 2.0 * std::sin(tilt));
+  const dvec3 a(-1.0, -1.0, 0.0);
+  rad::test::add_quad(scene, a, a + across, a + across + up_slope, a + up_slope, grey);
+  const rad::ElementMesh mesh = mesh_of(scene, 0.25);
+  rad::PunctualLight sun;
+  sun.type = rad::PunctualLight::Type::Directional;
+  sun.direction = {0.0, 0.0, -1.0};
+  sun.intensity = kPi;
+  const std::vector<dvec3> irradiance = irradiance_of(mesh, {sun});
+  const Errors errors = compare(mesh, irradiance, [&](dvec3) { return std::cos(tilt); });
+  // Measured (M = 1024): 0.25% at worst per element (pixels counted by their centres), 4e-6
+  // over the plane.
+  EXPECT_LT(errors.worst_element, 0.005);
+  EXPECT_LT(errors.total, 1e-4);
+
+  // From below it meets only the plane's back, which receives nothing.
+  sun.direction = {0.0, 0.0, 1.0};
+  for (const dvec3& h : irradiance_of(mesh, {sun})) ASSERT_EQ(h, dvec3(0.0));
+}
+
+TEST(Lights, RangeCutsThePointLightOffWithTheSpecWindow) {
+  const rad::Scene scene = floor_scene(8.0);
+  const rad::ElementMesh mesh = mesh_of(scene, 0.25);
+  rad::PunctualLight light = point_light({0.0, 0.0, 1.0}, kPi);
+  light.range = 2.5;
+  const std::vector<dvec3> irradiance = irradiance_of(mesh, {light});
+  int beyond = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    double nearest = INFINITY;
+    for (int k = 0; k < 3; ++k) {
+      nearest = std::min(nearest, glm::length(mesh.corner(e, k) - light.position));
+    }
+    if (nearest > light.range) {
+      ++beyond;
+      ASSERT_EQ(irradiance[e], dvec3(0.0)) << "element " << e << " beyond the range";
+    }
+  }
+  EXPECT_GT(beyond, 500);
+  // Inside the range, the inverse square law times the window, read at each pixel's distance.
+  // Measured: 0.52% at worst per element near the light's foot, 0.03% per ring, 5e-7 in all.
+  const Errors errors = compare(
+      mesh, irradiance, [&](dvec3 p) { return point_irradiance(light, p); }, light.position, 1.0);
+  EXPECT_LT(errors.worst_element, 0.015);
+  EXPECT_LT(errors.worst_ring, 0.01);
+  EXPECT_LT(errors.total, 1e-4);
+}
+
+TEST(Lights, NothingReachesTheFloorUnderABlock) {
+  rad::Scene scene = floor_scene(8.0);
+  const auto block = rad::test::add_material(scene, "block", dvec3(0.7));
+  rad::test::add_block_outside(scene, dvec3(-1.0, -0.8, 0.0), dvec3(0.6, 1.0, 0.8), block);
+  const rad::ElementMesh mesh = mesh_of(scene, 0.3);
+  rad::PunctualLight sun;
+  sun.type = rad::PunctualLight::Type::Directional;
+  sun.direction = glm::normalize(dvec3(0.3, -0.2, -1.0));
+  sun.intensity = 5.0;
+  const std::vector<dvec3> irradiance =
+      irradiance_of(mesh, {point_light({0.2, 0.1, 3.0}, 10.0), sun});
+  int under = 0, lit = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] != 0) continue;  // the floor
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) {
+      const dvec3 p = mesh.corner(e, k);
+      inside = inside && p.x > -1.0 && p.x < 0.6 && p.y > -0.8 && p.y < 1.0;
+    }
+    if (inside) {
+      ++under;
+      EXPECT_EQ(irradiance[e], dvec3(0.0)) << "floor element " << e << " under the block";
+    } else {
+      lit += irradiance[e].x > 0.0;
+    }
+  }
+  EXPECT_GT(under, 4);
+  EXPECT_GT(lit, 500);
+}
+
+TEST(Sky, AnUnoccludedSurfaceReceivesExactlyTheSky) {
+  const rad::Scene scene = floor_scene(2.0);
+  const rad::ElementMesh mesh = mesh_of(scene, 0.5);
+  const dvec3 sky(1.0, 0.5, 2.0);
+  for (const dvec3& h : irradiance_of(mesh, {}, sky)) ASSERT_EQ(h, sky);
+}
+
+TEST(Sky, TheFloorUnderABlockSeesNoSkyThroughTheBlocksInside) {
+  // The block has no bottom: the floor under it sees only the backs of its walls, which hide the
+  // sky as well as fronts do. Around it the floor sees the sky, less where the block stands.
+  rad::Scene scene = floor_scene(8.0);
+  const auto block = rad::test::add_material(scene, "block", dvec3(0.7));
+  rad::test::add_block_outside(scene, dvec3(-1.0, -0.8, 0.0), dvec3(0.6, 1.0, 0.8), block);
+  const rad::ElementMesh mesh = mesh_of(scene, 0.3);
+  const dvec3 sky(1.0);
+  const std::vector<dvec3> irradiance = irradiance_of(mesh, {}, sky);
+  int under = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] != 0) continue;  // the floor
+    int corners_under = 0;
+    for (int k = 0; k < 3; ++k) {
+      const dvec3 p = mesh.corner(e, k);
+      corners_under += p.x > -1.0 && p.x < 0.6 && p.y > -0.8 && p.y < 1.0;
+    }
+    if (corners_under == 3) {
+      ++under;
+      EXPECT_LT(irradiance[e].x, 1e-3) << "floor element " << e << " under the block";
+    } else if (corners_under == 0) {
+      EXPECT_GT(irradiance[e].x, 0.3) << "floor element " << e << " beside the block";
+    }
+  }
+  EXPECT_GT(under, 4);
+}
+
+TEST(Sky, FloorOfAnOpenBoxSeesTheSkyThroughItsOpening) {
+  // A unit floor (rho = 0.5) at the bottom of an open-topped unit box with black walls: the
+  // floor sees the sky only through the opening, so its mean irradiance is S F with F the
+  // parallel-plate form factor to the opening (Howell C-11), and since the walls reflect
+  // nothing and the floor cannot see itself, its mean radiosity stays rho S F.
+  rad::Scene scene;
+  const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
+  const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                            {black, black, black, black, floor, black});
+  scene.triangle_material.resize(10);  // drop the lid (the last face, two triangles)
+  scene.corner_position.resize(30);
+  const rad::ElementMesh mesh = mesh_of(scene, 0.1);
+  rad::test::shared_gl_context();
+  rad::gl::HemicubeOptions options;
+  options.resolution = 128;
+  rad::gl::HemicubeFormFactors rows(mesh, options);
+  const dvec3 sky(1.0, 2.0, 0.5);
+  const std::vector<dvec3> irradiance = rad::gl::direct_irradiance(mesh, {}, sky, rows);
+  const std::uint64_t hemicubes = rows.rows_computed();
+  rad::ProgressiveSolver solver(mesh, rows, true, irradiance);
+  rad::SolverOptions until;
+  until.stop_unshot = 1e-6;
+  EXPECT_EQ(solver.run(until), rad::StopReason::Converged);
+  EXPECT_EQ(rows.rows_computed(), hemicubes) << "the solve reuses the sky's rows";
+  dvec3 floor_power(0.0);
+  double floor_area = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] != floor) continue;
+    floor_power += mesh.area[e] * solver.radiosity()[e];
+    floor_area += mesh.area[e];
+  }
+  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
+  for (int c = 0; c < 3; ++c) {
+    // The hemicube's form factors, as in SolveGl.ParallelSquaresReceiveTheirFormFactor.
+    EXPECT_NEAR(floor_power[c] / floor_area / (0.5 * sky[c] * f), 1.0, 0.004) << "channel " << c;
+  }
+}
+
+TEST(Lights, LoadedFromTheGltfExtensionWithItsDefaults) {
+  const rad::Scene scene = rad::load_gltf(kTestData / "lights.gltf");
+  ASSERT_EQ(scene.lights.size(), 3u);
+  const rad::PunctualLight& bulb = scene.lights[0];
+  EXPECT_EQ(bulb.type, rad::PunctualLight::Type::Point);
+  EXPECT_EQ(bulb.color, dvec3(1.0));
+  EXPECT_EQ(bulb.intensity, 1.0);
+  EXPECT_EQ(bulb.range, 0.0);                                            // infinite
+  EXPECT_NEAR(glm::length(bulb.position - dvec3(2, 2, 3)), 0.0, 1e-12);  // through its parent
+  const rad::PunctualLight& spot = scene.lights[1];
+  EXPECT_EQ(spot.type, rad::PunctualLight::Type::Spot);
+  EXPECT_EQ(spot.name, "Stage");
+  EXPECT_EQ(spot.color, dvec3(1.0, 0.5, 0.25));
+  EXPECT_EQ(spot.intensity, 20.0);
+  EXPECT_EQ(spot.range, 8.0);
+  EXPECT_EQ(spot.inner_cone_angle, 0.0);
+  EXPECT_EQ(spot.outer_cone_angle, 0.5);
+  EXPECT_NEAR(glm::length(spot.position - dvec3(0, 4, 0)), 0.0, 1e-12);
+  EXPECT_NEAR(glm::length(spot.direction - dvec3(0, -1, 0)), 0.0, 1e-12);
+  const rad::PunctualLight& sun = scene.lights[2];
+  EXPECT_EQ(sun.type, rad::PunctualLight::Type::Directional);
+  EXPECT_EQ(sun.intensity, 3.0);
+  EXPECT_NEAR(glm::length(sun.direction - dvec3(0, -1, 0)), 0.0, 1e-12);  // scale ignored
+
+  // Lit by them alone, the floor gets the spot's colour over the sun's 3 lux: everywhere at
+  // least 3 / pi, more in red than in blue under the spot.
+  const rad::ElementMesh mesh = mesh_of(scene, 1.0);
+  const std::vector<dvec3> irradiance = irradiance_of(mesh, scene.lights);
+  for (const dvec3& h : irradiance) ASSERT_GT(h.z, 3.0 / kPi * 0.99);
+}
+
+}  // namespace
