@@ -38,19 +38,33 @@ void warn(const rad::app::BakeOptions& options, const std::string& message) {
   if (!options.quiet) std::fprintf(stderr, "radiosity-bake: warning: %s\n", message.c_str());
 }
 
-// The form factors the solver asks for: the exact CPU reference, or the GPU hemicube.
-std::unique_ptr<rad::FormFactorSource> make_form_factors(const rad::app::BakeOptions& options,
-                                                         const rad::ElementMesh& mesh) {
-  if (options.form_factors == rad::app::FormFactorMethod::Reference) {
-    return std::make_unique<rad::ReferenceFormFactors>(mesh);
+// The form factors the solver asks for: the exact CPU reference, or the GPU hemicube; and the
+// rows they have computed (reference rows, or hemicubes rendered), for the summary.
+class FormFactors {
+ public:
+  FormFactors(const rad::app::BakeOptions& options, const rad::ElementMesh& mesh) {
+    if (options.form_factors == rad::app::FormFactorMethod::Reference) {
+      reference_ = std::make_unique<rad::ReferenceFormFactors>(mesh);
+      return;
+    }
+    rad::gl::HemicubeOptions settings;
+    settings.resolution = options.solver.hemicube;
+    settings.random_rotation = options.solver.rotate_hemicube;
+    settings.adaptive_resolution = options.adaptive_resolution;
+    settings.single_draw = options.single_draw;
+    hemicube_ = std::make_unique<rad::gl::HemicubeFormFactors>(mesh, settings);
   }
-  rad::gl::HemicubeOptions settings;
-  settings.resolution = options.solver.hemicube;
-  settings.random_rotation = options.solver.rotate_hemicube;
-  settings.adaptive_resolution = options.adaptive_resolution;
-  settings.single_draw = options.single_draw;
-  return std::make_unique<rad::gl::HemicubeFormFactors>(mesh, settings);
-}
+  rad::FormFactorSource& source() {
+    return reference_ ? static_cast<rad::FormFactorSource&>(*reference_) : *hemicube_;
+  }
+  std::uint64_t rows_computed() const {
+    return reference_ ? reference_->rows_computed() : hemicube_->hemicubes_rendered();
+  }
+
+ private:
+  std::unique_ptr<rad::ReferenceFormFactors> reference_;
+  std::unique_ptr<rad::gl::HemicubeFormFactors> hemicube_;
+};
 
 // What one solve leaves for the outputs, with the totals of every pass so far.
 struct Solution {
@@ -69,11 +83,11 @@ struct Solution {
 Solution solve(const rad::app::BakeOptions& options, const rad::Scene& scene,
                const rad::ElementMesh& mesh, double seconds_left, const Solution& before,
                rad::ConvergenceLog& log) {
-  const auto form_factors = make_form_factors(options, mesh);
+  FormFactors form_factors(options, mesh);
   // The lights and the sky shoot first: their first bounce is where the solve starts.
   rad::ProgressiveSolver solver(
-      mesh, *form_factors, options.solver.overshoot,
-      rad::gl::direct_irradiance(mesh, scene.lights, options.sky, *form_factors));
+      mesh, form_factors.source(), options.solver.overshoot,
+      rad::gl::direct_irradiance(mesh, scene.lights, options.sky, form_factors.source()));
 
   rad::SolverOptions stop;
   stop.stop_unshot = options.solver.stop_unshot;
@@ -82,16 +96,16 @@ Solution solve(const rad::app::BakeOptions& options, const rad::Scene& scene,
   const auto add_to_log = [&](const rad::ProgressiveSolver& s) {
     log.add(before.total_shots + s.shots(), before.total_seconds + s.elapsed_seconds(),
             s.last_shooter() ? std::int64_t(*s.last_shooter()) : -1, s.unshot_fraction(),
-            before.total_rows + s.form_factors().rows_computed());
+            before.total_rows + form_factors.rows_computed());
   };
   rad::app::ProgressBar progress(options.solver.stop_unshot);
   Solution solution;
   solution.reason = solver.run(stop, [&](const rad::ProgressiveSolver& s) {
     // Log before the next batch could take the gap past kLogEveryShots.
-    const std::uint64_t batch = std::max<std::size_t>(1, s.form_factors().preferred_batch());
+    const std::uint64_t batch = std::max<std::size_t>(1, s.form_factors().traits().preferred_batch);
     if (before.total_shots + s.shots() - log.last_shot() + batch > kLogEveryShots) add_to_log(s);
     if (!options.quiet) {
-      progress.update(s.shots(), s.unshot_fraction(), s.form_factors().rows_computed(),
+      progress.update(s.shots(), s.unshot_fraction(), form_factors.rows_computed(),
                       s.elapsed_seconds());
     }
   });
@@ -103,7 +117,7 @@ Solution solve(const rad::app::BakeOptions& options, const rad::Scene& scene,
   solution.unshot = solver.unshot();
   solution.unshot_fraction = solver.unshot_fraction();
   solution.total_shots = before.total_shots + solver.shots();
-  solution.total_rows = before.total_rows + form_factors->rows_computed();
+  solution.total_rows = before.total_rows + form_factors.rows_computed();
   solution.total_seconds = before.total_seconds + solver.elapsed_seconds();
   return solution;
 }

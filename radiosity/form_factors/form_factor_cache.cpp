@@ -7,7 +7,7 @@ namespace rad {
 
 FormFactorCache::FormFactorCache(FormFactorSource& source, std::size_t shooter_count,
                                  std::size_t budget_bytes)
-    : source_(source), budget_(budget_bytes), entries_(shooter_count) {}
+    : source_(source), traits_(source.traits()), budget_(budget_bytes), entries_(shooter_count) {}
 
 std::size_t FormFactorCache::row_bytes(const FormFactorRow& row) {
   return row.receivers.capacity() * sizeof(std::uint32_t) +
@@ -43,21 +43,14 @@ void FormFactorCache::keep(std::uint32_t shooter, int precision, const FormFacto
   bytes_ += size;
 }
 
-void FormFactorCache::compute_row(std::uint32_t shooter, FormFactorRow& row) {
-  const int precision = source_.row_precision(1.0);
-  if (lookup(shooter, precision, row)) return;
-  source_.compute_row(shooter, row);
-  keep(shooter, precision, row);
-}
-
-void FormFactorCache::compute_rows(std::span<const std::uint32_t> shooters,
-                                   std::span<FormFactorRow> rows,
-                                   std::span<const double> importance) {
+void FormFactorCache::do_compute_rows(std::span<const std::uint32_t> shooters,
+                                      std::span<FormFactorRow> rows,
+                                      std::span<const double> importance) {
   missing_.clear();
   missing_importance_.clear();
   for (std::size_t k = 0; k < shooters.size(); ++k) {
     const double share = importance.empty() ? 1.0 : importance[k];
-    if (!lookup(shooters[k], source_.row_precision(share), rows[k])) {
+    if (!lookup(shooters[k], traits_.precision.at(share), rows[k])) {
       missing_.push_back(static_cast<std::uint32_t>(k));
       missing_importance_.push_back(share);
     }
@@ -70,7 +63,7 @@ void FormFactorCache::compute_rows(std::span<const std::uint32_t> shooters,
                        missing_importance_);
   for (std::size_t m = 0; m < missing_.size(); ++m) {
     std::swap(rows[missing_[m]], missing_rows_[m]);
-    keep(missing_shooters[m], source_.row_precision(missing_importance_[m]), rows[missing_[m]]);
+    keep(missing_shooters[m], traits_.precision.at(missing_importance_[m]), rows[missing_[m]]);
   }
 }
 

@@ -3,7 +3,7 @@
 // once: FormFactorCache keeps the rows it has been given, least recently used first out when
 // they pass a memory budget, and answers repeated shooters without asking the source again
 // (no hemicube is rendered). Rows are sparse: only the receivers the shooter sees. Each row is
-// kept with its precision (the source's row_precision()), and a shot that needs a more exact
+// kept with its precision (the source's traits().precision), and a shot that needs a more exact
 // row than the one kept gets a new one: a row computed coarsely for a weak shot never serves a
 // later, stronger shot of the same shooter.
 
@@ -26,22 +26,18 @@ class FormFactorCache final : public FormFactorSource {
   // scene stays well under 300 MB in all.
   static constexpr std::size_t kDefaultBudget = std::size_t(96) << 20;
 
-  void compute_row(std::uint32_t shooter, FormFactorRow& row) override;
-  // Rows not kept (or kept less exactly than now needed) are asked of the source together, as
-  // one batch.
-  using FormFactorSource::compute_rows;
-  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
-                    std::span<const double> importance) override;
-  int row_precision(double importance) const override { return source_.row_precision(importance); }
-  std::size_t preferred_batch() const override { return source_.preferred_batch(); }
-  std::uint64_t rows_computed() const override { return source_.rows_computed(); }
-  std::string_view name() const override { return source_.name(); }
+  FormFactorTraits traits() const override { return traits_; }
 
+  // Rows answered from the cache, without asking the source.
   std::uint64_t rows_reused() const { return reused_; }
   std::size_t bytes() const { return bytes_; }
   void clear();
 
  private:
+  // Rows not kept (or kept less exactly than now needed) are asked of the source together, as
+  // one batch.
+  void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                       std::span<const double> importance) override;
   static std::size_t row_bytes(const FormFactorRow& row);
   bool lookup(std::uint32_t shooter, int precision, FormFactorRow& row);
   void keep(std::uint32_t shooter, int precision, const FormFactorRow& row);
@@ -55,6 +51,7 @@ class FormFactorCache final : public FormFactorSource {
     std::list<std::uint32_t>::iterator recency;
   };
   FormFactorSource& source_;
+  FormFactorTraits traits_;  // the source's
   std::size_t budget_;
   std::vector<Entry> entries_;
   std::list<std::uint32_t> recency_;  // most recently used at the front

@@ -1,8 +1,11 @@
 #pragma once
 // The solver's one question about geometry: what fraction of the energy leaving a shooter lands
-// on each element? Implementations: the GPU hemicube (renderer/hemicube.h) and the exact CPU
-// reference (radiosity/reference_form_factors.h). The solver sees only this interface.
+// on each element? Implementations: the GPU hemicube (renderer/hemicube/hemicube.h) and the exact
+// CPU reference (reference_form_factors.h); decorators: the exact near field (near_field.h) and
+// the row cache (form_factor_cache.h). The solver sees only this interface.
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -31,39 +34,63 @@ struct FormFactorRow {
   }
 };
 
+// How exactly a source computes the row of a shooter of a given importance (its unshot power as
+// a share of the power emitted in the scene), as a number that grows with exactness (a
+// hemicube's resolution). A kept row of at least the precision a shot needs may serve it.
+struct RowPrecision {
+  // levels[0] by default; levels[k + 1] where the importance is below `below[k]` (the last such
+  // k counts). Sources that ignore importance leave it all 0.
+  std::array<int, 3> levels{0, 0, 0};
+  std::array<double, 2> below{0.0, 0.0};
+
+  int at(double importance) const {
+    std::size_t level = 0;
+    for (std::size_t k = 0; k < below.size(); ++k) {
+      if (importance < below[k]) level = k + 1;
+    }
+    return levels[level];
+  }
+  bool operator==(const RowPrecision&) const = default;
+};
+
+// What a source is, as plain data, fixed for its lifetime: a decorator passes its inner source's
+// on unchanged.
+struct FormFactorTraits {
+  std::string_view name;  // for reports: "hemicube", "reference"
+  // How many rows compute_rows() should be given at once to run at full speed.
+  std::size_t preferred_batch = 1;
+  // The form factor of the finest detail the source resolves (a hemicube's: one pixel at the
+  // centre of its top face); 0 for an exact source.
+  double pixel_factor = 0.0;
+  RowPrecision precision;
+
+  bool operator==(const FormFactorTraits&) const = default;
+};
+
+// The interface is rows in, traits out; what a source has done (rows computed, rows reused) is
+// counted by the concrete classes, outside it, so decorators have nothing to forward by hand.
 class FormFactorSource {
  public:
   virtual ~FormFactorSource() = default;
-  // Fills `row` with F(shooter -> j) for every element j that the shooter sees.
-  virtual void compute_row(std::uint32_t shooter, FormFactorRow& row) = 0;
-  // Several rows at once (rows.size() == shooters.size() <= preferred_batch()). A GPU source
+
+  // Fills rows[k] with F(shooters[k] -> j) for every element j that the shooter sees
+  // (rows.size() == shooters.size(), best at most traits().preferred_batch). A GPU source
   // overlaps the rendering of one with the set-up of the next; the answer is the same.
-  // `importance` is empty (all 1) or one per shooter: its unshot power as a share of the power
-  // emitted in the scene. A source may compute the rows of shooters that carry little light less
-  // exactly (a coarser hemicube), and says how exactly through row_precision().
-  virtual void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
-                            std::span<const double> importance) {
-    (void)importance;
-    for (std::size_t k = 0; k < shooters.size(); ++k) compute_row(shooters[k], rows[k]);
+  // `importance` is empty (all 1) or one per shooter: a source may compute the rows of shooters
+  // that carry little light less exactly (traits().precision says how exactly).
+  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                    std::span<const double> importance = {}) {
+    do_compute_rows(shooters, rows, importance);
   }
-  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows) {
-    compute_rows(shooters, rows, {});
+  void compute_row(std::uint32_t shooter, FormFactorRow& row) {
+    do_compute_rows(std::span(&shooter, 1), std::span(&row, 1), {});
   }
-  // How exactly a row is computed for a shooter of this importance, as a number that grows
-  // with exactness (the hemicube's resolution); a kept row of at least the precision a shot
-  // needs may serve it. Sources that ignore importance answer 0 for all.
-  virtual int row_precision(double importance) const {
-    (void)importance;
-    return 0;
-  }
-  // How many rows compute_rows() should be given at once to run at full speed.
-  virtual std::size_t preferred_batch() const { return 1; }
-  // The form factor of the finest detail the source resolves (a hemicube's: one pixel at the
-  // centre of its top face); 0 for an exact source.
-  virtual double pixel_factor() const { return 0.0; }
-  // How many hemicubes (or reference rows) have been computed so far.
-  virtual std::uint64_t rows_computed() const = 0;
-  virtual std::string_view name() const = 0;
+  virtual FormFactorTraits traits() const = 0;
+
+ private:
+  virtual void do_compute_rows(std::span<const std::uint32_t> shooters,
+                               std::span<FormFactorRow> rows,
+                               std::span<const double> importance) = 0;
 };
 
 }  // namespace rad

@@ -10,6 +10,7 @@ NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSour
                                          double reach)
     : mesh_(mesh),
       inner_(inner),
+      traits_(inner.traits()),
       reach_(reach),
       coincident_(find_coincident_faces(mesh)),
       known_(mesh.patch_count()) {
@@ -27,14 +28,9 @@ NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSour
   }
 }
 
-void NearFieldCorrection::compute_row(std::uint32_t shooter, FormFactorRow& row) {
-  inner_.compute_row(shooter, row);
-  correct(shooter, row);
-}
-
-void NearFieldCorrection::compute_rows(std::span<const std::uint32_t> shooters,
-                                       std::span<FormFactorRow> rows,
-                                       std::span<const double> importance) {
+void NearFieldCorrection::do_compute_rows(std::span<const std::uint32_t> shooters,
+                                          std::span<FormFactorRow> rows,
+                                          std::span<const double> importance) {
   inner_.compute_rows(shooters, rows, importance);
   for (std::size_t k = 0; k < shooters.size(); ++k) correct(shooters[k], rows[k]);
 }
@@ -89,7 +85,7 @@ double NearFieldCorrection::near_factor(std::uint32_t shooter, std::uint32_t rec
   // coplanar face over it, gets that part of its exact factor. A receiver seen nearly whole gets
   // all of it, so that aliasing does not cost unoccluded pairs their reciprocity.
   const Known& known = exact(shooter, receiver);
-  if (known.from_point > kResolvedPixels * inner_.pixel_factor()) {
+  if (known.from_point > kResolvedPixels * traits_.pixel_factor) {
     const double seen = measured / known.from_point;
     return seen >= kSeenWhole ? known.exact : known.exact * seen;
   }

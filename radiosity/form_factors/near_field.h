@@ -23,16 +23,9 @@ class NearFieldCorrection final : public FormFactorSource {
   // receiving element's longest edges count as near. The mesh and `inner` must outlive this.
   NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner, double reach = 1.5);
 
-  void compute_row(std::uint32_t shooter, FormFactorRow& row) override;
-  using FormFactorSource::compute_rows;
-  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
-                    std::span<const double> importance) override;
-  // The exact near field does not depend on it; the rest of the row is the inner source's.
-  int row_precision(double importance) const override { return inner_.row_precision(importance); }
-  std::size_t preferred_batch() const override { return inner_.preferred_batch(); }
-  double pixel_factor() const override { return inner_.pixel_factor(); }
-  std::uint64_t rows_computed() const override { return inner_.rows_computed(); }
-  std::string_view name() const override { return inner_.name(); }
+  // The exact near field does not depend on the row's precision; the rest of the row is the
+  // inner source's, and so are the traits.
+  FormFactorTraits traits() const override { return traits_; }
 
   std::uint64_t exact_pairs_computed() const { return exact_pairs_; }
 
@@ -49,12 +42,15 @@ class NearFieldCorrection final : public FormFactorSource {
   // 0.48 of their point factor below it, never less than 0.88 at or above it.
   static constexpr double kResolvedPixels = 32.0;
 
+  void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                       std::span<const double> importance) override;
   void correct(std::uint32_t shooter, FormFactorRow& row);
   double near_factor(std::uint32_t shooter, std::uint32_t receiver, double measured);
   const Known& exact(std::uint32_t shooter, std::uint32_t receiver);
 
   const ElementMesh& mesh_;
   FormFactorSource& inner_;
+  FormFactorTraits traits_;  // the inner source's
   double reach_;
   std::vector<double> longest_edge_;        // per element
   std::vector<double> patch_longest_edge_;  // per patch (the shooters)

@@ -392,7 +392,13 @@ double ReferenceFormFactors::form_factor(std::uint32_t shooter, std::uint32_t re
   return pair.form_factor(base_splits_, mesh_.area[shooter]);
 }
 
-void ReferenceFormFactors::compute_row(std::uint32_t shooter, FormFactorRow& row) {
+void ReferenceFormFactors::do_compute_rows(std::span<const std::uint32_t> shooters,
+                                           std::span<FormFactorRow> rows,
+                                           std::span<const double> /*importance*/) {
+  for (std::size_t k = 0; k < shooters.size(); ++k) compute_one_row(shooters[k], rows[k]);
+}
+
+void ReferenceFormFactors::compute_one_row(std::uint32_t shooter, FormFactorRow& row) {
   const auto count = static_cast<std::uint32_t>(mesh_.element_count());
   std::vector<double> factors(count, 0.0);
   // Receivers are dealt out in turn, so that neighbours (costly near-field pairs) spread over

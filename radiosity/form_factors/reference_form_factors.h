@@ -51,9 +51,13 @@ class ReferenceFormFactors : public FormFactorSource {
   // Keeps a reference to `mesh`, which must outlive this object.
   explicit ReferenceFormFactors(const ElementMesh& mesh, const ReferenceOptions& options = {});
 
-  void compute_row(std::uint32_t shooter, FormFactorRow& row) override;
-  std::uint64_t rows_computed() const override { return rows_computed_; }
-  std::string_view name() const override { return "reference"; }
+  FormFactorTraits traits() const override {
+    FormFactorTraits traits;
+    traits.name = "reference";
+    return traits;
+  }
+  // Rows computed so far.
+  std::uint64_t rows_computed() const { return rows_computed_; }
 
   // F(shooter -> receiver) alone, as compute_row would give it (0 when they do not see each other).
   double form_factor(std::uint32_t shooter, std::uint32_t receiver) const;
@@ -61,6 +65,10 @@ class ReferenceFormFactors : public FormFactorSource {
   const Bvh& bvh() const { return bvh_; }
 
  private:
+  void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                       std::span<const double> importance) override;
+  void compute_one_row(std::uint32_t shooter, FormFactorRow& row);
+
   const ElementMesh& mesh_;
   ReferenceOptions options_;
   Bvh bvh_;

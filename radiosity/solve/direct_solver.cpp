@@ -47,7 +47,7 @@ FormFactorMatrix compute_form_factor_matrix(
   const std::size_t count = mesh.patch_count();
   FormFactorMatrix matrix;
   matrix.rows.resize(count);
-  const std::size_t batch = std::max<std::size_t>(1, source.preferred_batch());
+  const std::size_t batch = std::max<std::size_t>(1, source.traits().preferred_batch);
   std::vector<std::uint32_t> shooters;
   for (std::size_t first = 0; first < count; first += batch) {
     const std::size_t size = std::min(batch, count - first);

@@ -56,7 +56,7 @@ void add_sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky, FormFactorSourc
   if (sky == glm::dvec3(0.0)) return;
   // Rows are per patch: every element of a patch gets the sky its patch's centre sees.
   const std::size_t count = mesh.patch_count();
-  const std::size_t batch = std::max<std::size_t>(1, rows.preferred_batch());
+  const std::size_t batch = std::max<std::size_t>(1, rows.traits().preferred_batch);
   std::vector<std::uint32_t> shooters;
   std::vector<FormFactorRow> batch_rows(batch);
   for (std::size_t first = 0; first < count; first += batch) {

@@ -53,8 +53,9 @@ std::uint32_t outcode(glm::vec3 v) {
 }
 
 // Leaves of the culling hierarchy: a node costs some 20 box-plane tests, an element in a leaf
-// that a face's edge crosses three vertex outcodes, one in a leaf wholly inside a face a bit set.
-// Measured on the Cornell box at 110,748 elements (BENCHMARKS.md).
+// that a face's edge crosses three vertex outcodes, one in a leaf wholly inside a face a bit set;
+// the size that balances them was measured (BENCHMARKS.md, "Culling through the element
+// hierarchy").
 constexpr std::uint32_t kCullingLeafSize = 32;
 
 // This thread's processor time: the culling's cost, not the machine's load.
@@ -201,12 +202,21 @@ std::size_t Hemicube::level(double importance) const {
   return std::min(level, layouts_.size() - 1);
 }
 
-void Hemicube::compute_row(std::uint32_t shooter, FormFactorRow& row) {
-  compute_rows(std::span(&shooter, 1), std::span(&row, 1), {});
+FormFactorTraits Hemicube::traits() const {
+  FormFactorTraits traits;
+  traits.name = "hemicube";
+  traits.preferred_batch = batch_;
+  const double side = 2.0 / options_.resolution;
+  traits.pixel_factor = side * side / std::numbers::pi;
+  traits.precision.below = {options_.half_resolution_below, options_.quarter_resolution_below};
+  for (std::size_t k = 0; k < traits.precision.levels.size(); ++k) {
+    traits.precision.levels[k] = layouts_[std::min(k, layouts_.size() - 1)].resolution();
+  }
+  return traits;
 }
 
-void Hemicube::compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
-                            std::span<const double> importance) {
+void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
+                               std::span<FormFactorRow> rows, std::span<const double> importance) {
   if (shooters.size() > batch_) {
     throw std::invalid_argument("Hemicube::compute_rows: more shooters than the batch holds");
   }

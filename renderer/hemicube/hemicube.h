@@ -33,8 +33,8 @@ struct HemicubeOptions {
   bool random_rotation = false;
   std::uint64_t seed = 1;
   // Hemicubes rendered side by side before one read-back: the set-up of one overlaps the
-  // rasterising of another, and the read-back and state changes are paid once. On llvmpipe,
-  // batches of 4 measured 5-30% more hemicubes per second than single ones (BENCHMARKS.md).
+  // rasterising of another, and the read-back and state changes are paid once (the measured
+  // gain is in BENCHMARKS.md, "Hemicubes per second").
   int batch = 4;
   // Cull through a bounding volume hierarchy of the elements, which drops whole subtrees behind
   // the shooter or outside a face at once and tests single triangles only where a face's edge
@@ -43,9 +43,9 @@ struct HemicubeOptions {
   bool hierarchical_culling = true;
   // Per-shot resolution: a shot carrying little light (importance, FormFactorSource) renders a
   // coarser hemicube, N/2 below `half_resolution_below` and N/4 below
-  // `quarter_resolution_below`, never below kSmallestAdaptiveResolution (nor above N). On the
-  // Cornell box (3,152 elements, N = 128) these thresholds solved to 1e-3 in about 2/3 of the
-  // time for 3.5% more error against the exact solution (BENCHMARKS.md); 1e-2 and 1e-3 cost 11%.
+  // `quarter_resolution_below`, never below kSmallestAdaptiveResolution (nor above N). The
+  // thresholds come from the error-against-time bench (BENCHMARKS.md, "Per-shot hemicube
+  // resolution").
   bool adaptive_resolution = false;
   double half_resolution_below = 3e-3;
   double quarter_resolution_below = 3e-4;
@@ -70,22 +70,11 @@ class Hemicube final : public FormFactorSource {
   Hemicube(const Hemicube&) = delete;
   Hemicube& operator=(const Hemicube&) = delete;
 
-  void compute_row(std::uint32_t shooter, FormFactorRow& row) override;
-  using FormFactorSource::compute_rows;
-  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
-                    std::span<const double> importance) override;
-  // The resolution a shot of this importance renders at.
-  int row_precision(double importance) const override {
-    return layouts_[level(importance)].resolution();
-  }
-  std::size_t preferred_batch() const override { return batch_; }
-  std::uint64_t rows_computed() const override { return rows_computed_; }
-  std::string_view name() const override { return "hemicube"; }
-  // A top-face pixel of side 2/N at unit distance: (2/N)^2 / pi.
-  double pixel_factor() const override {
-    const double side = 2.0 / options_.resolution;
-    return side * side / std::numbers::pi;
-  }
+  // The precision of a row is the resolution its shot renders at; the pixel factor is a
+  // top-face pixel's, of side 2/N at unit distance: (2/N)^2 / pi.
+  FormFactorTraits traits() const override;
+  // Hemicubes rendered so far.
+  std::uint64_t rows_computed() const { return rows_computed_; }
 
   // The full resolution's.
   const HemicubeLayout& layout() const { return layouts_.front(); }
@@ -95,6 +84,8 @@ class Hemicube final : public FormFactorSource {
   double cull_seconds() const { return cull_seconds_; }
 
  private:
+  void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                       std::span<const double> importance) override;
   // Which of layouts_ a shot of this importance uses.
   std::size_t level(double importance) const;
   // Fill the slot's draw lists; `frame` has the shooter's t, b and n as its columns.

@@ -20,24 +20,19 @@ class HemicubeFormFactors final : public FormFactorSource {
         near_field_(mesh, hemicube_),
         cache_(near_field_, mesh.patch_count(), cache_budget_bytes) {}
 
-  void compute_row(std::uint32_t shooter, FormFactorRow& row) override {
-    cache_.compute_row(shooter, row);
-  }
-  using FormFactorSource::compute_rows;
-  void compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
-                    std::span<const double> importance) override {
-    cache_.compute_rows(shooters, rows, importance);
-  }
-  int row_precision(double importance) const override { return cache_.row_precision(importance); }
-  std::size_t preferred_batch() const override { return cache_.preferred_batch(); }
-  // Hemicubes actually rendered (repeated shooters need none).
-  std::uint64_t rows_computed() const override { return hemicube_.rows_computed(); }
-  std::string_view name() const override { return "hemicube"; }
+  FormFactorTraits traits() const override { return cache_.traits(); }
 
+  // Hemicubes actually rendered (repeated shooters need none).
+  std::uint64_t hemicubes_rendered() const { return hemicube_.rows_computed(); }
   const Hemicube& hemicube() const { return hemicube_; }
   const FormFactorCache& cache() const { return cache_; }
 
  private:
+  void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                       std::span<const double> importance) override {
+    cache_.compute_rows(shooters, rows, importance);
+  }
+
   Hemicube hemicube_;
   NearFieldCorrection near_field_;
   FormFactorCache cache_;

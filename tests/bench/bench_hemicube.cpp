@@ -51,7 +51,7 @@ void BM_Hemicube(benchmark::State& state) {
   options.batch = static_cast<int>(state.range(1));
   options.single_draw = state.range(2) != 0;
   rad::gl::Hemicube hemicube(fixture.mesh, options);
-  std::vector<std::uint32_t> shooters(hemicube.preferred_batch());
+  std::vector<std::uint32_t> shooters(hemicube.traits().preferred_batch);
   std::vector<rad::FormFactorRow> rows(shooters.size());
   std::uint32_t next = 0;
   for (auto _ : state) {
@@ -86,7 +86,7 @@ void BM_SolveToUnshot1e3(benchmark::State& state) {
     stop.stop_unshot = 1e-3;
     solver.run(stop);
     shots = solver.shots();
-    hemicubes = form_factors.rows_computed();
+    hemicubes = form_factors.hemicubes_rendered();
   }
   state.counters["elements"] = static_cast<double>(fixture.mesh.element_count());
   state.counters["shots"] = static_cast<double>(shots);
@@ -126,7 +126,7 @@ void BM_LargeSceneCulling(benchmark::State& state) {
   options.resolution = 128;
   options.hierarchical_culling = state.range(0) != 0;
   rad::gl::Hemicube hemicube(fixture.mesh, options);
-  std::vector<std::uint32_t> shooters(hemicube.preferred_batch());
+  std::vector<std::uint32_t> shooters(hemicube.traits().preferred_batch);
   std::vector<rad::FormFactorRow> rows(shooters.size());
   std::uint32_t next = 0;
   std::size_t triangles = 0;
@@ -168,7 +168,7 @@ void BM_MaterialEdit(benchmark::State& state) {
   rad::SolverOptions stop;
   stop.stop_unshot = 1e-3;
   solver.run(stop);  // the first solve fills the cache, as the viewer's would
-  const std::uint64_t hemicubes_before = form_factors.rows_computed();
+  const std::uint64_t hemicubes_before = form_factors.hemicubes_rendered();
   bool blue = false;
   for (auto _ : state) {
     blue = !blue;
@@ -183,7 +183,8 @@ void BM_MaterialEdit(benchmark::State& state) {
   }
   state.counters["elements"] = static_cast<double>(mesh.element_count());
   state.counters["hemicubes_per_edit"] =
-      static_cast<double>(form_factors.rows_computed() - hemicubes_before) / state.iterations();
+      static_cast<double>(form_factors.hemicubes_rendered() - hemicubes_before) /
+      state.iterations();
 }
 BENCHMARK(BM_MaterialEdit)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 

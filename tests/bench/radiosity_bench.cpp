@@ -264,6 +264,7 @@ class TimedSolve {
   }
   const rad::ProgressiveSolver& solver() const { return solver_; }
   double seconds() const { return seconds_; }
+  std::uint64_t hemicubes() const { return form_factors_.hemicubes_rendered(); }
 
  private:
   rad::gl::HemicubeFormFactors form_factors_;
@@ -352,14 +353,14 @@ void same_mesh(const Options& options) {
                 ambient.emplace_back(seconds, with_ambient.relative_l2);
                 last = error;
                 char row[512];
-                std::snprintf(
-                    row, sizeof row,
-                    "%s,%zu,%d,%s,%s,%s,%" PRIu64 ",%" PRIu64 ",%.6f,%.6g,%.6g,%.6g,%.6g,%.6g\n",
-                    scene_name.c_str(), mesh.element_count(), setting.resolution,
-                    on_off(setting.overshoot), on_off(setting.rotate), on_off(setting.adaptive),
-                    solver.shots(), solver.form_factors().rows_computed(), seconds,
-                    solver.unshot_fraction(), error.relative_l2, with_ambient.relative_l2,
-                    error.max_relative, with_ambient.max_relative);
+                std::snprintf(row, sizeof row,
+                              "%s,%zu,%d,%s,%s,%s,%" PRIu64 ",%" PRIu64
+                              ",%.6f,%.6g,%.6g,%.6g,%.6g,%.6g\n",
+                              scene_name.c_str(), mesh.element_count(), setting.resolution,
+                              on_off(setting.overshoot), on_off(setting.rotate),
+                              on_off(setting.adaptive), solver.shots(), solve.hemicubes(), seconds,
+                              solver.unshot_fraction(), error.relative_l2, with_ambient.relative_l2,
+                              error.max_relative, with_ambient.max_relative);
                 csv += row;
               });
     std::printf("| %zu | %d | %s | %s | %s | %s | %s | %s | %s | %.2e | %.2e | %.2e | %" PRIu64
@@ -368,8 +369,7 @@ void same_mesh(const Options& options) {
                 on_off(setting.rotate), on_off(setting.adaptive), seconds_to(plain, 1e-2).c_str(),
                 seconds_to(plain, 1e-3).c_str(), seconds_to(ambient, 1e-2).c_str(),
                 seconds_to(ambient, 1e-3).c_str(), last.relative_l2, last.reflected_l2,
-                last.max_relative, solve.solver().shots(),
-                solve.solver().form_factors().rows_computed(), solve.seconds());
+                last.max_relative, solve.solver().shots(), solve.hemicubes(), solve.seconds());
     std::fflush(stdout);
   }
   write_csv(options.out_csv, csv);
@@ -450,9 +450,8 @@ void discretisation(const Options& options) {
                                     scene_name.c_str(), max_edge, coarse.mesh.patch_max_edge,
                                     coarse.mesh.element_count(), coarse.mesh.patch_count(),
                                     resolution, rotate ? "on" : "off", solver.shots(),
-                                    solver.form_factors().rows_computed(), seconds,
-                                    solver.unshot_fraction(), error.relative_l2, error.reflected_l2,
-                                    error.max_relative);
+                                    solve.hemicubes(), seconds, solver.unshot_fraction(),
+                                    error.relative_l2, error.reflected_l2, error.max_relative);
                       csv += row;
                     });
           const rad::ProgressiveSolver& solver = solve.solver();
@@ -461,8 +460,8 @@ void discretisation(const Options& options) {
                       max_edge, coarse.mesh.patch_max_edge, coarse.mesh.element_count(),
                       coarse.mesh.patch_count(), resolution, rotate ? "on" : "off",
                       seconds_to(curve, 2e-2).c_str(), seconds_to(curve, 1e-2).c_str(),
-                      solve.seconds(), solver.shots(), solver.form_factors().rows_computed(),
-                      error.relative_l2, error.reflected_l2, error.max_relative);
+                      solve.seconds(), solver.shots(), solve.hemicubes(), error.relative_l2,
+                      error.reflected_l2, error.max_relative);
           std::fflush(stdout);
         }
       }

@@ -43,7 +43,7 @@ inline SolvedScene solve_with_hemicube(const Scene& scene, double max_edge,
   solved.unshot = solver.unshot();
   solved.ledger = solver.ledger();
   solved.shots = solver.shots();
-  solved.hemicubes = form_factors.rows_computed();
+  solved.hemicubes = form_factors.hemicubes_rendered();
   return solved;
 }
 

@@ -6,6 +6,7 @@
 #include "radiosity/form_factors/near_field.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "tests/support/analytic_form_factors.h"
+#include "tests/support/counting_source.h"
 #include "tests/support/scene_builder.h"
 
 namespace {
@@ -50,24 +51,19 @@ TEST(TriangleFormFactor, ParallelSquaresAndOneSidedness) {
 }
 
 // A source that answers a fixed row and counts how often it was asked.
-class FixedRows final : public rad::FormFactorSource {
+class FixedRows final : public rad::test::CountingSource {
  public:
-  explicit FixedRows(std::size_t receivers) : receivers_(receivers) {}
-  void compute_row(std::uint32_t shooter, rad::FormFactorRow& row) override {
-    row.clear();
+  explicit FixedRows(std::size_t receivers) : CountingSource("fixed"), receivers_(receivers) {}
+
+ private:
+  void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
     for (std::uint32_t j = 0; j < receivers_; ++j) {
       if (j == shooter) continue;
       row.receivers.push_back(j);
       row.factors.push_back(1.0 / (1.0 + shooter + j));
     }
-    ++rows_;
   }
-  std::uint64_t rows_computed() const override { return rows_; }
-  std::string_view name() const override { return "fixed"; }
-
- private:
   std::size_t receivers_;
-  std::uint64_t rows_ = 0;
 };
 
 TEST(FormFactorCache, GivesTheSameRowsWithoutAskingAgain) {
@@ -102,31 +98,22 @@ TEST(FormFactorCache, EvictsTheLeastRecentlyUsedUnderItsBudget) {
 }
 
 // A source whose precision grows with importance, in three steps, as the adaptive hemicube's
-// resolution does; each row records the precision it was computed at in its one factor.
-class GradedRows final : public rad::FormFactorSource {
+// resolution does; each row records the precision it was computed at in its one factor. Its
+// other traits are not the defaults either, so that a decorator that drops one shows.
+class GradedRows final : public rad::test::CountingSource {
  public:
-  void compute_row(std::uint32_t shooter, rad::FormFactorRow& row) override {
-    const double one = 1.0;
-    compute_rows(std::span(&shooter, 1), std::span(&row, 1), std::span(&one, 1));
+  GradedRows() : CountingSource("graded") {
+    traits_.precision.levels = {128, 64, 32};
+    traits_.precision.below = {0.1, 0.01};
+    traits_.preferred_batch = 4;
+    traits_.pixel_factor = 2.5e-4;
   }
-  using rad::FormFactorSource::compute_rows;
-  void compute_rows(std::span<const std::uint32_t> shooters, std::span<rad::FormFactorRow> rows,
-                    std::span<const double> importance) override {
-    for (std::size_t k = 0; k < shooters.size(); ++k) {
-      rows[k].clear();
-      rows[k].receivers.push_back(shooters[k] + 1);
-      rows[k].factors.push_back(row_precision(importance.empty() ? 1.0 : importance[k]));
-      ++rows_;
-    }
-  }
-  int row_precision(double importance) const override {
-    return importance >= 0.1 ? 128 : importance >= 0.01 ? 64 : 32;
-  }
-  std::uint64_t rows_computed() const override { return rows_; }
-  std::string_view name() const override { return "graded"; }
 
  private:
-  std::uint64_t rows_ = 0;
+  void fill_row(std::uint32_t shooter, double importance, rad::FormFactorRow& row) override {
+    row.receivers.push_back(shooter + 1);
+    row.factors.push_back(traits_.precision.at(importance));
+  }
 };
 
 TEST(FormFactorCache, ComputesAgainWhenAShotNeedsAMoreExactRow) {
@@ -164,24 +151,19 @@ TEST(NearFieldCorrection, ReplacesNearFactorsAndKeepsTheRowSum) {
   options.max_edge = 0.3;
   const rad::ElementMesh mesh = rad::mesh_scene(scene, options);
 
-  class Uniform final : public rad::FormFactorSource {
+  class Uniform final : public rad::test::CountingSource {
    public:
-    explicit Uniform(const rad::ElementMesh& mesh) : mesh_(mesh) {}
-    void compute_row(std::uint32_t shooter, rad::FormFactorRow& row) override {
-      row.clear();
+    explicit Uniform(const rad::ElementMesh& mesh) : CountingSource("uniform"), mesh_(mesh) {}
+
+   private:
+    void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
       for (std::uint32_t j = 0; j < mesh_.element_count(); ++j) {
         if (glm::dot(mesh_.normal[j], mesh_.normal[shooter]) > 0.5) continue;  // coplanar
         row.receivers.push_back(j);
         row.factors.push_back(0.2 / 8.0);
       }
-      ++rows_;
     }
-    std::uint64_t rows_computed() const override { return rows_; }
-    std::string_view name() const override { return "uniform"; }
-
-   private:
     const rad::ElementMesh& mesh_;
-    std::uint64_t rows_ = 0;
   } uniform(mesh);
 
   rad::NearFieldCorrection corrected(mesh, uniform, 1.5);
@@ -212,6 +194,42 @@ TEST(NearFieldCorrection, ReplacesNearFactorsAndKeepsTheRowSum) {
   const std::uint64_t pairs = corrected.exact_pairs_computed();
   corrected.compute_row(shooter, row);
   EXPECT_EQ(corrected.exact_pairs_computed(), pairs);
+}
+
+// Every query but the rows reaches the decorators' inner source unchanged, stacked either way:
+// a decorator that answered one itself (the pixel factor as 0, "exact") would change the near
+// field's or the cache's decisions.
+TEST(FormFactorDecorators, AreTransparentForEveryQuery) {
+  rad::Scene scene;
+  rad::test::add_square_z(scene, 0.0, true, rad::test::add_material(scene, "grey", dvec3(0.5)));
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, {});
+  GradedRows source;
+  rad::FormFactorTraits expected = source.traits();
+  ASSERT_EQ(expected.name, "graded");
+  ASSERT_EQ(expected.precision.at(0.05), 64);
+  ASSERT_EQ(expected.preferred_batch, 4u);
+  ASSERT_GT(expected.pixel_factor, 0.0);
+
+  rad::NearFieldCorrection near(mesh, source);
+  rad::FormFactorCache cache_of_near(near, mesh.patch_count());
+  EXPECT_EQ(near.traits(), expected);
+  EXPECT_EQ(cache_of_near.traits(), expected);
+  rad::FormFactorCache cache(source, mesh.patch_count());
+  rad::NearFieldCorrection near_of_cache(mesh, cache);
+  EXPECT_EQ(cache.traits(), expected);
+  EXPECT_EQ(near_of_cache.traits(), expected);
+
+  // Each field on its own, so that a field added to the traits and dropped by a decorator shows.
+  for (const rad::FormFactorSource* decorated : std::initializer_list<const rad::FormFactorSource*>{
+           &near, &cache_of_near, &cache, &near_of_cache}) {
+    const rad::FormFactorTraits traits = decorated->traits();
+    EXPECT_EQ(traits.name, "graded");
+    EXPECT_EQ(traits.preferred_batch, expected.preferred_batch);
+    EXPECT_EQ(traits.pixel_factor, expected.pixel_factor);
+    for (double importance : {1.0, 0.05, 1e-3}) {
+      EXPECT_EQ(traits.precision.at(importance), expected.precision.at(importance)) << importance;
+    }
+  }
 }
 
 }  // namespace

@@ -225,7 +225,7 @@ TEST(ReferenceFormFactors, RowsSkipTheShooterAndWhatFacesAway) {
       builder.add_triangle(dvec3(0, 0, -1), dvec3(0, 1, -1), dvec3(1, 0, -1));
   const ElementMesh mesh = builder.finish();
   ReferenceFormFactors factors(mesh);
-  EXPECT_EQ(factors.name(), "reference");
+  EXPECT_EQ(factors.traits().name, "reference");
   FormFactorRow row;
   factors.compute_row(floor[0], row);
   EXPECT_EQ(factors.rows_computed(), 1u);

@@ -13,32 +13,29 @@
 #include "radiosity/solve/direct_solver.h"
 #include "radiosity/solve/progressive_solver.h"
 #include "radiosity/solve/shooter_queue.h"
+#include "tests/support/counting_source.h"
 
 namespace {
 
 using glm::dvec3;
 
 // A dense, reciprocal form-factor matrix as a FormFactorSource.
-class MatrixFormFactors final : public rad::FormFactorSource {
+class MatrixFormFactors final : public rad::test::CountingSource {
  public:
-  explicit MatrixFormFactors(std::vector<std::vector<double>> f) : f_(std::move(f)) {}
-  void compute_row(std::uint32_t shooter, rad::FormFactorRow& row) override {
-    row.clear();
+  explicit MatrixFormFactors(std::vector<std::vector<double>> f)
+      : CountingSource("matrix"), f_(std::move(f)) {}
+  double operator()(std::size_t i, std::size_t j) const { return f_[i][j]; }
+
+ private:
+  void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
     for (std::uint32_t j = 0; j < f_.size(); ++j) {
       if (f_[shooter][j] > 0.0) {
         row.receivers.push_back(j);
         row.factors.push_back(f_[shooter][j]);
       }
     }
-    ++rows_;
   }
-  std::uint64_t rows_computed() const override { return rows_; }
-  std::string_view name() const override { return "matrix"; }
-  double operator()(std::size_t i, std::size_t j) const { return f_[i][j]; }
-
- private:
   std::vector<std::vector<double>> f_;
-  std::uint64_t rows_ = 0;
 };
 
 // Only the per-element fields the solver reads; geometry does not matter with a given matrix.

@@ -13,6 +13,7 @@
 #include "radiosity/scene/gltf/gltf_loader.h"
 #include "radiosity/scene/scene.h"
 #include "renderer/hemicube/hemicube.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/gl_test_context.h"
 #include "tests/support/scene_builder.h"
@@ -242,8 +243,8 @@ TEST_F(HemicubeTest, RandomRotationKeepsTheAnswer) {
 // Rows of every patch from two hemicubes, batch by batch, compared bit for bit.
 void expect_same_rows(const rad::ElementMesh& mesh, rad::gl::Hemicube& first,
                       rad::gl::Hemicube& second) {
-  const std::size_t batch = first.preferred_batch();
-  ASSERT_EQ(batch, second.preferred_batch());
+  const std::size_t batch = first.traits().preferred_batch;
+  ASSERT_EQ(batch, second.traits().preferred_batch);
   std::vector<rad::FormFactorRow> rows(batch), other_rows(batch);
   std::vector<std::uint32_t> shooters;
   for (std::uint32_t p = 0; p < mesh.patch_count(); p += batch) {
@@ -346,11 +347,11 @@ TEST_F(HemicubeTest, AdaptiveResolutionRowsOfAClosedBoxSumToOne) {
   options.adaptive_resolution = true;
   rad::gl::Hemicube adaptive(mesh, options);
   const std::vector<double> importance = {5e-5, 1.0, 5e-4};
-  EXPECT_EQ(adaptive.row_precision(importance[0]), 32);
-  EXPECT_EQ(adaptive.row_precision(importance[1]), 128);
-  EXPECT_EQ(adaptive.row_precision(importance[2]), 64);
-  EXPECT_EQ(fixed.row_precision(importance[0]), 128);
-  ASSERT_GE(adaptive.preferred_batch(), importance.size());
+  EXPECT_EQ(adaptive.traits().precision.at(importance[0]), 32);
+  EXPECT_EQ(adaptive.traits().precision.at(importance[1]), 128);
+  EXPECT_EQ(adaptive.traits().precision.at(importance[2]), 64);
+  EXPECT_EQ(fixed.traits().precision.at(importance[0]), 128);
+  ASSERT_GE(adaptive.traits().preferred_batch, importance.size());
   std::vector<rad::FormFactorRow> rows(importance.size());
   rad::FormFactorRow full;
   for (std::uint32_t e = 0; e < mesh.patch_count(); ++e) {
@@ -367,7 +368,28 @@ TEST_F(HemicubeTest, AdaptiveResolutionRowsOfAClosedBoxSumToOne) {
   // Never below 32: at N = 48 there is no coarser level.
   options.resolution = 48;
   rad::gl::Hemicube small(mesh, options);
-  EXPECT_EQ(small.row_precision(1e-9), 48);
+  EXPECT_EQ(small.traits().precision.at(1e-9), 48);
+}
+
+// The solver's default stack (hemicube, exact near field, cache) answers every query as the
+// hemicube does: the near field inside it decides by the hemicube's pixel factor, and a pixel
+// factor read as 0 would mean an exact source.
+TEST_F(HemicubeTest, TheAssembledFormFactorsHaveTheHemicubesTraits) {
+  rad::Scene scene;
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                            {add_material(scene, "wall", dvec3(0.5))});
+  const auto mesh = mesh_with_edge(scene, 0.5);
+  rad::gl::HemicubeOptions options;
+  options.resolution = 64;
+  options.adaptive_resolution = true;
+  const rad::gl::Hemicube hemicube(mesh, options);
+  const rad::gl::HemicubeFormFactors assembled(mesh, options);
+  const rad::FormFactorTraits expected = hemicube.traits();
+  EXPECT_EQ(expected.name, "hemicube");
+  EXPECT_NEAR(expected.pixel_factor, (2.0 / 64) * (2.0 / 64) / std::numbers::pi, 1e-15);
+  EXPECT_EQ(expected.precision.at(1e-9), 32);
+  EXPECT_EQ(assembled.traits(), expected);
+  EXPECT_EQ(assembled.traits().pixel_factor, expected.pixel_factor);
 }
 
 }  // namespace

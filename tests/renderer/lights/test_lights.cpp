@@ -357,12 +357,12 @@ TEST(Sky, FloorOfAnOpenBoxSeesTheSkyThroughItsOpening) {
   rad::gl::HemicubeFormFactors rows(mesh, options);
   const dvec3 sky(1.0, 2.0, 0.5);
   const std::vector<dvec3> irradiance = rad::gl::direct_irradiance(mesh, {}, sky, rows);
-  const std::uint64_t hemicubes = rows.rows_computed();
+  const std::uint64_t hemicubes = rows.hemicubes_rendered();
   rad::ProgressiveSolver solver(mesh, rows, true, irradiance);
   rad::SolverOptions until;
   until.stop_unshot = 1e-6;
   EXPECT_EQ(solver.run(until), rad::StopReason::Converged);
-  EXPECT_EQ(rows.rows_computed(), hemicubes) << "the solve reuses the sky's rows";
+  EXPECT_EQ(rows.hemicubes_rendered(), hemicubes) << "the solve reuses the sky's rows";
   dvec3 floor_power(0.0);
   double floor_area = 0.0;
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
