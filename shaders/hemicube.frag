@@ -1,7 +1,7 @@
 #version 450 core
 // Writes which triangle of the shot's draw list each hemicube pixel sees (its position in the
-// list, + 1); 0 means nothing that receives light: the background, or the back of a surface
-// (it blocks light but, being one-sided, receives none). The caller maps positions to elements.
+// list, + 1), kBackFace where it sees the back of a surface, and 0 (the clear value) where it
+// sees nothing. The caller maps positions to elements.
 
 uniform uint first_triangle;  // this draw's start in the shot's list
 layout(location = 0) out uint item_out;

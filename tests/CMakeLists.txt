@@ -54,9 +54,9 @@ radiosity_test(test_shader_log LABEL gl SOURCES renderer/gl/test_shader_log.cpp 
 radiosity_add_executable(test_glfw_context renderer/gl/test_glfw_context.cpp)
 target_link_libraries(test_glfw_context PRIVATE radiosity_gl PkgConfig::GLFW GTest::gtest
                                                 GTest::gtest_main Threads::Threads)
-add_test(NAME GlfwContext.WindowAndWorkerContext
+add_test(NAME GlfwContext.WindowAndSharedWorkerContext
          COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glfw_context>)
-set_tests_properties(GlfwContext.WindowAndWorkerContext PROPERTIES LABELS gl)
+set_tests_properties(GlfwContext.WindowAndSharedWorkerContext PROPERTIES LABELS gl)
 radiosity_test(test_hemicube LABEL gl
   SOURCES renderer/hemicube/test_hemicube.cpp LIBS radiosity_hemicube radiosity_gltf)
 radiosity_test(test_solve_gl LABEL gl

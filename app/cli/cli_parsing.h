@@ -38,12 +38,12 @@ class ArgumentReader {
 // The solver settings both executables take on their command lines.
 struct SolverSettings {
   double max_edge = 0.0;  // 0: the scene's default
-  // Patches shoot, elements receive. < 0: twice max_edge (BENCHMARKS.md: 2.9x faster than
-  // single-level at 9% more error on the Cornell box); 0: every element is its own patch.
+  // Patches shoot, elements receive. < 0: twice max_edge (chosen from the discretisation study
+  // in BENCHMARKS.md); 0: every element is its own patch.
   double patch_max_edge = -1.0;
   int hemicube = 128;
   // Turn each hemicube by a random angle about the normal, so that its aliasing does not line
-  // up from shot to shot: 2.5x less error at N = 128 on the Cornell box (BENCHMARKS.md).
+  // up from shot to shot (on by default from the accuracy bench in BENCHMARKS.md).
   bool rotate_hemicube = true;
   bool overshoot = true;
   double stop_unshot = 1e-3;

@@ -46,7 +46,8 @@ struct SolverWorker::Solve {
   std::shared_ptr<const Scene> scene;
   std::shared_ptr<ElementMesh> mesh;
   std::unique_ptr<gl::HemicubeFormFactors> form_factors;
-  std::vector<glm::dvec3> light_irradiance;  // from the scene's punctual lights, per element
+  std::unique_ptr<DriverLockedRows> locked_rows;  // what the solver and the sky ask for rows
+  std::vector<glm::dvec3> light_irradiance;       // from the scene's punctual lights, per element
   std::unique_ptr<ProgressiveSolver> solver;
 };
 
@@ -201,6 +202,7 @@ void SolverWorker::load(const std::filesystem::path& path, const LoadOptions& op
 void SolverWorker::rebuild(bool remesh) {
   Solve& solve = *solve_;
   solve.solver.reset();
+  solve.locked_rows.reset();
   {
     const auto lock = DriverLock::hold();
     solve.form_factors.reset();
@@ -218,24 +220,25 @@ void SolverWorker::rebuild(bool remesh) {
   {
     const auto lock = DriverLock::hold();
     solve.form_factors = std::make_unique<gl::HemicubeFormFactors>(*solve.mesh, hemicube);
+    solve.light_irradiance =
+        gl::direct_irradiance(*solve.mesh, solve.scene->lights, std::nullopt, *solve.form_factors);
   }
-  solve.light_irradiance =
-      gl::direct_irradiance(*solve.mesh, solve.scene->lights, std::nullopt, *solve.form_factors);
+  solve.locked_rows = std::make_unique<DriverLockedRows>(*solve.form_factors);
   relight();
 }
 
 void SolverWorker::relight() {
   Solve& solve = *solve_;
-  const std::uint64_t hemicubes_before = solve.form_factors->rows_computed();
+  const std::uint64_t hemicubes_before = solve.form_factors->hemicubes_rendered();
   std::vector<glm::dvec3> irradiance = solve.light_irradiance;
-  if (sky_) add_sky_irradiance(*solve.mesh, *sky_, *solve.form_factors, irradiance);
+  if (sky_) add_sky_irradiance(*solve.mesh, *sky_, *solve.locked_rows, irradiance);
   if (!any_nonzero(solve.mesh->emission) && !any_nonzero(irradiance)) {
     message_ = "nothing lights the scene now; turn on the sky or give a material an emission";
     state_ = WorkerState::Paused;
     if (solve.solver) return;  // keep showing the last solution
   }
   // The sky's rows stay in the cache: the solve renders hemicubes only for the rest.
-  solve.solver = std::make_unique<ProgressiveSolver>(*solve.mesh, *solve.form_factors,
+  solve.solver = std::make_unique<ProgressiveSolver>(*solve.mesh, *solve.locked_rows,
                                                      settings_.overshoot, std::move(irradiance));
   hemicubes_at_reset_ = hemicubes_before;
   history_.clear();
@@ -245,7 +248,7 @@ void SolverWorker::relight() {
 
 void SolverWorker::restart() {
   solve_->solver->reset();
-  hemicubes_at_reset_ = solve_->form_factors->rows_computed();
+  hemicubes_at_reset_ = solve_->form_factors->hemicubes_rendered();
   history_.clear();
   history_seconds_.clear();
   state_ = WorkerState::Running;
@@ -294,7 +297,7 @@ void SolverWorker::publish() {
     }
     snapshot->unshot_scale = largest > 0.0f ? largest : 1.0f;
     snapshot->shots = solver.shots();
-    snapshot->hemicubes = solver.form_factors().rows_computed();
+    snapshot->hemicubes = solve_->form_factors->hemicubes_rendered();
     snapshot->unshot_fraction = solver.unshot_fraction();
     snapshot->seconds = solver.elapsed_seconds();
     snapshot->new_hemicubes = snapshot->hemicubes - hemicubes_at_reset_;

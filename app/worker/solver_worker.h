@@ -1,9 +1,15 @@
 #pragma once
-// The viewer's solver thread. It owns the scene, the element mesh, the GPU hemicube (in its own
-// GL context, shared with the window's) and the progressive solver, and publishes immutable
-// snapshots that the UI thread picks up whenever it draws a frame. Commands go the other way
-// through a small queue. No lock is held while either side does GL work, and the UI never waits
-// for a shot.
+// The viewer's threading model, all of it:
+// - The worker thread (this class) owns the scene, the element mesh, the GPU hemicube and the
+//   progressive solver. Its GL context is its own (EGL surfaceless, else a hidden GLFW window)
+//   and shares no objects with the window's: what the window needs travels as data.
+// - It publishes immutable snapshots (colours per vertex, statistics) by swapping a shared_ptr
+//   under a mutex; the UI thread takes the newest each frame and uploads it to its own buffers.
+// - Commands go the other way through a small queue, carried out in order between batches of
+//   shots. The UI never waits for a shot.
+// - On software rasterisers the two threads' GL work is serialised by the DriverLock
+//   (driver_lock.h): the window holds it for each frame, the worker for each batch of hemicubes
+//   and each other piece of GL work. Nothing else is shared.
 
 #include <condition_variable>
 #include <cstdint>

@@ -1,6 +1,7 @@
 #pragma once
 // A bounding volume hierarchy over the elements of an ElementMesh, for shadow rays (the exact
-// form factors), closest hits (lights, sky) and hierarchical culling (the hemicube's faces). Built
+// form factors), closest hits (finding the faces pressed against an element:
+// coincident_faces.h) and hierarchical culling (the hemicube's faces). Built
 // once with binned SAH; nodes are flattened and traversed without recursion. Everything is in
 // double, like the mesh.
 

@@ -23,9 +23,11 @@ struct View {
   double zfar = 100.0;
 };
 
-// The view through `camera` (an index into scene.cameras), or a framing of the bounds when the
-// scene has no cameras. Near and far come from the camera where given, else from the scene's size.
+// The view through `camera`. Near and far come from the camera where given, else from the
+// scene's size.
 View camera_view(const Scene& scene, const Camera& camera);
+// The view a scene opens with: through scene.cameras[camera], or a framing of the scene's bounds
+// at this aspect ratio when it has no cameras.
 View initial_view(const Scene& scene, double aspect, std::size_t camera = 0);
 
 // World-to-clip for positions relative to `origin`, with the image's aspect ratio.

@@ -118,9 +118,9 @@ double ProgressiveSolver::unshot_fraction() const {
 }
 
 std::size_t ProgressiveSolver::shoot(std::size_t limit) {
-  // Take the strongest elements off the queue one by one, then put them back as they were.
+  // Take the strongest patches off the queue one by one, then put them back as they were.
   const std::size_t batch =
-      std::min(limit, std::max<std::size_t>(1, form_factors_.preferred_batch()));
+      std::min(limit, std::max<std::size_t>(1, form_factors_.traits().preferred_batch));
   batch_shooters_.clear();
   while (batch_shooters_.size() < batch && queue_.top_power() > 0.0) {
     const auto shooter = static_cast<std::uint32_t>(queue_.top());

@@ -1,9 +1,9 @@
 #pragma once
-// Which element shoots next: a tournament tree over the elements' unshot power. Changing one
-// element's power is O(log n) and the maximum is read at the root, so choosing a shooter never
-// scans all n elements. Each node also keeps the sum of its subtree, recomputed from its
-// children on every update, so the total unshot power carries no drift from repeated
-// additions and subtractions.
+// Which patch shoots next: a tournament tree over the shooters' (the patches') unshot power.
+// Changing one shooter's power is O(log n) and the maximum is read at the root, so choosing a
+// shooter never scans all n patches. Each node also keeps the sum of its subtree, recomputed from
+// its children on every update, so the total unshot power carries no drift from repeated additions
+// and subtractions.
 
 #include <cstddef>
 #include <cstdint>
@@ -15,9 +15,9 @@ class ShooterQueue {
  public:
   explicit ShooterQueue(std::size_t count = 0);
 
-  void set(std::size_t element, double power);  // power >= 0
-  double power(std::size_t element) const { return nodes_[leaves_ + element].max; }
-  std::size_t top() const { return nodes_[1].arg; }  // the element with the most power
+  void set(std::size_t shooter, double power);  // power >= 0
+  double power(std::size_t shooter) const { return nodes_[leaves_ + shooter].max; }
+  std::size_t top() const { return nodes_[1].arg; }  // the shooter with the most power
   double top_power() const { return nodes_[1].max; }
   double total() const { return nodes_[1].sum; }
   std::size_t size() const { return count_; }

@@ -1,4 +1,4 @@
-// GLFW windows and hidden shared contexts for the viewer and its worker thread.
+// GLFW windows, and hidden contexts that may share a window's objects.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 

@@ -1,7 +1,7 @@
 #pragma once
-// OpenGL contexts behind one interface: OSMesa and EGL surfaceless for headless work, a GLFW
-// window for the viewer, and a hidden GLFW context that shares the window's objects for the
-// solver's worker thread. Each backend loads the glad function pointers through its own
+// OpenGL contexts behind one interface: OSMesa and EGL surfaceless for headless work (and for
+// the viewer's worker thread), a GLFW window for the viewer, and hidden GLFW contexts, which may
+// share a window's objects. Each backend loads the glad function pointers through its own
 // GetProcAddress, so no binary links libGL directly.
 
 #include <memory>

@@ -50,8 +50,8 @@ int checked_resolution(int resolution, const char* what) {
 // Pixels are counted by their centres, so an element edge that runs along a pixel row gains
 // or loses up to half a pixel all along it, while a slanted edge averages out. Scenes are full
 // of axis-aligned edges: the views are turned by a fixed, odd rotation so that few such edges
-// line up with the pixel grid (this took the worst element's error under a point light from
-// 3.4% to about 1%).
+// line up with the pixel grid (test_lights.cpp's point light over a plane checks the worst
+// element).
 glm::dvec3 turned(glm::dvec3 v) {
   static const glm::dmat3 rotation(
       glm::rotate(glm::dmat4(1.0), 0.5, glm::normalize(glm::dvec3(1.0, 2.0, 3.0))));

@@ -1,6 +1,7 @@
 // The viewer's worker/UI hand-off under stress: many snapshots taken while commands storm in
 // (pause, run, step, reset, settings, material edits), with the worker's GL context an OSMesa
-// one so no display is needed. Built with -fsanitize=thread in the tsan preset.
+// one so no display is needed. CTest runs it twice: as is (label gl), and built with
+// -fsanitize=thread in a tree of its own (ThreadSanitizer.SolverWorker, label tsan).
 #include <chrono>
 #include <thread>
 
