@@ -30,6 +30,8 @@ function(radiosity_test name)
 endfunction()
 
 # radiosity/
+radiosity_test(test_atomic_file LABEL unit
+  SOURCES radiosity/common/test_atomic_file.cpp LIBS radiosity_common)
 radiosity_test(test_gltf_loader LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_loader.cpp LIBS radiosity_gltf radiosity_mesh)
 radiosity_test(test_gltf_coverage LABEL unit

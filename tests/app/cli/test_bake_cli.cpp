@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -105,19 +106,39 @@ TEST(BakeCli, UnwritableOutputIsBadInputAndLeavesNothing) {
   EXPECT_FALSE(fs::exists(png.parent_path()));
 }
 
+// A picture baked over an old one that cannot be written whole (the disk fills, here a file
+// size limit) is an error, and the old picture is left as it was, with no temporary beside it.
 TEST(BakeCli, WritesThePictureAtomically) {
-  const fs::path png = scratch_png("cornell_atomic");
-  const auto result =
-      run_command(kBake + " " + (kAssets / "cornell_box.gltf").string() + " --out-png " +
-                  png.string() + " --width 64 --max-edge 150 --hemicube 32 --quiet");
-  EXPECT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_TRUE(result.err.empty()) << "--quiet prints nothing on success: " << result.err;
+  const fs::path dir = rad::test::scratch_directory("bake-cli-atomic");
+  const fs::path png = dir / "cornell.png";
+  const std::string bake = kBake + " " + (kAssets / "cornell_box.gltf").string() + " --out-png " +
+                           png.string() + " --max-edge 150 --hemicube 32 --quiet";
+  const auto first = run_command(bake + " --width 64");
+  EXPECT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_TRUE(first.err.empty()) << "--quiet prints nothing on success: " << first.err;
   ASSERT_TRUE(fs::exists(png));
-  EXPECT_GT(fs::file_size(png), 100u);
-  for (const auto& entry : fs::directory_iterator(png.parent_path())) {
-    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos)
-        << "temporary file left behind: " << entry.path();
-  }
+  const std::string old_bytes = rad::test::read_text(png);
+  ASSERT_GT(old_bytes.size(), 1000u) << "room under the limit for the error line";
+  EXPECT_EQ(old_bytes.substr(0, 8), "\x89PNG\r\n\x1a\n");
+  auto listing = [&] {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+    return names;
+  };
+  EXPECT_EQ(listing(), std::vector<std::string>{"cornell.png"}) << "no temporary after success";
+
+  // Four times as wide, the new picture is bigger than the old, and so than the limit.
+  const auto failed = run_command(bake + " --width 256", old_bytes.size());
+  EXPECT_EQ(failed.exit_code, 1) << failed.err;
+  EXPECT_EQ(count_lines(failed.err), 1) << failed.err;
+  EXPECT_NE(failed.err.find("radiosity-bake: error: cannot write " + png.string()),
+            std::string::npos)
+      << failed.err;
+  const std::string now = rad::test::read_text(png);
+  EXPECT_TRUE(now == old_bytes) << "the old picture is kept, byte for byte: " << old_bytes.size()
+                                << " bytes, now " << now.size();
+  EXPECT_EQ(listing(), std::vector<std::string>{"cornell.png"}) << "no temporary after failure";
+  fs::remove_all(dir);
 }
 
 // The refinement passes run, stay within the element budget, and the outputs describe the

@@ -3,8 +3,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -32,6 +35,14 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
     rows.push_back(cells);
   }
   return rows;
+}
+
+const std::set<std::string> kOutputs = {"baked.gltf", "elements.csv", "log.csv", "picture.png"};
+
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.insert(entry.path().filename());
+  return names;
 }
 
 class BakeOutputs : public testing::Test {
@@ -125,11 +136,48 @@ TEST_F(BakeOutputs, BakedGltfLoadsBackWithItsColours) {
   }
 }
 
-TEST_F(BakeOutputs, PictureIsWrittenWithoutTemporaries) {
+TEST_F(BakeOutputs, FilesAreWrittenWithoutTemporaries) {
   EXPECT_GT(fs::file_size(dir_ / "picture.png"), 1000u);
-  for (const auto& entry : fs::directory_iterator(dir_)) {
-    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+  EXPECT_EQ(listing(dir_), kOutputs);
+}
+
+// A bake whose output cannot be written whole (the disk fills; here a file size limit of half
+// the old file) exits with one error line and leaves the files of the bake before as they were,
+// byte for byte, with no temporary beside them. One output a bake, so that each writer is the
+// one that fails. The log is left out: at about 200 bytes, a limit under it leaves no room for
+// the error line; it goes through the same write_file_atomic, tested on its own.
+TEST_F(BakeOutputs, FailedWritesLeaveTheOldFilesAndNoTemporaries) {
+  const fs::path dir = rad::test::scratch_directory("bake-outputs-over-old");
+  std::map<std::string, std::string> old_bytes;
+  for (const std::string& name : kOutputs) {
+    fs::copy_file(dir_ / name, dir / name);
+    old_bytes[name] = rad::test::read_text(dir / name);
   }
+  const std::vector<std::pair<std::string, std::string>> writes = {
+      {"--out-png", "picture.png"},
+      {"--out-gltf", "baked.gltf"},
+      {"--out-elements", "elements.csv"}};
+  for (const auto& [flag, name] : writes) {
+    SCOPED_TRACE(flag);
+    ASSERT_GT(old_bytes[name].size(), 2000u) << "room under the limit for the error line";
+    // Stopped earlier, the new file differs from the old but is about as long.
+    const auto result = rad::test::run_command(
+        std::string(RADIOSITY_BAKE_EXECUTABLE) + " " + (kAssets / "cornell_box.gltf").string() +
+            " --max-edge 120 --hemicube 32 --stop-unshot 0.1 --quiet " + flag + " " +
+            (dir / name).string(),
+        old_bytes[name].size() / 2);
+    EXPECT_EQ(result.exit_code, 1) << result.err;
+    EXPECT_EQ(rad::test::count_lines(result.err), 1) << result.err;
+    EXPECT_NE(result.err.find("cannot write " + (dir / name).string()), std::string::npos)
+        << result.err;
+    for (const std::string& each : kOutputs) {
+      const std::string now = rad::test::read_text(dir / each);
+      EXPECT_TRUE(now == old_bytes[each])
+          << each << " changed: " << old_bytes[each].size() << " bytes, now " << now.size();
+    }
+    EXPECT_EQ(listing(dir), kOutputs);
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
