@@ -110,3 +110,9 @@ if(RADIOSITY_TSAN_TEST AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     LABELS tsan TIMEOUT 1500
     ENVIRONMENT "CMAKE_BUILD_PARALLEL_LEVEL=2;TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp")
 endif()
+
+# cmake --install: the programs and the bundled scenes under a prefix, and both run from there.
+add_test(NAME Install.ProgramsRunFromThePrefix
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cmd/install_and_run.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${XVFB_RUN})
+set_tests_properties(Install.ProgramsRunFromThePrefix PROPERTIES LABELS cli)
