@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the fixtures of tests/unit/test_gltf_coverage.cpp into tests/data/coverage/: one small
+"""Writes the fixtures of tests/radiosity/scene/gltf/test_gltf_coverage.cpp into tests/data/coverage/: one small
 file per glTF feature that real exporters write (sparse and quantized accessors, interleaved
 buffers, vertex colours, several UV sets, texture transforms, wrap modes, morph targets, skins,
 several scenes, an orthographic camera, extensions, alphaMode MASK). The values the tests assert

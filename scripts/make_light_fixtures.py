@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the KHR_lights_punctual fixtures of tests/gl/test_lights.cpp into tests/data/: a floor
+"""Writes the KHR_lights_punctual fixtures of tests/renderer/lights/test_lights.cpp into tests/data/: a floor
 lit by a point light (every property left to the extension's defaults, placed through a parent
 node), a spot light (only outerConeAngle given) and a directional light (turned to shine down,
 with a scale the extension ignores). The values asserted in the test are chosen here, so keep the

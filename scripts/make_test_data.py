@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the glTF fixtures of the loader's unit tests into tests/data/ (bad ones into
 tests/data/bad/), and through make_coverage_data.py those of test_gltf_coverage.cpp into
-tests/data/coverage/. The values asserted in tests/unit/test_gltf_loader.cpp are chosen here, so
+tests/data/coverage/. The values asserted in tests/radiosity/scene/gltf/test_gltf_loader.cpp are chosen here, so
 keep the two in step. Run from anywhere: python3 scripts/make_test_data.py
 """
 

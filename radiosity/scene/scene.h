@@ -54,7 +54,8 @@ struct Camera {
 };
 
 // A KHR_lights_punctual light placed in the world by its node. Intensity is in the file's units:
-// candela for point and spot lights, lux for directional ones (radiosity/lights.h converts them).
+// candela for point and spot lights, lux for directional ones (radiosity/solve/lights.h converts
+// them).
 struct PunctualLight {
   enum class Type { Point, Spot, Directional };
   std::string name;

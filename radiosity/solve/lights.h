@@ -13,7 +13,7 @@
 // sees it.
 //
 // The geometry (which element each direction from a light reaches) is GL work; it sits behind
-// LightTransport, implemented by renderer/light_buffers.h, so this file stays free of GL.
+// LightTransport, implemented by renderer/lights/light_buffers.h, so this file stays free of GL.
 
 #include <functional>
 #include <vector>

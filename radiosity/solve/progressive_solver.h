@@ -51,8 +51,8 @@ struct EnergyLedger {
 class ProgressiveSolver {
  public:
   // `direct_irradiance` (empty, or one per element) is the light each element receives from
-  // outside the mesh, lights and sky (radiosity/lights.h): its first bounce rho H starts out as
-  // radiosity and unshot radiosity next to the emission, and counts as emitted power. Throws
+  // outside the mesh, lights and sky (radiosity/solve/lights.h): its first bounce rho H starts out
+  // as radiosity and unshot radiosity next to the emission, and counts as emitted power. Throws
   // InputError when nothing emits and nothing is lit. The mesh (with its patches) and the source
   // must outlive it; the source's rows are per patch.
   ProgressiveSolver(const ElementMesh& mesh, FormFactorSource& form_factors, bool overshoot,

@@ -1,7 +1,7 @@
 #pragma once
 // The form factors the solver uses by default, assembled in one place: the GPU hemicube, its
-// near field made exact (radiosity/near_field.h), and rows kept for repeated shooters
-// (radiosity/form_factor_cache.h). The GL context must be current while it is used.
+// near field made exact (radiosity/form_factors/near_field.h), and rows kept for repeated shooters
+// (radiosity/form_factors/form_factor_cache.h). The GL context must be current while it is used.
 
 #include <cstddef>
 

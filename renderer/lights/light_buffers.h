@@ -64,7 +64,7 @@ class LightBuffers final : public LightTransport {
   GLint first_triangle_location_ = -1;
 };
 
-// The irradiance (program units, radiosity/lights.h) every element receives directly from
+// The irradiance (program units, radiosity/solve/lights.h) every element receives directly from
 // `lights` and, if given, a uniform sky of that radiosity, whose rows come from `rows`. Builds
 // LightBuffers only when there are lights. GL context current.
 std::vector<glm::dvec3> direct_irradiance(const ElementMesh& mesh,

@@ -96,7 +96,7 @@ RandomScene random_scene(std::size_t n, unsigned seed, double max_rho, bool clos
   return {make_elements(area, rho, emission), f};
 }
 
-// B = E + rho F B solved outright (radiosity/direct_solver.h) to round-off.
+// B = E + rho F B solved outright (radiosity/solve/direct_solver.h) to round-off.
 std::vector<dvec3> direct_solve(const rad::ElementMesh& mesh,
                                 const std::vector<std::vector<double>>& f) {
   MatrixFormFactors source(f);

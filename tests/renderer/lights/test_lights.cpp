@@ -1,7 +1,7 @@
 // Punctual lights and the uniform sky against closed forms: the inverse square cosine law under
 // a point light, the spot cone's falloff as KHR_lights_punctual defines it, E cos(theta) from a
 // directional light, the range cut-off, exact shadows, and a sky seen through the opening of a
-// box (the parallel-plate form factor). Irradiance is in program units (radiosity/lights.h):
+// box (the parallel-plate form factor). Irradiance is in program units (radiosity/solve/lights.h):
 // lux / pi, so a light of pi candela 1 m above a surface gives it irradiance 1.
 #include <algorithm>
 #include <cmath>
