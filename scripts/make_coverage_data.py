@@ -257,23 +257,65 @@ def orthographic():
     doc.write(COVERAGE / "orthographic.gltf")
 
 
-def extensions():
-    """One file requiring EXT_mesh_gpu_instancing (refused) and one using two extensions this
-    loader does not know, optionally (each warned about once)."""
+def lamp_triangle():
+    """One emissive triangle on node 0, the body of the extension fixtures."""
     doc = GltfDocument()
     lamp = doc.add_material("Lamp", emissive=(1, 1, 1))
     mesh = doc.add_mesh("Triangle", [doc.add_primitive_data(TRIANGLE, material=lamp)])
     doc.set_scene([doc.add_node(mesh=mesh)])
+    return doc
 
-    def require_instancing(document):
-        document["extensionsUsed"] = document["extensionsRequired"] = ["EXT_mesh_gpu_instancing"]
-    doc.write(COVERAGE / "required_unsupported.gltf", "embedded", edit=require_instancing)
+
+def extensions():
+    """Extensions this loader does not support. Required and carried by an object (refused,
+    naming the object): EXT_mesh_gpu_instancing on node 0 (.gltf and .glb), MSFT_texture_dds on
+    texture 0, and a made-up one on material 0's baseColorTexture, two levels down. Required
+    and carried by nothing (loaded, one warning): MSFT_texture_dds with an empty extensionsUsed,
+    as an exporter wrote it (.gltf and .glb). Used optionally: two, each warned about once."""
+    instanced = lamp_triangle()
+    instanced.json["nodes"][0]["extensions"] = {"EXT_mesh_gpu_instancing": {"attributes": {
+        "TRANSLATION": instanced.add_positions([(0, 0, 0), (2, 0, 0)])}}}
+    instanced.json["extensionsUsed"] = ["EXT_mesh_gpu_instancing"]
+    instanced.json["extensionsRequired"] = ["EXT_mesh_gpu_instancing"]
+    instanced.write(COVERAGE / "required_unsupported.gltf", "embedded")
+    instanced.write(COVERAGE / "required_unsupported.glb", "glb")
+
+    unused = lamp_triangle()
+    unused.json["extensionsUsed"] = []
+    unused.json["extensionsRequired"] = ["MSFT_texture_dds"]
+    unused.write(COVERAGE / "required_unused.gltf", "embedded")
+    unused.write(COVERAGE / "required_unused.glb", "glb")
+
+    dds = GltfDocument()
+    png = dds.add_png_image("white", png_bytes([[(255, 255, 255)]]), "white_1x1.png")
+    dds_image = dds.add("images", {"name": "white_dds", "mimeType": "image/vnd-ms.dds",
+                                   "bufferView": dds.add_view(b"DDS " + bytes(124))})
+    texture = dds.add("textures", {"source": png,
+                                   "extensions": {"MSFT_texture_dds": {"source": dds_image}}})
+    material = dds.add_material("Dds", emissive=(1, 1, 1),
+                                base_color_texture={"index": texture})
+    dds.set_scene([dds.add_node(mesh=dds.add_mesh("Triangle", [dds.add_primitive_data(
+        TRIANGLE, material=material, uv_sets=([(0, 0), (1, 0), (0, 1)],))]))])
+    dds.json["extensionsUsed"] = dds.json["extensionsRequired"] = ["MSFT_texture_dds"]
+    dds.write(COVERAGE / "required_texture_dds.gltf", "embedded")
+
+    nested = GltfDocument()
+    white = nested.add_png_image("white", png_bytes([[(255, 255, 255)]]), "white_1x1.png")
+    material = nested.add_material("Nested", emissive=(1, 1, 1), base_color_texture={
+        "index": nested.add_texture(white),
+        "extensions": {"EXT_made_up_texture_info": {"factor": 0.5}}})
+    nested.set_scene([nested.add_node(mesh=nested.add_mesh("Triangle", [
+        nested.add_primitive_data(TRIANGLE, material=material,
+                                  uv_sets=([(0, 0), (1, 0), (0, 1)],))]))])
+    nested.json["extensionsUsed"] = ["EXT_made_up_texture_info"]
+    nested.json["extensionsRequired"] = ["EXT_made_up_texture_info"]
+    nested.write(COVERAGE / "required_nested.gltf", "embedded")
 
     def use_unknown(document):
         document["extensionsUsed"] = ["EXT_made_up_extension", "KHR_materials_specular"]
         document["materials"][0]["extensions"] = {"KHR_materials_specular": {
             "specularFactor": 0.5}}
-    doc.write(COVERAGE / "optional_unknown.gltf", "embedded", edit=use_unknown)
+    lamp_triangle().write(COVERAGE / "optional_unknown.gltf", "embedded", edit=use_unknown)
 
 
 def alpha_modes():

@@ -268,9 +268,13 @@ def bad_fixtures():
     truncated = BAD / "truncated.glb"
     truncated.write_bytes(truncated.read_bytes()[:40])
 
+    # Draco on the primitive, whose uncompressed accessors stay as a fallback, so that tinygltf
+    # loads the file and the loader's own check refuses it.
     def require_draco(document):
         document["extensionsUsed"] = document["extensionsRequired"] = [
             "KHR_draco_mesh_compression"]
+        document["meshes"][0]["primitives"][0]["extensions"] = {"KHR_draco_mesh_compression": {
+            "bufferView": 0, "attributes": {"POSITION": 0}}}
     triangle.write(BAD / "unsupported_extension.gltf", edit=require_draco)
 
 

@@ -1,6 +1,6 @@
 // load_gltf walks the chosen scene's node tree and turns every triangle primitive into
 // world-space corners with materials (in the rest pose: morph targets at their default weights,
-// skins ignored); cameras come along. Parsing, accessor reads, node
+// skins ignored); cameras come along. Parsing, extensions, accessor reads, node
 // transforms and materials live in the other gltf_*.cpp files.
 
 #include "radiosity/scene/gltf/gltf_loader.h"
@@ -20,38 +20,6 @@ namespace rad {
 namespace {
 
 using gltf::GltfFile;
-
-// Extensions this loader follows. A file may require them; every other required one changes
-// the meaning of the data (compression, instancing, texture formats) in ways this loader does
-// not follow, and an optional one is ignored with a warning.
-constexpr std::array<std::string_view, 5> kUnderstoodExtensions = {
-    "KHR_materials_emissive_strength", "KHR_mesh_quantization", "KHR_texture_transform",
-    "KHR_materials_unlit", "KHR_lights_punctual"};
-
-bool understood(const std::string& extension) {
-  return std::find(kUnderstoodExtensions.begin(), kUnderstoodExtensions.end(), extension) !=
-         kUnderstoodExtensions.end();
-}
-
-bool required(const GltfFile& file, const std::string& extension) {
-  const auto& list = file.model.extensionsRequired;
-  return std::find(list.begin(), list.end(), extension) != list.end();
-}
-
-void check_extensions(const GltfFile& file, Scene& scene) {
-  for (const std::string& extension : file.model.extensionsRequired) {
-    if (!understood(extension)) {
-      file.refuse("requires the extension " + extension +
-                  ", which this loader does not support; re-export without it");
-    }
-  }
-  for (const std::string& extension : file.model.extensionsUsed) {
-    if (!understood(extension) && !required(file, extension)) {
-      scene.warnings.push_back("ignores the optional extension " + extension +
-                               " (not supported); the scene is read without it");
-    }
-  }
-}
 
 // Corner index triples in glTF's order for each triangle mode, counter-clockwise from the front.
 std::vector<std::array<std::uint32_t, 3>> triangles_of(int mode,
@@ -485,7 +453,7 @@ Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
   Scene scene;
   scene.source = path;
   scene.warnings = file.parser_warnings;
-  check_extensions(file, scene);
+  gltf::check_extensions(file, scene.warnings);
   SceneAssembler assembler(file, scene);
   assembler.add_tree(gltf::scene_roots(file, options.scene));
   assembler.finish();

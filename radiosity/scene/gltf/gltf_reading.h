@@ -5,8 +5,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <tiny_gltf.h>
@@ -20,6 +23,10 @@ struct GltfFile {
   std::string name;  // the path as the user gave it
   tinygltf::Model model;
   std::vector<std::string> parser_warnings;  // tinygltf's, one per line
+  // Each extension some object in the file carries, with the first such object; read only from
+  // a file that requires an extension this loader does not support (the one case that needs
+  // it), and absent (unknown) otherwise.
+  std::optional<std::map<std::string, std::string>> extension_carriers;
 
   // Throws InputError "name: problem"; `problem` says what is wrong, where, and what to do.
   [[noreturn]] void refuse(const std::string& problem) const;
@@ -28,6 +35,22 @@ struct GltfFile {
 // Reads the file (glTF JSON or GLB, told apart by its first bytes) with tinygltf. Images stored
 // in buffer views are left undecoded until decoded_image() has checked their range.
 GltfFile parse_gltf(const std::filesystem::path& path);
+
+// Whether this loader follows extension `name` (reads what it adds or changes in the data).
+bool understood_extension(const std::string& name);
+
+// Whether `model` lists in extensionsRequired an extension this loader does not follow.
+bool requires_unsupported_extension(const tinygltf::Model& model);
+
+// Every extension some JSON object in `json` carries (a key of its "extensions" member, at any
+// depth), with the first object carrying it, as `materials[0].pbrMetallicRoughness` or `the
+// top-level object`. Nothing where `json` does not parse.
+std::optional<std::map<std::string, std::string>> extension_carriers(std::string_view json);
+
+// Refuses a file that requires an extension this loader does not follow when an object carries
+// it (or when nobody looked); warns about a required one that no object carries, and about each
+// optional one this loader ignores.
+void check_extensions(const GltfFile& file, std::vector<std::string>& warnings);
 
 // glTF image `index` with its pixels, decoded in place first if it lives in a buffer view.
 const tinygltf::Image& decoded_image(GltfFile& file, int index);

@@ -61,7 +61,9 @@ INSTANTIATE_TEST_SUITE_P(Fixtures, BakeRefusesBadInput,
                                          BadInput{"bad/inf_position.gltf", "position"},
                                          BadInput{"bad/degenerate_triangles.gltf", "triangle"},
                                          BadInput{"bad/no_triangles.gltf", "triangle"},
-                                         BadInput{"no_emitter.gltf", "emits"}),
+                                         BadInput{"no_emitter.gltf", "emits"},
+                                         BadInput{"coverage/required_texture_dds.gltf",
+                                                  "MSFT_texture_dds (used by textures[0])"}),
                          [](const testing::TestParamInfo<BadInput>& info) {
                            std::string name = fs::path(info.param.file).stem().string();
                            for (char& c : name) {
@@ -139,6 +141,21 @@ TEST(BakeCli, WritesThePictureAtomically) {
                                 << " bytes, now " << now.size();
   EXPECT_EQ(listing(), std::vector<std::string>{"cornell.png"}) << "no temporary after failure";
   fs::remove_all(dir);
+}
+
+// A required extension that no object carries is a warning on the way to a picture.
+TEST(BakeCli, BakesAFileRequiringAnExtensionNoObjectUses) {
+  const fs::path png = scratch_png("required_unused");
+  const auto result =
+      run_command(kBake + " " + (kData / "coverage" / "required_unused.gltf").string() +
+                  " --sky 1,1,1 --max-shots 5 --width 32 --height 32 --out-png " + png.string());
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("radiosity-bake: warning: lists MSFT_texture_dds in "
+                            "extensionsRequired, but no object in the file uses it"),
+            std::string::npos)
+      << result.err;
+  EXPECT_TRUE(fs::exists(png));
+  fs::remove(png);
 }
 
 // The refinement passes run, stay within the element budget, and the outputs describe the

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <ostream>
 #include <string>
 
 #include "radiosity/common/errors.h"
@@ -221,17 +223,69 @@ TEST(GltfCameras, OrthographicCameraAndItsProjection) {
   EXPECT_FALSE(initial_view(scene, 2.0, 1).orthographic);
 }
 
-TEST(GltfExtensions, RequiredUnsupportedIsRefusedByName) {
+struct RequiredExtension {
+  const char* file;
+  const char* says;  // the extension and the object that carries it
+  friend void PrintTo(const RequiredExtension& input, std::ostream* os) { *os << input.file; }
+};
+
+class GltfRequiredAndCarried : public testing::TestWithParam<RequiredExtension> {};
+
+// A required extension that some object carries changes data this loader would misread.
+TEST_P(GltfRequiredAndCarried, IsRefusedNamingTheExtensionAndItsCarrier) {
+  const RequiredExtension& input = GetParam();
   try {
-    load_gltf(kCoverage / "required_unsupported.gltf");
-    FAIL() << "EXT_mesh_gpu_instancing is required and unsupported";
+    load_gltf(kCoverage / input.file);
+    FAIL() << input.file << " requires an unsupported extension that an object carries";
   } catch (const InputError& error) {
     const std::string message = error.what();
-    EXPECT_NE(message.find("required_unsupported.gltf"), std::string::npos) << message;
-    EXPECT_NE(message.find("requires the extension EXT_mesh_gpu_instancing"), std::string::npos)
+    EXPECT_NE(message.find(input.file), std::string::npos) << message;
+    EXPECT_NE(message.find(std::string("requires the extension ") + input.says), std::string::npos)
         << message;
+    EXPECT_NE(message.find("which this loader does not support"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Fixtures, GltfRequiredAndCarried,
+    testing::Values(
+        RequiredExtension{"required_unsupported.gltf",
+                          "EXT_mesh_gpu_instancing (used by nodes[0])"},
+        // The scan reads a GLB's JSON chunk.
+        RequiredExtension{"required_unsupported.glb", "EXT_mesh_gpu_instancing (used by nodes[0])"},
+        RequiredExtension{"required_texture_dds.gltf", "MSFT_texture_dds (used by textures[0])"},
+        // Below the top-level arrays, where a check of the top-level objects alone would miss it.
+        RequiredExtension{"required_nested.gltf",
+                          "EXT_made_up_texture_info (used by "
+                          "materials[0].pbrMetallicRoughness.baseColorTexture)"}),
+    [](const testing::TestParamInfo<RequiredExtension>& info) {
+      std::string name = info.param.file;
+      for (char& c : name) {
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      }
+      return name;
+    });
+
+class GltfRequiredButCarriedByNothing : public testing::TestWithParam<const char*> {};
+
+// Exporters list extensions they did not use; with nothing to misread, the file loads.
+TEST_P(GltfRequiredButCarriedByNothing, LoadsWithOneWarningNamingTheExtension) {
+  const Scene scene = load_gltf(kCoverage / GetParam());
+  EXPECT_EQ(scene.triangle_count(), 1u);
+  ASSERT_EQ(scene.warnings.size(), 1u);
+  EXPECT_NE(scene.warnings[0].find("MSFT_texture_dds"), std::string::npos) << scene.warnings[0];
+  EXPECT_NE(scene.warnings[0].find("no object in the file uses it"), std::string::npos)
+      << scene.warnings[0];
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, GltfRequiredButCarriedByNothing,
+                         testing::Values("required_unused.gltf", "required_unused.glb"),
+                         [](const testing::TestParamInfo<const char*>& info) {
+                           return std::string(info.param).find(".glb") != std::string::npos
+                                      ? "Glb"
+                                      : "Gltf";
+                         });
 
 TEST(GltfExtensions, OptionalUnknownOnesAreWarnedAboutOnceEach) {
   const Scene scene = load_gltf(kCoverage / "optional_unknown.gltf");

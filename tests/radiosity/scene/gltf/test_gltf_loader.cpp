@@ -458,7 +458,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"corrupt_image.gltf", "cannot be decoded"},
         BadInput{"image_view_out_of_range.glb", "image 0 \"missing_image\""},
         BadInput{"truncated.glb", "cannot read this GLB file"},
-        BadInput{"unsupported_extension.gltf", "KHR_draco_mesh_compression"}),
+        BadInput{"unsupported_extension.gltf",
+                 "requires the extension KHR_draco_mesh_compression (used by "
+                 "meshes[0].primitives[0])"}),
     [](const ::testing::TestParamInfo<BadInput>& info) {
       std::string name = info.param.file;
       for (char& c : name) {
