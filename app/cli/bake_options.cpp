@@ -55,6 +55,9 @@ Meshing and form factors:
                           large) shoot, their finer elements receive, so the hemicubes follow
                           the patches and the picture the elements (default: twice the max
                           edge; 0: every element is its own patch)
+  --gather-patches on|off neighbouring scene triangles smaller than a patch (dense meshes)
+                          shoot together as one patch, within one material and 25 degrees of
+                          normal (default on)
   --hemicube N            hemicube resolution, 16..1024 (default 128)
   --rotate-hemicube on|off  turn the hemicube by a random angle each shot (default on: the
                           aliasing then averages out, 2.5x less error at N = 128)

@@ -77,6 +77,7 @@ bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSel
 MeshingOptions meshing_options(const SolverSettings& settings) {
   MeshingOptions meshing;
   meshing.max_edge = settings.max_edge;
+  meshing.gather_patches = settings.gather_patches;
   if (settings.patch_max_edge < 0.0) {
     meshing.patch_edge_ratio = 2.0;
   } else {
@@ -90,6 +91,8 @@ bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverS
     settings.max_edge = parse_positive(flag, arguments.value());
   } else if (flag == "--patch-max-edge") {
     settings.patch_max_edge = parse_double_in(flag, arguments.value(), 0.0, 1e300);
+  } else if (flag == "--gather-patches") {
+    settings.gather_patches = parse_switch(flag, arguments.value());
   } else if (flag == "--hemicube") {
     settings.hemicube = parse_int_in(flag, arguments.value(), 16, 1024);
   } else if (flag == "--rotate-hemicube") {

@@ -41,6 +41,8 @@ struct SolverSettings {
   // Patches shoot, elements receive. < 0: twice max_edge (chosen from the discretisation study
   // in BENCHMARKS.md); 0: every element is its own patch.
   double patch_max_edge = -1.0;
+  // Gather scene triangles smaller than a patch into patches (radiosity/mesh/patch_gathering.h).
+  bool gather_patches = true;
   int hemicube = 128;
   // Turn each hemicube by a random angle about the normal, so that its aliasing does not line
   // up from shot to shot (on by default from the accuracy bench in BENCHMARKS.md).

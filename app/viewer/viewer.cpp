@@ -311,6 +311,7 @@ void Viewer::draw_solver_panel() {
     settings_.patch_max_edge = patch_edge < 0.0f ? -1.0 : patch_edge;
     changed = true;
   }
+  changed |= ImGui::Checkbox("gather small triangles into patches", &settings_.gather_patches);
   int exponent = static_cast<int>(std::lround(std::log2(settings_.hemicube)));
   if (ImGui::SliderInt("hemicube", &exponent, 4, 10, "")) {
     settings_.hemicube = 1 << exponent;

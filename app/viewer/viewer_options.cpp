@@ -26,6 +26,8 @@ Solver (also in the window):
   --max-edge L        longest element edge in scene units (default 1/16 of the scene's size)
   --patch-max-edge L  longest patch edge: patches shoot, elements receive (default: twice the
                       max edge; 0: every element is its own patch)
+  --gather-patches on|off  small neighbouring scene triangles shoot together as one patch
+                      (default on)
   --hemicube N        hemicube resolution, 16..1024 (default 128)
   --rotate-hemicube on|off  a random turn of the hemicube each shot (default on)
   --overshoot on|off  overshooting (default on)

@@ -108,7 +108,8 @@ void SolverWorker::reset() {
 void SolverWorker::apply(const SolverSettings& settings) {
   post([this, settings] {
     const bool remesh = settings.max_edge != settings_.max_edge ||
-                        settings.patch_max_edge != settings_.patch_max_edge;
+                        settings.patch_max_edge != settings_.patch_max_edge ||
+                        settings.gather_patches != settings_.gather_patches;
     const bool new_form_factors = settings.hemicube != settings_.hemicube ||
                                   settings.overshoot != settings_.overshoot ||
                                   settings.rotate_hemicube != settings_.rotate_hemicube;

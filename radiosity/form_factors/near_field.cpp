@@ -21,10 +21,22 @@ NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSour
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     longest_edge_[e] = longest(mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2));
   }
+  // A gathered patch's size is its extent, the diagonal of its elements' bounding box.
   patch_longest_edge_.resize(mesh.patch_count());
   for (std::size_t p = 0; p < mesh.patch_count(); ++p) {
-    const auto& corners = mesh.patch_corners[p];
-    patch_longest_edge_[p] = longest(corners[0], corners[1], corners[2]);
+    if (!mesh.gathered(p)) {
+      const auto& corners = mesh.patch_corners[p];
+      patch_longest_edge_[p] = longest(corners[0], corners[1], corners[2]);
+      continue;
+    }
+    glm::dvec3 low(mesh.corner(mesh.patch_first_element[p], 0)), high(low);
+    for (std::uint32_t e = mesh.patch_first_element[p]; e < mesh.patch_first_element[p + 1]; ++e) {
+      for (int k = 0; k < 3; ++k) {
+        low = glm::min(low, mesh.corner(e, k));
+        high = glm::max(high, mesh.corner(e, k));
+      }
+    }
+    patch_longest_edge_[p] = glm::length(high - low);
   }
 }
 
@@ -94,18 +106,49 @@ double NearFieldCorrection::near_factor(std::uint32_t shooter, std::uint32_t rec
   return coincident_.own_share[receiver] * known.exact;
 }
 
+double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& to,
+                                         std::uint32_t receiver) const {
+  if (!mesh_.gathered(shooter)) {
+    const auto& patch = mesh_.patch_corners[shooter];
+    return triangle_form_factor(Triangle{patch[0], patch[1], patch[2]}, mesh_.patch_normal[shooter],
+                                to, mesh_.normal[receiver]);
+  }
+  // A gathered patch is the union of its elements: A_P F(P -> j) = sum over them of A_e F(e -> j).
+  // Its elements are small, so each one's factor is its centre's, point to area, except where
+  // the receiver is near enough for that to be off (the same reach as for a whole patch); a
+  // patch of many elements then costs few area-to-area integrals.
+  double weighted = 0.0;
+  for (std::uint32_t e = mesh_.patch_first_element[shooter];
+       e < mesh_.patch_first_element[shooter + 1]; ++e) {
+    if (e == receiver) continue;  // a flat element does not see itself
+    const glm::dvec3 offset = mesh_.centroid[receiver] - mesh_.centroid[e];
+    const double reach = reach_ * (longest_edge_[e] + longest_edge_[receiver]);
+    double factor = 0.0;
+    if (glm::dot(offset, offset) < reach * reach) {
+      const Triangle from{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
+      factor = triangle_form_factor(from, mesh_.normal[e], to, mesh_.normal[receiver]);
+    } else if (glm::dot(mesh_.normal[receiver], offset) < 0.0) {  // the receiver faces it
+      const std::vector<glm::dvec3> above =
+          clip_polygon_to_hemisphere(mesh_.centroid[e], mesh_.normal[e], to);
+      if (above.size() >= 3) {
+        factor = point_to_polygon_form_factor(mesh_.centroid[e], mesh_.normal[e], above);
+      }
+    }
+    weighted += mesh_.area[e] * factor;
+  }
+  return weighted / mesh_.patch_area[shooter];
+}
+
 const NearFieldCorrection::Known& NearFieldCorrection::exact(std::uint32_t shooter,
                                                              std::uint32_t receiver) {
   auto& known = known_[shooter];
   for (const Known& pair : known) {
     if (pair.receiver == receiver) return pair;
   }
-  const auto& patch = mesh_.patch_corners[shooter];
   const glm::dvec3 normal = mesh_.patch_normal[shooter];
   const Triangle to{mesh_.corner(receiver, 0), mesh_.corner(receiver, 1),
                     mesh_.corner(receiver, 2)};
-  const double factor = triangle_form_factor(Triangle{patch[0], patch[1], patch[2]}, normal, to,
-                                             mesh_.normal[receiver]);
+  const double factor = exact_factor(shooter, to, receiver);
   // From the hemicube's eye (less its hair of lift), over the part of the receiver above the
   // shooter's plane, and only where the receiver faces it.
   const glm::dvec3 eye = mesh_.patch_centroid[shooter];

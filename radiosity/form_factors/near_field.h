@@ -47,6 +47,8 @@ class NearFieldCorrection final : public FormFactorSource {
   void correct(std::uint32_t shooter, FormFactorRow& row);
   double near_factor(std::uint32_t shooter, std::uint32_t receiver, double measured);
   const Known& exact(std::uint32_t shooter, std::uint32_t receiver);
+  // F(shooter -> receiver), area to area, unoccluded; `to` is the receiver's triangle.
+  double exact_factor(std::uint32_t shooter, const Triangle& to, std::uint32_t receiver) const;
 
   const ElementMesh& mesh_;
   FormFactorSource& inner_;

@@ -285,6 +285,7 @@ RefinedMesh refine(const Scene& scene, const ElementMesh& mesh,
   out.patch_normal = mesh.patch_normal;
   out.patch_centroid = mesh.patch_centroid;
   out.patch_corners = mesh.patch_corners;
+  out.patch_gathered = mesh.patch_gathered;
   ElementAppender appender(scene, out, mesh.crease_angle_degrees, refiner.alive_count());
   refined.parent.reserve(refiner.alive_count());
   // An input element's pieces stay in its patch, and the input's patches are contiguous runs,

@@ -52,7 +52,9 @@ void reserve_elements(ElementMesh& mesh, std::size_t count) {
   mesh.element_patch.reserve(count);
 }
 
-void build_adjacency(ElementMesh& mesh) {
+}  // namespace
+
+void build_vertex_adjacency(ElementMesh& mesh) {
   mesh.vertex_element_offset.assign(mesh.vertex_count() + 1, 0);
   for (const auto& vertices : mesh.element_vertices) {
     for (std::uint32_t v : vertices) ++mesh.vertex_element_offset[v + 1];
@@ -69,8 +71,6 @@ void build_adjacency(ElementMesh& mesh) {
     }
   }
 }
-
-}  // namespace
 
 double share_of_source(const SubTriangle& piece) {
   const std::array<glm::dvec2, 3>& w = piece.weight;
@@ -194,7 +194,7 @@ void ElementAppender::add(std::size_t triangle, const SubTriangle& piece, std::u
 }
 
 void ElementAppender::finish() {
-  build_adjacency(mesh_);
+  build_vertex_adjacency(mesh_);
 }
 
 }  // namespace rad

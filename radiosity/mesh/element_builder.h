@@ -58,6 +58,9 @@ class VertexWelder {
   std::vector<std::uint32_t> next_at_same_key_;
 };
 
+// Fills vertex_element_offset and vertex_elements from element_vertices.
+void build_vertex_adjacency(ElementMesh& mesh);
+
 // Appends elements to a mesh, one piece at a time, patch by patch (the caller keeps each patch's
 // elements contiguous and fills the patch arrays); finish() builds the vertex adjacency.
 class ElementAppender {

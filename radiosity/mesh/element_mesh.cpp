@@ -8,6 +8,7 @@
 
 #include "radiosity/common/errors.h"
 #include "radiosity/mesh/element_builder.h"
+#include "radiosity/mesh/patch_gathering.h"
 
 namespace rad {
 
@@ -268,6 +269,7 @@ ElementMesh mesh_scene(const Scene& scene, const MeshingOptions& options) {
   }
   mesh.patch_first_element.push_back(static_cast<std::uint32_t>(mesh.area.size()));
   appender.finish();
+  if (options.gather_patches) gather_patches(mesh);
   return mesh;
 }
 

@@ -22,6 +22,9 @@ struct MeshingOptions {
   double patch_edge_ratio = 0.0;
   // Vertices weld across elements of one material whose normals differ by less than this angle.
   double crease_angle_degrees = 60.0;
+  // Two-level meshes: gather neighbouring scene triangles smaller than a patch into one patch
+  // (patch_gathering.h), so that a dense mesh does not cost one hemicube per triangle.
+  bool gather_patches = true;
 };
 
 struct ElementMesh {
@@ -53,8 +56,12 @@ struct ElementMesh {
   std::vector<double> patch_area;
   std::vector<glm::dvec3> patch_normal;
   std::vector<glm::dvec3> patch_centroid;
-  std::vector<std::array<glm::dvec3, 3>> patch_corners;  // counter-clockwise from the front
-  std::vector<std::uint32_t> patch_first_element;        // patch_count() + 1 entries
+  // A patch that is a piece of one scene triangle is that triangle, counter-clockwise from the
+  // front. A gathered one (patch_gathering.h) is several whole scene triangles; its corners are
+  // those of its element nearest patch_centroid, and the patch itself is the union of its elements.
+  std::vector<std::array<glm::dvec3, 3>> patch_corners;
+  std::vector<std::uint8_t> patch_gathered;        // 1 for a gathered patch; empty if none is
+  std::vector<std::uint32_t> patch_first_element;  // patch_count() + 1 entries
   std::vector<std::uint32_t> element_patch;
 
   double max_edge = 0.0;               // the bound the mesh was built with
@@ -67,6 +74,9 @@ struct ElementMesh {
   std::size_t vertex_count() const { return vertex_position.size(); }
   glm::dvec3 corner(std::size_t element, int k) const {
     return vertex_position[element_vertices[element][k]];
+  }
+  bool gathered(std::size_t patch) const {
+    return !patch_gathered.empty() && patch_gathered[patch] != 0;
   }
 };
 

@@ -34,6 +34,20 @@ inline void add_quad(Scene& scene, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm
   add_triangle(scene, a, c, d, material);
 }
 
+// The planar quad a-b-c-d cut into cells x cells smaller quads, as a dense export has it.
+inline void add_grid_quad(Scene& scene, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm::dvec3 d,
+                          std::uint32_t material, int cells) {
+  auto at = [&](int i, int j) {
+    const double s = double(i) / cells, t = double(j) / cells;
+    return (1 - s) * (1 - t) * a + s * (1 - t) * b + s * t * c + (1 - s) * t * d;
+  };
+  for (int i = 0; i < cells; ++i) {
+    for (int j = 0; j < cells; ++j) {
+      add_quad(scene, at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1), material);
+    }
+  }
+}
+
 // A unit square in the plane z = height spanning [0,1]^2 (times `size`), facing +z or -z.
 inline void add_square_z(Scene& scene, double height, bool facing_up, std::uint32_t material,
                          double size = 1.0) {
@@ -46,17 +60,18 @@ inline void add_square_z(Scene& scene, double height, bool facing_up, std::uint3
 }
 
 // The inside of an axis-aligned box: six faces facing inwards, one material each (or one for
-// all when the list has a single entry). Face order: -x, +x, -y, +y, -z, +z.
+// all when the list has a single entry). Face order: -x, +x, -y, +y, -z, +z. Each face is one
+// quad, or a grid of cells x cells.
 inline void add_box_inside(Scene& scene, glm::dvec3 low, glm::dvec3 high,
-                           const std::vector<std::uint32_t>& materials) {
+                           const std::vector<std::uint32_t>& materials, int cells = 1) {
   auto material = [&](int face) { return materials[materials.size() == 1 ? 0 : face]; };
   const double x0 = low.x, y0 = low.y, z0 = low.z, x1 = high.x, y1 = high.y, z1 = high.z;
-  add_quad(scene, {x0, y0, z0}, {x0, y1, z0}, {x0, y1, z1}, {x0, y0, z1}, material(0));
-  add_quad(scene, {x1, y0, z0}, {x1, y0, z1}, {x1, y1, z1}, {x1, y1, z0}, material(1));
-  add_quad(scene, {x0, y0, z0}, {x0, y0, z1}, {x1, y0, z1}, {x1, y0, z0}, material(2));
-  add_quad(scene, {x0, y1, z0}, {x1, y1, z0}, {x1, y1, z1}, {x0, y1, z1}, material(3));
-  add_quad(scene, {x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0}, material(4));
-  add_quad(scene, {x0, y0, z1}, {x0, y1, z1}, {x1, y1, z1}, {x1, y0, z1}, material(5));
+  add_grid_quad(scene, {x0, y0, z0}, {x0, y1, z0}, {x0, y1, z1}, {x0, y0, z1}, material(0), cells);
+  add_grid_quad(scene, {x1, y0, z0}, {x1, y0, z1}, {x1, y1, z1}, {x1, y1, z0}, material(1), cells);
+  add_grid_quad(scene, {x0, y0, z0}, {x0, y0, z1}, {x1, y0, z1}, {x1, y0, z0}, material(2), cells);
+  add_grid_quad(scene, {x0, y1, z0}, {x1, y1, z0}, {x1, y1, z1}, {x0, y1, z1}, material(3), cells);
+  add_grid_quad(scene, {x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0}, material(4), cells);
+  add_grid_quad(scene, {x0, y0, z1}, {x0, y1, z1}, {x1, y1, z1}, {x1, y0, z1}, material(5), cells);
 }
 
 // The outside of an axis-aligned box without its bottom (a block standing on a floor).

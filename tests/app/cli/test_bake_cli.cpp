@@ -168,8 +168,9 @@ TEST(BakeCli, AdaptiveRefinesWithinTheBudget) {
                                   "--element-budget 600");
   EXPECT_EQ(result.exit_code, 0) << result.err;
   EXPECT_NE(result.err.find("(adaptive: 484 -> "), std::string::npos) << result.err;
-  // The first mesh's patches (twice the max edge, the default) shoot in every pass.
-  EXPECT_NE(result.err.find("in 130 patches"), std::string::npos) << result.err;
+  // The first mesh's patches (twice the max edge, the default; the blocks' small faces gathered
+  // into one patch each, 130 without) shoot in every pass.
+  EXPECT_NE(result.err.find("in 124 patches"), std::string::npos) << result.err;
   std::ifstream rows(csv);
   const auto lines = std::count(std::istreambuf_iterator<char>(rows), {}, '\n');
   EXPECT_GT(lines, 484 + 1);

@@ -18,6 +18,7 @@
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/gl_solve.h"
 #include "tests/support/gl_test_context.h"
+#include "tests/support/scene_builder.h"
 
 namespace {
 
@@ -156,6 +157,47 @@ TEST(SolveGl, PatchesShootAndElementsReceiveInAFurnace) {
     EXPECT_NEAR(furnace.ledger.shot[c], furnace.ledger.received[c] + furnace.ledger.escaped[c],
                 1e-9 * furnace.ledger.shot[c]);
   }
+}
+
+TEST(SolveGl, GatheredPatchesKeepTheFurnaceForAFractionOfTheHemicubes) {
+  // A unit furnace whose faces are 16 x 16 grids of quads, as a dense export has them: 3,072
+  // triangles below the element size, gathered into patches (radiosity/mesh/patch_gathering.h)
+  // that shoot from one hemicube each. The energy budget closes, and B = 10 holds on average;
+  // single elements scatter by the hemicube's aliasing of receivers this small (a few pixels
+  // each), which the random rotation spreads over the shots: 2.5% at worst measured.
+  rad::Scene scene;
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                            {rad::test::add_material(scene, "furnace", dvec3(0.9))}, 16);
+  rad::MeshingOptions meshing;
+  meshing.max_edge = 0.1;
+  meshing.patch_edge_ratio = 2.0;
+  // Emitters are never gathered: the walls are lit after meshing, as if switched on then.
+  rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  for (auto& emission : mesh.emission) emission = dvec3(1.0);
+  ASSERT_EQ(mesh.element_count(), scene.triangle_count());
+  ASSERT_EQ(mesh.patch_count(), 6u * 64u) << "2 x 2 cells (0.18 across) a patch";
+  rad::test::shared_gl_context();
+  rad::gl::HemicubeOptions options;
+  options.resolution = 128;
+  options.random_rotation = true;
+  rad::gl::HemicubeFormFactors form_factors(mesh, options);
+  rad::ProgressiveSolver solver(mesh, form_factors, true);
+  rad::SolverOptions until;
+  until.stop_unshot = 1e-3;
+  ASSERT_EQ(solver.run(until), rad::StopReason::Converged);
+  EXPECT_LE(form_factors.hemicubes_rendered(), mesh.patch_count());
+  double worst = 0.0, mean = 0.0, area = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const double b = solver.radiosity_with_ambient()[e].x;
+    worst = std::max(worst, std::abs(b / 10.0 - 1.0));
+    mean += mesh.area[e] * b;
+    area += mesh.area[e];
+  }
+  RecordProperty("worst_relative_error", std::to_string(worst));
+  EXPECT_NEAR(mean / area / 10.0, 1.0, 0.002);
+  EXPECT_LT(worst, 0.04);
+  const rad::EnergyLedger& ledger = solver.ledger();
+  EXPECT_NEAR(ledger.shot.x, ledger.received.x + ledger.escaped.x, 1e-9 * ledger.shot.x);
 }
 
 TEST(SolveGl, PatchesGiveTheSingleLevelPictureForAFractionOfTheHemicubes) {

@@ -1,0 +1,214 @@
+#include "radiosity/mesh/patch_gathering.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "radiosity/mesh/element_builder.h"
+
+namespace rad {
+
+namespace {
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+struct Box {
+  glm::dvec3 low{std::numeric_limits<double>::infinity()};
+  glm::dvec3 high{-std::numeric_limits<double>::infinity()};
+
+  void add(const glm::dvec3& point) {
+    low = glm::min(low, point);
+    high = glm::max(high, point);
+  }
+  void add(const Box& other) {
+    low = glm::min(low, other.low);
+    high = glm::max(high, other.high);
+  }
+  double diagonal() const { return glm::length(high - low); }
+};
+
+// The patches worth gathering: a whole scene triangle each (its only patch) that emits nothing.
+// Emitters stay as they are: their first shots are the direct light, where the place a
+// hemicube stands shows most.
+std::vector<bool> gatherable_patches(const ElementMesh& mesh) {
+  std::uint32_t last_triangle = 0;
+  for (std::uint32_t t : mesh.element_source_triangle) last_triangle = std::max(last_triangle, t);
+  std::vector<std::uint32_t> patches_of_triangle(std::size_t(last_triangle) + 1, 0);
+  auto source = [&](std::size_t patch) {
+    return mesh.element_source_triangle[mesh.patch_first_element[patch]];
+  };
+  for (std::size_t p = 0; p < mesh.patch_count(); ++p) ++patches_of_triangle[source(p)];
+  std::vector<bool> whole(mesh.patch_count());
+  for (std::size_t p = 0; p < mesh.patch_count(); ++p) {
+    whole[p] = patches_of_triangle[source(p)] == 1;
+    for (std::uint32_t e = mesh.patch_first_element[p]; e < mesh.patch_first_element[p + 1]; ++e) {
+      if (mesh.emission[e] != glm::dvec3(0.0)) whole[p] = false;
+    }
+  }
+  return whole;
+}
+
+std::vector<Box> patch_boxes(const ElementMesh& mesh) {
+  std::vector<Box> boxes(mesh.patch_count());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    for (std::uint32_t v : mesh.element_vertices[e]) {
+      boxes[mesh.element_patch[e]].add(mesh.vertex_position[v]);
+    }
+  }
+  return boxes;
+}
+
+// Groups of patches, each the patches in the order they joined, the first its seed: a seed takes
+// in, breadth first, every whole-triangle patch that shares a vertex with the group (welded
+// vertices join one material across soft edges only), faces within the angle of the seed's
+// normal, and keeps the group's box within the bound.
+struct Groups {
+  std::vector<std::uint32_t> members;  // patch ids, group after group
+  std::vector<std::uint32_t> first;    // group g is members[first[g] .. first[g + 1])
+  std::size_t count() const { return first.size() - 1; }
+};
+
+Groups grow_groups(const ElementMesh& mesh) {
+  const std::vector<bool> whole = gatherable_patches(mesh);
+  const std::vector<Box> boxes = patch_boxes(mesh);
+  const double smallest_cosine = std::cos(glm::radians(kGatherAngleDegrees));
+  std::vector<bool> taken(mesh.patch_count(), false);
+  Groups groups;
+  for (std::uint32_t seed = 0; seed < mesh.patch_count(); ++seed) {
+    if (taken[seed]) continue;
+    groups.first.push_back(static_cast<std::uint32_t>(groups.members.size()));
+    groups.members.push_back(seed);
+    taken[seed] = true;
+    if (!whole[seed]) continue;
+    Box box = boxes[seed];
+    const glm::dvec3 normal = mesh.patch_normal[seed];
+    const std::uint32_t material = mesh.element_material[mesh.patch_first_element[seed]];
+    for (std::size_t next = groups.first.back(); next < groups.members.size(); ++next) {
+      const std::uint32_t patch = groups.members[next];
+      for (std::uint32_t e = mesh.patch_first_element[patch];
+           e < mesh.patch_first_element[patch + 1]; ++e) {
+        for (std::uint32_t v : mesh.element_vertices[e]) {
+          for (std::uint32_t k = mesh.vertex_element_offset[v];
+               k < mesh.vertex_element_offset[v + 1]; ++k) {
+            const std::uint32_t neighbour = mesh.vertex_elements[k];
+            const std::uint32_t candidate = mesh.element_patch[neighbour];
+            if (taken[candidate] || !whole[candidate] ||
+                mesh.element_material[neighbour] != material ||
+                glm::dot(mesh.patch_normal[candidate], normal) < smallest_cosine) {
+              continue;
+            }
+            Box grown = box;
+            grown.add(boxes[candidate]);
+            if (grown.diagonal() > mesh.patch_max_edge) continue;
+            box = grown;
+            taken[candidate] = true;
+            groups.members.push_back(candidate);
+          }
+        }
+      }
+    }
+  }
+  groups.first.push_back(static_cast<std::uint32_t>(groups.members.size()));
+  return groups;
+}
+
+template <typename T>
+void permute(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
+  if (values.empty()) return;
+  std::vector<T> permuted;
+  permuted.reserve(order.size());
+  for (std::uint32_t old : order) permuted.push_back(values[old]);
+  values.swap(permuted);
+}
+
+}  // namespace
+
+void gather_patches(ElementMesh& mesh) {
+  // Every element its own patch was asked for (a patch bound not above the element bound), even
+  // where the mesh came out with one element per patch only because its triangles are small.
+  if (!(mesh.patch_max_edge > mesh.max_edge)) return;
+  const Groups groups = grow_groups(mesh);
+  if (groups.count() == mesh.patch_count()) return;  // nothing to gather
+
+  // The elements in their new order: group after group, each member patch's run in turn.
+  std::vector<std::uint32_t> order;
+  order.reserve(mesh.element_count());
+  ElementMesh patches;  // the new patch arrays
+  for (std::size_t g = 0; g < groups.count(); ++g) {
+    patches.patch_first_element.push_back(static_cast<std::uint32_t>(order.size()));
+    for (std::uint32_t k = groups.first[g]; k < groups.first[g + 1]; ++k) {
+      const std::uint32_t patch = groups.members[k];
+      for (std::uint32_t e = mesh.patch_first_element[patch];
+           e < mesh.patch_first_element[patch + 1]; ++e) {
+        order.push_back(e);
+      }
+    }
+  }
+  patches.patch_first_element.push_back(static_cast<std::uint32_t>(order.size()));
+
+  for (std::size_t g = 0; g < groups.count(); ++g) {
+    const std::uint32_t seed = groups.members[groups.first[g]];
+    if (groups.first[g + 1] - groups.first[g] == 1) {
+      patches.patch_area.push_back(mesh.patch_area[seed]);
+      patches.patch_normal.push_back(mesh.patch_normal[seed]);
+      patches.patch_centroid.push_back(mesh.patch_centroid[seed]);
+      patches.patch_corners.push_back(mesh.patch_corners[seed]);
+      patches.patch_gathered.push_back(0);
+      continue;
+    }
+    double area = 0.0;
+    glm::dvec3 normal(0.0), centre(0.0);
+    const std::uint32_t first = patches.patch_first_element[g];
+    const std::uint32_t last = patches.patch_first_element[g + 1];
+    for (std::uint32_t k = first; k < last; ++k) {
+      const std::uint32_t e = order[k];
+      area += mesh.area[e];
+      normal += mesh.area[e] * mesh.normal[e];
+      centre += mesh.area[e] * mesh.centroid[e];
+    }
+    centre /= area;
+    std::uint32_t nearest = order[first];
+    for (std::uint32_t k = first; k < last; ++k) {
+      const glm::dvec3 offset = mesh.centroid[order[k]] - centre;
+      const glm::dvec3 best = mesh.centroid[nearest] - centre;
+      if (glm::dot(offset, offset) < glm::dot(best, best)) nearest = order[k];
+    }
+    // The centre itself where the patch is flat; on a curve it lies off the surface (inside a
+    // convex one), so it goes onto the plane of the element nearest it.
+    const glm::dvec3 on_surface =
+        centre -
+        glm::dot(centre - mesh.centroid[nearest], mesh.normal[nearest]) * mesh.normal[nearest];
+    patches.patch_area.push_back(area);
+    patches.patch_normal.push_back(glm::normalize(normal));
+    patches.patch_centroid.push_back(on_surface);
+    patches.patch_corners.push_back(
+        {mesh.corner(nearest, 0), mesh.corner(nearest, 1), mesh.corner(nearest, 2)});
+    patches.patch_gathered.push_back(1);
+  }
+
+  permute(mesh.area, order);
+  permute(mesh.normal, order);
+  permute(mesh.centroid, order);
+  permute(mesh.reflectance, order);
+  permute(mesh.emission, order);
+  permute(mesh.element_vertices, order);
+  permute(mesh.element_material, order);
+  permute(mesh.element_source_triangle, order);
+  permute(mesh.element_weights, order);
+  mesh.patch_area = std::move(patches.patch_area);
+  mesh.patch_normal = std::move(patches.patch_normal);
+  mesh.patch_centroid = std::move(patches.patch_centroid);
+  mesh.patch_corners = std::move(patches.patch_corners);
+  mesh.patch_gathered = std::move(patches.patch_gathered);
+  mesh.patch_first_element = std::move(patches.patch_first_element);
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    for (std::uint32_t e = mesh.patch_first_element[p]; e < mesh.patch_first_element[p + 1]; ++e) {
+      mesh.element_patch[e] = p;
+    }
+  }
+  build_vertex_adjacency(mesh);
+}
+
+}  // namespace rad

@@ -1,0 +1,166 @@
+// Patches gathered from scene triangles smaller than a patch (radiosity/mesh/patch_gathering.h):
+// dense meshes get patches of about the patch size, within one material, one side of a crease
+// and the size bound, with every element and its area kept; meshes of large triangles are left
+// exactly as they were.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/mesh/patch_gathering.h"
+#include "tests/support/mesh_checks.h"
+#include "tests/support/scene_builder.h"
+
+namespace rad {
+namespace {
+
+using glm::dvec3;
+
+// The inside of a unit box, each face a grid of 30 x 30 quads: 10,800 triangles of 1/30.
+Scene dense_box(int cells = 30) {
+  Scene scene;
+  test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                       {test::add_material(scene, "wall", dvec3(0.5))}, cells);
+  return scene;
+}
+
+// A closed cylinder wall of `segments` facets around the z axis, each facet `rings` quads high,
+// facing inwards.
+Scene cylinder(int segments, int rings) {
+  Scene scene;
+  const auto material = test::add_material(scene, "wall", dvec3(0.5));
+  for (int s = 0; s < segments; ++s) {
+    const double a0 = 2.0 * std::numbers::pi * s / segments;
+    const double a1 = 2.0 * std::numbers::pi * (s + 1) / segments;
+    const dvec3 p0(std::cos(a0), std::sin(a0), 0.0), p1(std::cos(a1), std::sin(a1), 0.0);
+    test::add_grid_quad(scene, p1, p0, p0 + dvec3(0, 0, 1), p1 + dvec3(0, 0, 1), material, rings);
+  }
+  return scene;
+}
+
+MeshingOptions two_level(double max_edge, bool gather = true) {
+  MeshingOptions options;
+  options.max_edge = max_edge;
+  options.patch_edge_ratio = 2.0;
+  options.gather_patches = gather;
+  return options;
+}
+
+// What every patch of a gathered mesh must be: a contiguous run of one material whose area is
+// its elements', within the size bound across, its faces within the gathering angle of its
+// first one, and (gathered) standing in the plane of one of its own elements.
+void expect_well_formed_patches(const ElementMesh& mesh) {
+  ASSERT_EQ(mesh.patch_first_element.size(), mesh.patch_count() + 1);
+  ASSERT_EQ(mesh.patch_first_element.back(), mesh.element_count());
+  const double smallest_cosine = std::cos(glm::radians(kGatherAngleDegrees)) - 1e-12;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    const std::uint32_t first = mesh.patch_first_element[p], last = mesh.patch_first_element[p + 1];
+    ASSERT_LT(first, last) << "patch " << p;
+    double area = 0.0;
+    dvec3 low(mesh.corner(first, 0)), high(low);
+    bool stands_on_an_element = false;
+    for (std::uint32_t e = first; e < last; ++e) {
+      ASSERT_EQ(mesh.element_patch[e], p);
+      ASSERT_EQ(mesh.element_material[e], mesh.element_material[first]) << "patch " << p;
+      ASSERT_GE(glm::dot(mesh.normal[e], mesh.normal[first]), smallest_cosine) << "patch " << p;
+      area += mesh.area[e];
+      for (int k = 0; k < 3; ++k) {
+        low = glm::min(low, mesh.corner(e, k));
+        high = glm::max(high, mesh.corner(e, k));
+      }
+      stands_on_an_element |=
+          std::abs(glm::dot(mesh.patch_centroid[p] - mesh.centroid[e], mesh.normal[e])) < 1e-12;
+    }
+    EXPECT_NEAR(mesh.patch_area[p], area, 1e-12 * area) << "patch " << p;
+    if (mesh.gathered(p)) {
+      EXPECT_LE(glm::length(high - low), mesh.patch_max_edge * (1 + 1e-12)) << "patch " << p;
+      EXPECT_TRUE(stands_on_an_element) << "patch " << p;
+      EXPECT_NEAR(glm::length(mesh.patch_normal[p]), 1.0, 1e-12);
+    }
+  }
+}
+
+// The elements' centroids, sorted: the same set of elements whatever their order.
+std::vector<std::array<double, 3>> sorted_centroids(const ElementMesh& mesh) {
+  std::vector<std::array<double, 3>> centroids;
+  for (const dvec3& c : mesh.centroid) centroids.push_back({c.x, c.y, c.z});
+  std::sort(centroids.begin(), centroids.end());
+  return centroids;
+}
+
+TEST(PatchGathering, ADenseBoxGetsPatchesOfAboutThePatchSize) {
+  const Scene scene = dense_box();
+  const ElementMesh gathered = mesh_scene(scene, two_level(0.1));
+  const ElementMesh separate = mesh_scene(scene, two_level(0.1, false));
+  ASSERT_EQ(separate.patch_count(), scene.triangle_count()) << "one patch per small triangle";
+  ASSERT_EQ(gathered.element_count(), separate.element_count());
+  // A face of 1 x 1 in patches at most 0.2 across: at least 25 a face; boxes of whole grid cells
+  // 0.2 across hold 4 x 4 cells at most, so about 56 a face.
+  EXPECT_LT(gathered.patch_count(), 6u * 120u);
+  EXPECT_GE(gathered.patch_count(), 6u * 25u);
+  expect_well_formed_patches(gathered);
+  EXPECT_EQ(sorted_centroids(gathered), sorted_centroids(separate));
+  EXPECT_EQ(gathered.vertex_position, separate.vertex_position) << "vertices untouched";
+  EXPECT_EQ(test::count_cracks(gathered), 0u);
+  double total = 0.0;
+  for (double a : gathered.patch_area) total += a;
+  EXPECT_NEAR(total, 6.0, 1e-12);
+  // The vertex adjacency follows the elements to their new places.
+  for (std::uint32_t v = 0; v < gathered.vertex_count(); ++v) {
+    for (std::uint32_t k = gathered.vertex_element_offset[v];
+         k < gathered.vertex_element_offset[v + 1]; ++k) {
+      const auto& corners = gathered.element_vertices[gathered.vertex_elements[k]];
+      ASSERT_NE(std::find(corners.begin(), corners.end(), v), corners.end()) << "vertex " << v;
+    }
+  }
+}
+
+TEST(PatchGathering, NoPatchCrossesACreaseOrAMaterial) {
+  // Walls meet at 90 degrees: no patch may take faces of two walls; a chequered floor of two
+  // materials keeps them apart too.
+  Scene scene = dense_box(20);
+  const auto black = test::add_material(scene, "black", dvec3(0.0));
+  for (std::size_t t = 0; t < scene.triangle_count(); t += 4) scene.triangle_material[t] = black;
+  const ElementMesh mesh = mesh_scene(scene, two_level(0.1));
+  expect_well_formed_patches(mesh);
+  EXPECT_LT(mesh.patch_count(), scene.triangle_count() / 2);
+}
+
+TEST(PatchGathering, ACurveIsGatheredWithinTheAngle) {
+  // 64 facets around: 5.6 degrees each, so a patch may take up to four on either side of its
+  // first, but never more than 25 degrees of turn.
+  const Scene scene = cylinder(64, 20);
+  const ElementMesh mesh = mesh_scene(scene, two_level(0.12));
+  expect_well_formed_patches(mesh);
+  EXPECT_LT(mesh.patch_count(), scene.triangle_count() / 4);
+  // A coarse polygon: 8 facets, 45 degrees apart, never share a patch.
+  const ElementMesh octagon = mesh_scene(cylinder(8, 20), two_level(0.12));
+  expect_well_formed_patches(octagon);
+}
+
+TEST(PatchGathering, LargeTrianglesAreLeftExactlyAsTheyWere) {
+  Scene scene;
+  test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                       {test::add_material(scene, "wall", dvec3(0.5))});
+  const ElementMesh gathered = mesh_scene(scene, two_level(0.1));
+  const ElementMesh separate = mesh_scene(scene, two_level(0.1, false));
+  EXPECT_TRUE(gathered.patch_gathered.empty());
+  EXPECT_EQ(gathered.centroid, separate.centroid);
+  EXPECT_EQ(gathered.element_patch, separate.element_patch);
+  EXPECT_EQ(gathered.patch_centroid, separate.patch_centroid);
+  EXPECT_EQ(gathered.patch_corners, separate.patch_corners);
+}
+
+TEST(PatchGathering, ASingleLevelMeshKeepsAPatchPerElement) {
+  MeshingOptions options = two_level(0.1);
+  options.patch_edge_ratio = 0.0;
+  const ElementMesh mesh = mesh_scene(dense_box(10), options);
+  EXPECT_TRUE(mesh.single_level());
+}
+
+}  // namespace
+}  // namespace rad
