@@ -12,6 +12,7 @@
 #include "radiosity/output/vertex_colors.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
 #include "renderer/lights/light_buffers.h"
+#include "renderer/lights/sky.h"
 
 namespace rad::app {
 namespace {
@@ -48,6 +49,9 @@ struct SolverWorker::Solve {
   std::unique_ptr<gl::HemicubeFormFactors> form_factors;
   std::unique_ptr<DriverLockedRows> locked_rows;  // what the solver and the sky ask for rows
   std::vector<glm::dvec3> light_irradiance;       // from the scene's punctual lights, per element
+  // The part of each element's hemisphere that sees the sky (gl::sky_fractions), on a mesh of
+  // many patches: computed once per mesh at the first sky, so a sky edit renders nothing.
+  std::vector<double> sky_fractions;
   std::unique_ptr<ProgressiveSolver> solver;
 };
 
@@ -213,6 +217,7 @@ void SolverWorker::rebuild(bool remesh) {
     const auto warnings = clamp_reflectance(*mesh, solve.scene->materials);
     if (!warnings.empty()) message_ = warnings.front();
     solve.mesh = std::move(mesh);
+    solve.sky_fractions.clear();
   }
   gl::HemicubeOptions hemicube;
   hemicube.resolution = settings_.hemicube;
@@ -231,13 +236,23 @@ void SolverWorker::relight() {
   Solve& solve = *solve_;
   const std::uint64_t hemicubes_before = solve.form_factors->hemicubes_rendered();
   std::vector<glm::dvec3> irradiance = solve.light_irradiance;
-  if (sky_) add_sky_irradiance(*solve.mesh, *sky_, *solve.locked_rows, irradiance);
+  if (sky_ && gl::sky_from_rows(*solve.mesh)) {
+    add_sky_irradiance(*solve.mesh, *sky_, *solve.locked_rows, irradiance);
+  } else if (sky_) {
+    if (solve.sky_fractions.empty()) {
+      // The passes are GL work outside the rows: the whole sky under one hold of the lock, as
+      // the lights' passes are.
+      const auto lock = DriverLock::hold();
+      solve.sky_fractions = gl::sky_fractions(*solve.mesh);
+    }
+    gl::add_sky_fractions(*sky_, solve.sky_fractions, irradiance);
+  }
   if (!any_nonzero(solve.mesh->emission) && !any_nonzero(irradiance)) {
     message_ = "nothing lights the scene now; turn on the sky or give a material an emission";
     state_ = WorkerState::Paused;
     if (solve.solver) return;  // keep showing the last solution
   }
-  // The sky's rows stay in the cache: the solve renders hemicubes only for the rest.
+  // A sky from rows leaves them in the cache: the solve renders hemicubes only for the rest.
   solve.solver = std::make_unique<ProgressiveSolver>(*solve.mesh, *solve.locked_rows,
                                                      settings_.overshoot, std::move(irradiance));
   hemicubes_at_reset_ = hemicubes_before;

@@ -144,12 +144,14 @@ void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size)
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-void LightBuffers::read_back(int width, int height, bool with_depth) {
+void LightBuffers::read_back(int width, int height, bool with_items, bool with_depth) {
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  items_.resize(pixels);
   glBindFramebuffer(GL_FRAMEBUFFER, target_->framebuffer());
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, items_.data());
+  if (with_items) {
+    items_.resize(pixels);
+    glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, items_.data());
+  }
   if (with_depth) {
     depths_.resize(pixels);
     glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depths_.data());
@@ -167,7 +169,7 @@ void LightBuffers::add_point_flux(glm::dvec3 position, const Intensity& intensit
     const glm::dvec3 forward = turned(kCubeFaces[f].first), up = turned(kCubeFaces[f].second);
     draw(face_view_projection(forward, up, eye, near), static_cast<int>(f) * n, 0, n);
   }
-  read_back(6 * n, n, true);
+  read_back(6 * n, n, true, true);
 
   const double pixel = 2.0 / n;
   const std::size_t stride = 6 * static_cast<std::size_t>(n);
@@ -192,42 +194,49 @@ void LightBuffers::add_point_flux(glm::dvec3 position, const Intensity& intensit
   }
 }
 
-void LightBuffers::add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminance,
-                                     std::vector<glm::dvec3>& flux) {
+ParallelView LightBuffers::render_parallel(glm::dvec3 direction, bool items, bool depths) {
   const int m = options_.parallel_resolution;
-  const glm::dvec3 forward = glm::normalize(direction);
-  const glm::dvec3 up = perpendicular(forward);
-  const glm::dvec3 right = glm::cross(forward, up);
+  ParallelView view;
+  view.forward = glm::normalize(direction);
+  view.up = perpendicular(view.forward);
+  view.right = glm::cross(view.forward, view.up);
   // The bounds' extent across the beam and along it, in the light's frame.
   glm::dvec3 low(INFINITY), high(-INFINITY);
   for (int corner = 0; corner < 8; ++corner) {
     const glm::dvec3 p((corner & 1) ? high_.x : low_.x, (corner & 2) ? high_.y : low_.y,
                        (corner & 4) ? high_.z : low_.z);
-    const glm::dvec3 q(glm::dot(right, p), glm::dot(up, p), glm::dot(forward, p));
+    const glm::dvec3 q(glm::dot(view.right, p), glm::dot(view.up, p), glm::dot(view.forward, p));
     low = glm::min(low, q);
     high = glm::max(high, q);
   }
   const glm::dvec3 size = high - low;
   // A square view a little wider than the scene, so that nothing lies on its edge.
   const double margin = 1e-3 * std::max({size.x, size.y, size.z, 1e-30});
-  const double half = 0.5 * std::max(size.x, size.y) + margin;
-  const glm::dvec2 centre = 0.5 * glm::dvec2(low.x + high.x, low.y + high.y);
-  const double depth_low = low.z - margin, depth_span = size.z + 2 * margin;
+  view.half = 0.5 * std::max(size.x, size.y) + margin;
+  view.centre = 0.5 * glm::dvec2(low.x + high.x, low.y + high.y);
+  view.depth_low = low.z - margin;
+  view.depth_span = size.z + 2 * margin;
   // Rows: x = (right . p - centre) / half, y likewise along up; depth from 1 at the light's
   // side of the bounds to 0 at the far side (reversed, like the cube); w = 1.
   glm::dmat4 clip_from_mesh(0.0);
   for (int c = 0; c < 3; ++c) {
-    clip_from_mesh[c][0] = right[c] / half;
-    clip_from_mesh[c][1] = up[c] / half;
-    clip_from_mesh[c][2] = -forward[c] / depth_span;
+    clip_from_mesh[c][0] = view.right[c] / view.half;
+    clip_from_mesh[c][1] = view.up[c] / view.half;
+    clip_from_mesh[c][2] = -view.forward[c] / view.depth_span;
   }
-  clip_from_mesh[3] =
-      glm::dvec4(-centre.x / half, -centre.y / half, 1.0 + depth_low / depth_span, 1.0);
+  clip_from_mesh[3] = glm::dvec4(-view.centre.x / view.half, -view.centre.y / view.half,
+                                 1.0 + view.depth_low / view.depth_span, 1.0);
   clear();
   draw(glm::mat4(clip_from_mesh), 0, 0, m);
-  read_back(m, m, false);
+  read_back(m, m, items, depths);
+  ++parallel_passes_;
+  return view;
+}
 
-  const double pixel_side = 2.0 * half / m;
+void LightBuffers::add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminance,
+                                     std::vector<glm::dvec3>& flux) {
+  const ParallelView view = render_parallel(direction, true, false);
+  const double pixel_side = 2.0 * view.half / options_.parallel_resolution;
   const glm::dvec3 per_pixel = illuminance * (pixel_side * pixel_side);
   for (const std::uint32_t item : items_) {
     if (item != 0 && item != kBackFaceItem) flux[item - 1] += per_pixel;
@@ -237,13 +246,19 @@ void LightBuffers::add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminanc
 std::vector<glm::dvec3> direct_irradiance(const ElementMesh& mesh,
                                           const std::vector<PunctualLight>& lights,
                                           std::optional<glm::dvec3> sky, FormFactorSource& rows,
-                                          const LightBufferOptions& options) {
+                                          const LightBufferOptions& options,
+                                          const SkyOptions& sky_options) {
   std::vector<glm::dvec3> irradiance(mesh.element_count(), glm::dvec3(0.0));
   if (!lights.empty()) {
     LightBuffers buffers(mesh, options);
     irradiance = light_irradiance(mesh, lights, buffers);
   }
-  if (sky) add_sky_irradiance(mesh, *sky, rows, irradiance);
+  if (!sky || *sky == glm::dvec3(0.0)) return irradiance;
+  if (sky_from_rows(mesh, sky_options)) {
+    add_sky_irradiance(mesh, *sky, rows, irradiance);
+  } else {
+    add_sky_fractions(*sky, sky_fractions(mesh, sky_options), irradiance);
+  }
   return irradiance;
 }
 

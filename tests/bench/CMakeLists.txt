@@ -9,3 +9,8 @@ target_compile_definitions(bench_hemicube PRIVATE RADIOSITY_ASSETS_DIR="${PROJEC
 radiosity_add_executable(radiosity-bench radiosity_bench.cpp)
 target_link_libraries(radiosity-bench PRIVATE radiosity_cli radiosity_hemicube radiosity_solve
                                               radiosity_gltf)
+
+# The sky by parallel passes against closed forms and the hemicube sky (BENCHMARKS.md, "The sky
+# by parallel passes").
+radiosity_add_executable(bench_sky bench_sky.cpp)
+target_link_libraries(bench_sky PRIVATE radiosity_light_buffers radiosity_gltf)

@@ -21,6 +21,7 @@
 #include "radiosity/solve/progressive_solver.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
 #include "renderer/lights/light_buffers.h"
+#include "renderer/lights/sky.h"
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/gl_test_context.h"
 #include "tests/support/scene_builder.h"
@@ -53,14 +54,26 @@ rad::PunctualLight point_light(dvec3 position, double intensity) {
   return light;
 }
 
+// The sky's two methods (renderer/lights/sky.h): the patches' hemicube rows, and parallel passes.
+enum class SkyMethod { Rows, Passes };
+
+rad::gl::SkyOptions sky_options(SkyMethod method,
+                                int directions = rad::gl::SkyOptions{}.directions) {
+  rad::gl::SkyOptions options;
+  options.directions = directions;
+  options.row_patches = method == SkyMethod::Rows ? SIZE_MAX : 0;
+  return options;
+}
+
 std::vector<dvec3> irradiance_of(const rad::ElementMesh& mesh,
                                  const std::vector<rad::PunctualLight>& lights,
-                                 std::optional<dvec3> sky = std::nullopt) {
+                                 std::optional<dvec3> sky = std::nullopt,
+                                 SkyMethod method = SkyMethod::Rows) {
   rad::test::shared_gl_context();
   rad::gl::HemicubeOptions options;
   options.resolution = 128;
   rad::gl::HemicubeFormFactors rows(mesh, options);
-  return rad::gl::direct_irradiance(mesh, lights, sky, rows);
+  return rad::gl::direct_irradiance(mesh, lights, sky, rows, {}, sky_options(method));
 }
 
 // The mean of f over the element: the centroid rule on 4^5 congruent sub-triangles.
@@ -308,7 +321,10 @@ TEST(Sky, AnUnoccludedSurfaceReceivesExactlyTheSky) {
   const rad::Scene scene = floor_scene(2.0);
   const rad::ElementMesh mesh = mesh_of(scene, 0.5);
   const dvec3 sky(1.0, 0.5, 2.0);
-  for (const dvec3& h : irradiance_of(mesh, {}, sky)) ASSERT_EQ(h, sky);
+  for (const SkyMethod method : {SkyMethod::Rows, SkyMethod::Passes}) {
+    // Passes: the ratio estimator makes it exact whatever K, grazing directions included.
+    for (const dvec3& h : irradiance_of(mesh, {}, sky, method)) ASSERT_EQ(h, sky);
+  }
 }
 
 TEST(Sky, TheFloorUnderABlockSeesNoSkyThroughTheBlocksInside) {
@@ -319,30 +335,30 @@ TEST(Sky, TheFloorUnderABlockSeesNoSkyThroughTheBlocksInside) {
   rad::test::add_block_outside(scene, dvec3(-1.0, -0.8, 0.0), dvec3(0.6, 1.0, 0.8), block);
   const rad::ElementMesh mesh = mesh_of(scene, 0.3);
   const dvec3 sky(1.0);
-  const std::vector<dvec3> irradiance = irradiance_of(mesh, {}, sky);
-  int under = 0;
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    if (mesh.element_material[e] != 0) continue;  // the floor
-    int corners_under = 0;
-    for (int k = 0; k < 3; ++k) {
-      const dvec3 p = mesh.corner(e, k);
-      corners_under += p.x > -1.0 && p.x < 0.6 && p.y > -0.8 && p.y < 1.0;
+  for (const SkyMethod method : {SkyMethod::Rows, SkyMethod::Passes}) {
+    SCOPED_TRACE(method == SkyMethod::Rows ? "rows" : "passes");
+    const std::vector<dvec3> irradiance = irradiance_of(mesh, {}, sky, method);
+    int under = 0;
+    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+      if (mesh.element_material[e] != 0) continue;  // the floor
+      int corners_under = 0;
+      for (int k = 0; k < 3; ++k) {
+        const dvec3 p = mesh.corner(e, k);
+        corners_under += p.x > -1.0 && p.x < 0.6 && p.y > -0.8 && p.y < 1.0;
+      }
+      if (corners_under == 3) {
+        ++under;
+        EXPECT_LT(irradiance[e].x, 1e-3) << "floor element " << e << " under the block";
+      } else if (corners_under == 0) {
+        EXPECT_GT(irradiance[e].x, 0.3) << "floor element " << e << " beside the block";
+      }
     }
-    if (corners_under == 3) {
-      ++under;
-      EXPECT_LT(irradiance[e].x, 1e-3) << "floor element " << e << " under the block";
-    } else if (corners_under == 0) {
-      EXPECT_GT(irradiance[e].x, 0.3) << "floor element " << e << " beside the block";
-    }
+    EXPECT_GT(under, 4);
   }
-  EXPECT_GT(under, 4);
 }
 
-TEST(Sky, FloorOfAnOpenBoxSeesTheSkyThroughItsOpening) {
-  // A unit floor (rho = 0.5) at the bottom of an open-topped unit box with black walls: the
-  // floor sees the sky only through the opening, so its mean irradiance is S F with F the
-  // parallel-plate form factor to the opening (Howell C-11), and since the walls reflect
-  // nothing and the floor cannot see itself, its mean radiosity stays rho S F.
+// A unit floor (rho = 0.5) at the bottom of an open-topped unit box with black walls.
+rad::Scene open_box() {
   rad::Scene scene;
   const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
   const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
@@ -350,19 +366,29 @@ TEST(Sky, FloorOfAnOpenBoxSeesTheSkyThroughItsOpening) {
                             {black, black, black, black, floor, black});
   scene.triangle_material.resize(10);  // drop the lid (the last face, two triangles)
   scene.corner_position.resize(30);
-  const rad::ElementMesh mesh = mesh_of(scene, 0.1);
+  return scene;
+}
+
+// Solves the open box under `sky` by `method` and checks the floor's mean radiosity against
+// rho S F, within `tolerance`. Returns the hemicubes the solve rendered beyond the sky's.
+std::uint64_t check_open_box(SkyMethod method, int directions, double tolerance) {
+  // The floor sees the sky only through the opening, so its mean irradiance is S F with F the
+  // parallel-plate form factor to the opening (Howell C-11), and since the walls reflect
+  // nothing and the floor cannot see itself, its mean radiosity stays rho S F.
+  const rad::ElementMesh mesh = mesh_of(open_box(), 0.1);
+  const std::uint32_t floor = 1;
   rad::test::shared_gl_context();
   rad::gl::HemicubeOptions options;
   options.resolution = 128;
   rad::gl::HemicubeFormFactors rows(mesh, options);
   const dvec3 sky(1.0, 2.0, 0.5);
-  const std::vector<dvec3> irradiance = rad::gl::direct_irradiance(mesh, {}, sky, rows);
+  const std::vector<dvec3> irradiance =
+      rad::gl::direct_irradiance(mesh, {}, sky, rows, {}, sky_options(method, directions));
   const std::uint64_t hemicubes = rows.hemicubes_rendered();
   rad::ProgressiveSolver solver(mesh, rows, true, irradiance);
   rad::SolverOptions until;
   until.stop_unshot = 1e-6;
   EXPECT_EQ(solver.run(until), rad::StopReason::Converged);
-  EXPECT_EQ(rows.hemicubes_rendered(), hemicubes) << "the solve reuses the sky's rows";
   dvec3 floor_power(0.0);
   double floor_area = 0.0;
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
@@ -372,9 +398,58 @@ TEST(Sky, FloorOfAnOpenBoxSeesTheSkyThroughItsOpening) {
   }
   const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
   for (int c = 0; c < 3; ++c) {
-    // The hemicube's form factors, as in SolveGl.ParallelSquaresReceiveTheirFormFactor.
-    EXPECT_NEAR(floor_power[c] / floor_area / (0.5 * sky[c] * f), 1.0, 0.004) << "channel " << c;
+    EXPECT_NEAR(floor_power[c] / floor_area / (0.5 * sky[c] * f), 1.0, tolerance)
+        << "channel " << c;
   }
+  return rows.hemicubes_rendered() - hemicubes;
+}
+
+TEST(Sky, FloorOfAnOpenBoxSeesTheSkyThroughItsOpening) {
+  // From the rows: the hemicube's form factors, as in
+  // SolveGl.ParallelSquaresReceiveTheirFormFactor.
+  EXPECT_EQ(check_open_box(SkyMethod::Rows, 0, 0.004), 0u) << "the solve reuses the sky's rows";
+  // By parallel passes the floor's mean is a quadrature over the K directions, whose error
+  // depends on how the set is turned: measured at K = 512 (bench_sky, BENCHMARKS.md), -0.08% for
+  // seed 1, 0.18% RMS and 0.38% at worst over seeds 1..8. At the default K = 128 it is 1.5%
+  // here, 0.95% RMS.
+  check_open_box(SkyMethod::Passes, 512, 0.004);
+}
+
+TEST(Sky, ParallelPassesCostKWhateverTheElementCount) {
+  // One pass per direction, of the whole scene, for 32 elements as for 20,000.
+  rad::test::shared_gl_context();
+  rad::gl::SkyOptions options;
+  options.directions = 48;
+  std::vector<std::size_t> elements;
+  for (const double edge : {0.5, 0.02}) {
+    const rad::ElementMesh mesh = mesh_of(floor_scene(2.0), edge);
+    std::uint64_t passes = 0;
+    const std::vector<double> fractions = rad::gl::sky_fractions(mesh, options, &passes);
+    EXPECT_EQ(passes, 48u) << mesh.element_count() << " elements";
+    for (const double f : fractions) ASSERT_EQ(f, 1.0);
+    elements.push_back(mesh.element_count());
+  }
+  EXPECT_GT(elements[1], 100 * elements[0]);
+}
+
+TEST(Sky, ParallelPassesAreTheSameForASeedAndTurnWithIt) {
+  rad::test::shared_gl_context();
+  const rad::ElementMesh mesh = mesh_of(open_box(), 0.1);
+  rad::gl::SkyOptions options;
+  options.directions = 64;
+  const std::vector<double> first = rad::gl::sky_fractions(mesh, options);
+  EXPECT_EQ(rad::gl::sky_fractions(mesh, options), first);
+  options.seed = 2;
+  EXPECT_NE(rad::gl::sky_fractions(mesh, options), first);
+  // The directions themselves: unit, and spread evenly (their mean is near the centre).
+  const std::vector<dvec3> directions = rad::gl::sky_directions(512, 7);
+  dvec3 mean(0.0);
+  for (const dvec3& w : directions) {
+    ASSERT_NEAR(glm::length(w), 1.0, 1e-12);
+    mean += w / 512.0;
+  }
+  EXPECT_LT(glm::length(mean), 1e-2);
+  EXPECT_EQ(rad::gl::sky_directions(512, 7), directions);
 }
 
 TEST(Lights, LoadedFromTheGltfExtensionWithItsDefaults) {

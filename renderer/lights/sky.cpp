@@ -1,0 +1,159 @@
+#include "renderer/lights/sky.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "radiosity/common/errors.h"
+#include "radiosity/form_factors/coincident_faces.h"
+#include "renderer/lights/light_buffers.h"
+
+namespace rad::gl {
+
+namespace {
+
+// A uniform double in [0, 1) from the generator's 53 high bits: the same on every library, as
+// std::uniform_real_distribution is not.
+double uniform(std::mt19937_64& random) {
+  return static_cast<double>(random() >> 11) * 0x1.0p-53;
+}
+
+// Where an element samples the depth maps, as barycentric weights: its centroid, or the three
+// points of the symmetric degree-2 rule (2/3 towards each corner's side), which keep clear of
+// the element's edges, where a neighbour's pixel could stand in for its own.
+constexpr std::array<glm::dvec3, 1> kCentroid = {{{1.0 / 3, 1.0 / 3, 1.0 / 3}}};
+constexpr std::array<glm::dvec3, 3> kThreePoints = {{
+    {2.0 / 3, 1.0 / 6, 1.0 / 6},
+    {1.0 / 6, 2.0 / 3, 1.0 / 6},
+    {1.0 / 6, 1.0 / 6, 2.0 / 3},
+}};
+
+// Depth maps are float: the vertices reach the rasteriser rounded to 2^-24 of their size and
+// the depths are stored so. This margin (in the map's depth range) is far above that rounding
+// and far below any real gap between an element and what hides it.
+constexpr double kDepthBias = 1e-5;
+
+void check(bool ok, const std::string& what) {
+  if (!ok) throw InputError("sky: " + what);
+}
+
+}  // namespace
+
+std::vector<glm::dvec3> sky_directions(int count, std::uint64_t seed) {
+  std::mt19937_64 random(seed);
+  // Shoemake's uniform random rotation from three uniforms.
+  const double u1 = uniform(random), u2 = uniform(random), u3 = uniform(random);
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  const glm::dquat turn(
+      std::sqrt(u1) * std::cos(kTwoPi * u3), std::sqrt(1.0 - u1) * std::sin(kTwoPi * u2),
+      std::sqrt(1.0 - u1) * std::cos(kTwoPi * u2), std::sqrt(u1) * std::sin(kTwoPi * u3));
+  const glm::dmat3 rotation = glm::mat3_cast(glm::normalize(turn));
+  // The golden angle between successive points, each on its own band of equal area.
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  std::vector<glm::dvec3> directions(static_cast<std::size_t>(std::max(count, 0)));
+  for (int i = 0; i < count; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / count;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = golden * i;
+    directions[i] = glm::normalize(rotation * glm::dvec3(r * std::cos(phi), r * std::sin(phi), z));
+  }
+  return directions;
+}
+
+std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& options,
+                                  std::uint64_t* passes) {
+  check(options.directions >= 1 && options.directions <= 65536,
+        "the number of directions " + std::to_string(options.directions) + " is outside 1..65536");
+  check(options.samples == 1 || options.samples == 3,
+        "samples per element must be 1 or 3, not " + std::to_string(options.samples));
+  const std::size_t count = mesh.element_count();
+  std::vector<double> seen(count, 0.0), weight(count, 0.0);
+  if (count == 0) return seen;
+  // A small cube resolution keeps the buffers' atlas to the one depth map.
+  LightBufferOptions buffer_options;
+  buffer_options.cube_resolution = 16;
+  buffer_options.parallel_resolution = options.resolution;
+  LightBuffers buffers(mesh, buffer_options);
+  const int m = buffers.parallel_resolution();
+  const glm::dvec3 origin = buffers.origin();
+  const std::span<const glm::dvec3> points =
+      options.samples == 1 ? std::span<const glm::dvec3>(kCentroid) : kThreePoints;
+  const double share = 1.0 / static_cast<double>(points.size());
+
+  for (const glm::dvec3& w : sky_directions(options.directions, options.seed)) {
+    // The sky's light travels along -w.
+    const ParallelView view = buffers.render_parallel(-w, false, true);
+    if (passes) ++*passes;
+    const std::span<const float> depths = buffers.depths();
+    const double pixels_per_unit = m / (2.0 * view.half);
+    const glm::dvec2 low = view.centre - view.half;
+    const double bias = kDepthBias * view.depth_span;
+    for (std::size_t e = 0; e < count; ++e) {
+      const glm::dvec3& normal = mesh.normal[e];
+      const double cosine = glm::dot(normal, w);
+      if (!(cosine > 0.0)) continue;  // the sky is behind it (or edge on)
+      weight[e] += cosine;
+      // The element's plane in the view's frame: depth (along forward) changes by
+      // (n . right, n . up) / cos(theta) per unit across the beam.
+      const glm::dvec2 slope(glm::dot(normal, view.right) / cosine,
+                             glm::dot(normal, view.up) / cosine);
+      std::array<glm::dvec3, 3> corner;  // (right, up, forward) coordinates
+      for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 p = mesh.corner(e, k) - origin;
+        corner[k] =
+            glm::dvec3(glm::dot(view.right, p), glm::dot(view.up, p), glm::dot(view.forward, p));
+      }
+      // The plane's own depth is compared at the centre of the pixel the point falls in (not at
+      // the point), so a surface that sees the sky matches its own pixel up to rounding however
+      // steeply it is seen; the bias grows with the slope for the rounding of its vertices.
+      const double margin = bias * (1.0 + std::abs(slope.x) + std::abs(slope.y));
+      int visible = 0;
+      for (const glm::dvec3& b : points) {
+        const glm::dvec3 q = b.x * corner[0] + b.y * corner[1] + b.z * corner[2];
+        const int x = std::clamp(static_cast<int>((q.x - low.x) * pixels_per_unit), 0, m - 1);
+        const int y = std::clamp(static_cast<int>((q.y - low.y) * pixels_per_unit), 0, m - 1);
+        const glm::dvec2 centre = low + (glm::dvec2(x, y) + 0.5) / pixels_per_unit;
+        const double own = q.z + glm::dot(slope, centre - glm::dvec2(q));
+        // Where the map shows nothing (its clear depth, 0) the point sees the sky, even when
+        // its plane, extended steeply to the pixel's centre, leaves the map's depth range.
+        const float depth = depths[static_cast<std::size_t>(y) * m + x];
+        const double map = view.depth_low + (1.0 - depth) * view.depth_span;
+        visible += depth == 0.0f || own <= map + margin;
+      }
+      // All points visible adds exactly cos, so that an unoccluded element's ratio is exactly 1.
+      seen[e] += visible == static_cast<int>(points.size()) ? cosine : cosine * (visible * share);
+    }
+  }
+
+  // A face pressed against another sees its neighbour at its own depth, and would pass for
+  // unoccluded: sealed faces get no sky, and faces lying over one another share it.
+  const CoincidentFaces coincident = find_coincident_faces(mesh);
+  for (std::size_t e = 0; e < count; ++e) {
+    if (coincident.sealed[e] || !(weight[e] > 0.0)) {
+      seen[e] = 0.0;
+      continue;
+    }
+    const double fraction = seen[e] == weight[e] ? 1.0 : seen[e] / weight[e];
+    seen[e] = fraction * coincident.own_share[e];
+  }
+  return seen;
+}
+
+void add_sky_fractions(glm::dvec3 sky, std::span<const double> fractions,
+                       std::vector<glm::dvec3>& irradiance) {
+  for (std::size_t e = 0; e < irradiance.size(); ++e) irradiance[e] += sky * fractions[e];
+}
+
+std::vector<glm::dvec3> sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky,
+                                       const SkyOptions& options) {
+  std::vector<glm::dvec3> irradiance(mesh.element_count(), glm::dvec3(0.0));
+  if (sky != glm::dvec3(0.0)) add_sky_fractions(sky, sky_fractions(mesh, options), irradiance);
+  return irradiance;
+}
+
+}  // namespace rad::gl

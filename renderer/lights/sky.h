@@ -1,0 +1,70 @@
+#pragma once
+// A uniform sky by parallel passes: its cost grows with the scene's triangles like one
+// directional light's, K times, and not with the number of elements that receive it.
+//
+// An element e sees a sky of radiosity S (radiance S / pi) with irradiance
+//   H_e = S / pi x integral over its hemisphere of V(w) cos(theta) dw,
+// V(w) = 1 where nothing lies between e and the sky in direction w. K directions w_k spread over
+// the sphere (a spherical Fibonacci set, turned by a seeded random rotation so that its rows do
+// not line up with an axis-aligned scene) each render one orthographic depth map of the whole
+// scene along -w_k, with every triangle drawn (the backs of surfaces block as fronts do); each
+// element then samples the map at a few points of its own. The ratio estimator
+//   H_e = S x sum_k V_k cos+(theta_k) / sum_k cos+(theta_k)
+// gives an unoccluded element exactly S whatever K (V_k is exactly 1 there), and the quadrature's
+// error only where something blocks part of the sky.
+//
+// On a mesh of few patches the hemicube rows of the patches themselves give the sky instead
+// (radiosity/solve/lights.h's add_sky_irradiance): the solve then reuses those rows, so where
+// every patch shoots anyway that sky costs nearly nothing (BENCHMARKS.md has the threshold's
+// measurements).
+//
+// The context must be current; the caller owns any lock around its use.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "radiosity/mesh/element_mesh.h"
+
+namespace rad::gl {
+
+struct SkyOptions {
+  // K, over the whole sphere (about half of them above any one element). The default from the
+  // measurements in BENCHMARKS.md ("The sky by parallel passes").
+  int directions = 128;
+  int resolution = 1024;   // M: each direction's depth map is M x M pixels over the scene
+  int samples = 3;         // points per element: 1 (its centroid) or 3 (a degree-2 rule's)
+  std::uint64_t seed = 1;  // turns the directions' pattern (the same seed, the same sky)
+  // Up to this many patches the sky comes from the patches' hemicube rows (sky_from_rows).
+  std::size_t row_patches = 2048;
+};
+
+// Whether the sky on `mesh` comes from its patches' rows rather than from parallel passes.
+inline bool sky_from_rows(const ElementMesh& mesh, const SkyOptions& options = {}) {
+  return mesh.patch_count() <= options.row_patches;
+}
+
+// `count` unit directions, a spherical Fibonacci set turned by a random rotation from `seed`.
+std::vector<glm::dvec3> sky_directions(int count, std::uint64_t seed);
+
+// Per element, the fraction of its cosine-weighted hemisphere that sees the sky: in [0, 1],
+// exactly 1 where nothing is in the way, 0 for a sealed face (coincident_faces.h); a face lying
+// over another shares the overlap's sky with it. A sky of radiosity S gives irradiance S times
+// it. Renders options.directions passes, and adds them to `passes` if given. Throws InputError
+// for options out of range.
+std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& options = {},
+                                  std::uint64_t* passes = nullptr);
+
+// Adds sky x fractions[e] to every element's irradiance: what sky_fractions() gives a sky of
+// radiosity `sky`, which a caller can keep and light again at any radiosity without a pass.
+void add_sky_fractions(glm::dvec3 sky, std::span<const double> fractions,
+                       std::vector<glm::dvec3>& irradiance);
+
+// The irradiance (program units) a uniform sky of radiosity `sky` gives every element.
+std::vector<glm::dvec3> sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky,
+                                       const SkyOptions& options = {});
+
+}  // namespace rad::gl
