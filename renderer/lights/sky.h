@@ -34,9 +34,10 @@ namespace rad::gl {
 struct SkyOptions {
   // K, over the whole sphere (about half of them above any one element). The default from the
   // measurements in BENCHMARKS.md ("The sky by parallel passes").
-  int directions = 128;
-  int resolution = 1024;   // M: each direction's depth map is M x M pixels over the scene
-  int samples = 3;         // points per element: 1 (its centroid) or 3 (a degree-2 rule's)
+  int directions = 256;
+  int resolution = 1024;  // M: each direction's depth map is M x M pixels over the scene
+  // Points per element: 1 (its centroid) or 3 (a degree-2 rule's, for the element's mean).
+  int samples = 3;
   std::uint64_t seed = 1;  // turns the directions' pattern (the same seed, the same sky)
   // Up to this many patches the sky comes from the patches' hemicube rows (sky_from_rows).
   std::size_t row_patches = 2048;

@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
   // (a) The open box: the floor's mean against S F.
   const rad::ElementMesh box = mesh_of(open_box(), 0.1);
   const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress when piped
   std::printf("open box, %zu elements; floor mean against F = %.6f\n", box.element_count(), f);
   std::printf("method,K,samples,seconds,floor_mean_error\n");
   auto floor_mean = [&](const std::vector<double>& fraction) {
@@ -190,22 +191,36 @@ int main(int argc, char** argv) {
   // turn: its spread over seeds 1..S.
   if (seeds > 0) std::printf("\nK,samples,rms_over_seeds,worst_over_seeds\n");
   for (const int k : seeds > 0 ? directions : std::vector<int>{}) {
-    double squares = 0, worst = 0;
-    for (int seed = 1; seed <= seeds; ++seed) {
-      rad::gl::SkyOptions options;
-      options.directions = k;
-      options.seed = static_cast<std::uint64_t>(seed);
-      const double error = floor_mean(rad::gl::sky_fractions(box, options));
-      squares += error * error;
-      worst = std::max(worst, std::abs(error));
+    for (const int samples : {1, 3}) {
+      double squares = 0, worst = 0;
+      for (int seed = 1; seed <= seeds; ++seed) {
+        rad::gl::SkyOptions options;
+        options.directions = k;
+        options.samples = samples;
+        options.seed = static_cast<std::uint64_t>(seed);
+        const double error = floor_mean(rad::gl::sky_fractions(box, options));
+        squares += error * error;
+        worst = std::max(worst, std::abs(error));
+      }
+      std::printf("%d,%d,%.2e,%.2e\n", k, samples, std::sqrt(squares / seeds), worst);
     }
-    std::printf("%d,3,%.2e,%.2e\n", k, std::sqrt(squares / seeds), worst);
   }
 
   // (b) The dense scene against the hemicube sky at N = 256 per element.
   const rad::ElementMesh dense = mesh_of(city(), city_edge);
   std::printf("\ncity, %zu elements\n", dense.element_count());
-  if (!hemicube) return 0;
+  if (!hemicube) {
+    // Only the passes' time, at the default samples.
+    std::printf("method,K,seconds\n");
+    for (const int k : directions) {
+      rad::gl::SkyOptions options;
+      options.directions = k;
+      const auto t = Clock::now();
+      rad::gl::sky_fractions(dense, options);
+      std::printf("depth,%d,%.3f\n", k, seconds_since(t));
+    }
+    return 0;
+  }
   const auto start = Clock::now();
   const std::vector<double> reference = hemicube_fractions(dense, 256);
   std::printf("hemicube N=256 per element: %.2f s\n", seconds_since(start));

@@ -409,10 +409,11 @@ TEST(Sky, FloorOfAnOpenBoxSeesTheSkyThroughItsOpening) {
   // SolveGl.ParallelSquaresReceiveTheirFormFactor.
   EXPECT_EQ(check_open_box(SkyMethod::Rows, 0, 0.004), 0u) << "the solve reuses the sky's rows";
   // By parallel passes the floor's mean is a quadrature over the K directions, whose error
-  // depends on how the set is turned: measured at K = 512 (bench_sky, BENCHMARKS.md), -0.08% for
-  // seed 1, 0.18% RMS and 0.38% at worst over seeds 1..8. At the default K = 128 it is 1.5%
-  // here, 0.95% RMS.
+  // depends on how the set is turned (bench_sky, BENCHMARKS.md): at K = 512, -0.08% for seed 1,
+  // 0.18% RMS and 0.38% at worst over seeds 1..8, so the rows' tolerance holds; at the default
+  // K = 256, -0.89% for seed 1 (the worst of the eight), 0.54% RMS.
   check_open_box(SkyMethod::Passes, 512, 0.004);
+  check_open_box(SkyMethod::Passes, 256, 0.015);
 }
 
 TEST(Sky, ParallelPassesCostKWhateverTheElementCount) {
