@@ -146,8 +146,9 @@ TEST(SolverWorker, ABadFileKeepsTheSceneAndSaysWhy) {
   EXPECT_EQ(after->scene, before->scene) << "the scene already loaded stays";
 }
 
-TEST(SolverWorker, ASceneWithoutLightOpensUnderASkyThatTheUserCanChange) {
-  rad::app::SolverWorker worker(worker_context(), coarse());
+// Opens the lone floor under the default sky, changes the sky, then turns it off.
+void check_sky_on_a_lone_floor(const rad::app::SolverSettings& settings) {
+  rad::app::SolverWorker worker(worker_context(), settings);
   worker.open(RADIOSITY_TEST_DATA_DIR "/no_emitter.gltf");  // a grey floor (rho = 0.5) alone
   const auto first = wait_for(worker, rad::app::WorkerState::Converged);
   ASSERT_EQ(first->state, rad::app::WorkerState::Converged) << first->message;
@@ -183,6 +184,19 @@ TEST(SolverWorker, ASceneWithoutLightOpensUnderASkyThatTheUserCanChange) {
            std::chrono::steady_clock::now() < until);
   EXPECT_NE(third->message.find("nothing lights"), std::string::npos) << third->message;
   EXPECT_EQ(third->state, rad::app::WorkerState::Paused);
+}
+
+TEST(SolverWorker, ASceneWithoutLightOpensUnderASkyThatTheUserCanChange) {
+  check_sky_on_a_lone_floor(coarse());
+}
+
+TEST(SolverWorker, ASkyOverManyPatchesComesFromParallelPassesAndChangesWithoutThem) {
+  // 8,192 patches: above gl::SkyOptions::row_patches, so the sky is rendered by passes once per
+  // mesh (under the driver lock) and a sky edit reuses their fractions.
+  rad::app::SolverSettings settings = coarse();
+  settings.max_edge = 0.03;
+  settings.patch_max_edge = 0.0;
+  check_sky_on_a_lone_floor(settings);
 }
 
 }  // namespace
