@@ -14,6 +14,11 @@ KHR_materials_emissive_strength.
 
 Camera: the published camera at (278, 273, -800) looking along +z, up +y, focal length 0.035
 and a 0.025 x 0.025 film, so yfov = 2 atan(0.0125 / 0.035).
+
+With `--cells N` every triangle but the light's is cut into an N x N grid of smaller ones, as a
+dense export (a subdivided Blender room) has them: `make_cornell_box.py --cells 20 dense.gltf`
+writes 14,402 triangles, for the benchmarks of patches gathered from small
+triangles (BENCHMARKS.md). The bundled asset is the plain one.
 """
 import base64
 import json
@@ -93,7 +98,24 @@ def ceiling_with_opening(outer, hole):
     return triangles
 
 
-def main(out_path):
+def subdivided(triangle, cells):
+    """The triangle cut into cells^2 smaller ones along a barycentric grid, wound as it is."""
+    a, b, c = triangle
+
+    def at(i, j):
+        u, v = i / cells, j / cells
+        return tuple(a[k] + u * (b[k] - a[k]) + v * (c[k] - a[k]) for k in range(3))
+
+    pieces = []
+    for i in range(cells):
+        for j in range(cells - i):
+            pieces.append([at(i, j), at(i + 1, j), at(i, j + 1)])
+            if i + j + 1 < cells:
+                pieces.append([at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)])
+    return pieces
+
+
+def main(out_path, cells=1):
     below_light = (278.0, 0.0, 279.5)
     groups = [
         ("Floor", "White", [oriented(t, ROOM_INSIDE) for t in quad_triangles(FLOOR)]),
@@ -113,6 +135,10 @@ def main(out_path):
                 away = tuple(2 * c - i for c, i in zip(centroid(t), inside))
                 triangles.append(oriented(t, away))
         groups.append((name, "White", triangles))
+    if cells > 1:
+        groups = [(name, material, triangles if material == "Light" else
+                   [piece for t in triangles for piece in subdivided(t, cells)])
+                  for name, material, triangles in groups]
 
     materials = [
         {"name": "White", "pbrMetallicRoughness": {"baseColorFactor": [*WHITE, 1.0],
@@ -176,5 +202,10 @@ def main(out_path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else
-         str(Path(__file__).resolve().parent.parent / "assets" / "cornell_box.gltf"))
+    arguments = sys.argv[1:]
+    cells = 1
+    if arguments[:1] == ["--cells"]:
+        cells = int(arguments[1])
+        arguments = arguments[2:]
+    main(arguments[0] if arguments else
+         str(Path(__file__).resolve().parent.parent / "assets" / "cornell_box.gltf"), cells)
