@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "radiosity/mesh/box.h"
+
 namespace rad {
 
 namespace {
@@ -20,24 +22,6 @@ constexpr double smallest_sine_to_plane = 1e-12;
 // Node boxes grow by this fraction of the largest coordinate, so that rounding in the slab test
 // never loses a triangle that Moeller-Trumbore would hit.
 constexpr double relative_box_padding = 1e-9;
-
-struct Box {
-  glm::dvec3 low{std::numeric_limits<double>::infinity()};
-  glm::dvec3 high{-std::numeric_limits<double>::infinity()};
-
-  void grow(const glm::dvec3& point) {
-    low = glm::min(low, point);
-    high = glm::max(high, point);
-  }
-  void grow(const Box& box) {
-    low = glm::min(low, box.low);
-    high = glm::max(high, box.high);
-  }
-  double half_area() const {
-    const glm::dvec3 size = high - low;
-    return size.x * size.y + size.y * size.z + size.z * size.x;
-  }
-};
 
 // Where to cut a node: its elements whose centroid falls in bins 0..last_left_bin go left.
 struct Split {

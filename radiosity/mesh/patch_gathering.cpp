@@ -6,28 +6,12 @@
 #include <limits>
 #include <vector>
 
+#include "radiosity/mesh/box.h"
 #include "radiosity/mesh/element_builder.h"
 
 namespace rad {
 
 namespace {
-
-constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-
-struct Box {
-  glm::dvec3 low{std::numeric_limits<double>::infinity()};
-  glm::dvec3 high{-std::numeric_limits<double>::infinity()};
-
-  void add(const glm::dvec3& point) {
-    low = glm::min(low, point);
-    high = glm::max(high, point);
-  }
-  void add(const Box& other) {
-    low = glm::min(low, other.low);
-    high = glm::max(high, other.high);
-  }
-  double diagonal() const { return glm::length(high - low); }
-};
 
 // The patches worth gathering: a whole scene triangle each (its only patch) that emits nothing.
 // Emitters stay as they are: their first shots are the direct light, where the place a
@@ -54,7 +38,7 @@ std::vector<Box> patch_boxes(const ElementMesh& mesh) {
   std::vector<Box> boxes(mesh.patch_count());
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     for (std::uint32_t v : mesh.element_vertices[e]) {
-      boxes[mesh.element_patch[e]].add(mesh.vertex_position[v]);
+      boxes[mesh.element_patch[e]].grow(mesh.vertex_position[v]);
     }
   }
   return boxes;
@@ -100,7 +84,7 @@ Groups grow_groups(const ElementMesh& mesh) {
               continue;
             }
             Box grown = box;
-            grown.add(boxes[candidate]);
+            grown.grow(boxes[candidate]);
             if (grown.diagonal() > mesh.patch_max_edge) continue;
             box = grown;
             taken[candidate] = true;

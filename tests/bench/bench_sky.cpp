@@ -38,17 +38,6 @@ rad::ElementMesh mesh_of(const rad::Scene& scene, double max_edge) {
   return rad::mesh_scene(scene, meshing);
 }
 
-rad::Scene open_box() {
-  rad::Scene scene;
-  const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
-  const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
-  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
-                            {black, black, black, black, floor, black});
-  scene.triangle_material.resize(10);  // no lid
-  scene.corner_position.resize(30);
-  return scene;
-}
-
 // An 8 x 8 floor with a 3 x 3 grid of blocks of different heights: partial sky everywhere
 // between them, fronts and backs of walls, and the blocks' roofs fully open.
 rad::Scene city() {
@@ -153,7 +142,7 @@ int main(int argc, char** argv) {
   const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
 
   // (a) The open box: the floor's mean against S F.
-  const rad::ElementMesh box = mesh_of(open_box(), 0.1);
+  const rad::ElementMesh box = mesh_of(rad::test::open_box(), 0.1);
   const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress when piped
   std::printf("open box, %zu elements; floor mean against F = %.6f\n", box.element_count(), f);

@@ -74,6 +74,19 @@ inline void add_box_inside(Scene& scene, glm::dvec3 low, glm::dvec3 high,
   add_grid_quad(scene, {x0, y0, z1}, {x0, y1, z1}, {x1, y1, z1}, {x1, y0, z1}, material(5), cells);
 }
 
+// A unit floor (reflectance 0.5, material 1) at the bottom of an open-topped unit box with black
+// walls (material 0): the floor sees the sky through the opening only.
+inline Scene open_box() {
+  Scene scene;
+  const auto black = add_material(scene, "black", glm::dvec3(0.0));
+  const auto floor = add_material(scene, "floor", glm::dvec3(0.5));
+  add_box_inside(scene, glm::dvec3(0.0), glm::dvec3(1.0),
+                 {black, black, black, black, floor, black});
+  scene.triangle_material.resize(10);  // drop the lid (the last face, two triangles)
+  scene.corner_position.resize(30);
+  return scene;
+}
+
 // The outside of an axis-aligned box without its bottom (a block standing on a floor).
 inline void add_block_outside(Scene& scene, glm::dvec3 low, glm::dvec3 high,
                               std::uint32_t material) {

@@ -357,25 +357,13 @@ TEST(Sky, TheFloorUnderABlockSeesNoSkyThroughTheBlocksInside) {
   }
 }
 
-// A unit floor (rho = 0.5) at the bottom of an open-topped unit box with black walls.
-rad::Scene open_box() {
-  rad::Scene scene;
-  const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
-  const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
-  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
-                            {black, black, black, black, floor, black});
-  scene.triangle_material.resize(10);  // drop the lid (the last face, two triangles)
-  scene.corner_position.resize(30);
-  return scene;
-}
-
 // Solves the open box under `sky` by `method` and checks the floor's mean radiosity against
 // rho S F, within `tolerance`. Returns the hemicubes the solve rendered beyond the sky's.
 std::uint64_t check_open_box(SkyMethod method, int directions, double tolerance) {
   // The floor sees the sky only through the opening, so its mean irradiance is S F with F the
   // parallel-plate form factor to the opening (Howell C-11), and since the walls reflect
   // nothing and the floor cannot see itself, its mean radiosity stays rho S F.
-  const rad::ElementMesh mesh = mesh_of(open_box(), 0.1);
+  const rad::ElementMesh mesh = mesh_of(rad::test::open_box(), 0.1);
   const std::uint32_t floor = 1;
   rad::test::shared_gl_context();
   rad::gl::HemicubeOptions options;
@@ -435,7 +423,7 @@ TEST(Sky, ParallelPassesCostKWhateverTheElementCount) {
 
 TEST(Sky, ParallelPassesAreTheSameForASeedAndTurnWithIt) {
   rad::test::shared_gl_context();
-  const rad::ElementMesh mesh = mesh_of(open_box(), 0.1);
+  const rad::ElementMesh mesh = mesh_of(rad::test::open_box(), 0.1);
   rad::gl::SkyOptions options;
   options.directions = 64;
   const std::vector<double> first = rad::gl::sky_fractions(mesh, options);
