@@ -53,6 +53,13 @@ void ProgressBar::update(std::uint64_t shots, double unshot_fraction, std::uint6
   drawn_ = true;
 }
 
+void ProgressBar::phase(const char* what) {
+  if (!terminal_) return;
+  std::fprintf(stderr, "\r%s...\033[K", what);
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
 void ProgressBar::finish() {
   if (terminal_ && drawn_) std::fputc('\n', stderr);
   drawn_ = false;

@@ -12,6 +12,10 @@ class ProgressBar {
   explicit ProgressBar(double stop_unshot);
   // Cheap to call after every shot; draws at most a few times a second.
   void update(std::uint64_t shots, double unshot_fraction, std::uint64_t hemicubes, double seconds);
+  // A phase before the shots (loading, meshing, the lights and the sky), shown in place on a
+  // terminal until the next phase or the bar replaces it; nothing in a log, whose summary line
+  // times every phase.
+  void phase(const char* what);
   void finish();  // ends the line on a terminal
 
  private:

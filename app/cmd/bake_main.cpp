@@ -1,5 +1,6 @@
 // radiosity-bake: load a glTF scene, mesh it, solve it by progressive refinement with GPU
 // hemicube form factors, headless, and write the results.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -66,6 +67,22 @@ class FormFactors {
   std::unique_ptr<rad::gl::HemicubeFormFactors> hemicube_;
 };
 
+// Wall-clock seconds since construction.
+class Stopwatch {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// Where a bake's time goes, phase by phase, summed over its passes.
+struct PhaseSeconds {
+  double load = 0.0, mesh = 0.0, light = 0.0, solve = 0.0, output = 0.0;
+};
+
 // What one solve leaves for the outputs, with the totals of every pass so far.
 struct Solution {
   std::vector<glm::dvec3> radiosity;
@@ -75,7 +92,8 @@ struct Solution {
   double unshot_fraction = 1.0;
   std::uint64_t total_shots = 0;
   std::uint64_t total_rows = 0;
-  double total_seconds = 0.0;
+  double total_seconds = 0.0;  // solving
+  double light_seconds = 0.0;  // the lights and the sky, before the shots
 };
 
 // Solves the mesh from the start (the lights and the sky first), within `seconds_left` when
@@ -83,11 +101,15 @@ struct Solution {
 Solution solve(const rad::app::BakeOptions& options, const rad::Scene& scene,
                const rad::ElementMesh& mesh, double seconds_left, const Solution& before,
                rad::ConvergenceLog& log) {
+  rad::app::ProgressBar progress(options.solver.stop_unshot);
+  if (!options.quiet) progress.phase("lighting: the scene's lights and the sky");
+  const Stopwatch lighting;
   FormFactors form_factors(options, mesh);
   // The lights and the sky shoot first: their first bounce is where the solve starts.
   rad::ProgressiveSolver solver(
       mesh, form_factors.source(), options.solver.overshoot,
       rad::gl::direct_irradiance(mesh, scene.lights, options.sky, form_factors.source()));
+  const double light_seconds = lighting.seconds();
 
   rad::SolverOptions stop;
   stop.stop_unshot = options.solver.stop_unshot;
@@ -98,7 +120,6 @@ Solution solve(const rad::app::BakeOptions& options, const rad::Scene& scene,
             s.last_shooter() ? std::int64_t(*s.last_shooter()) : -1, s.unshot_fraction(),
             before.total_rows + form_factors.rows_computed());
   };
-  rad::app::ProgressBar progress(options.solver.stop_unshot);
   Solution solution;
   solution.reason = solver.run(stop, [&](const rad::ProgressiveSolver& s) {
     // Log before the next batch could take the gap past kLogEveryShots.
@@ -119,6 +140,7 @@ Solution solve(const rad::app::BakeOptions& options, const rad::Scene& scene,
   solution.total_shots = before.total_shots + solver.shots();
   solution.total_rows = before.total_rows + form_factors.rows_computed();
   solution.total_seconds = before.total_seconds + solver.elapsed_seconds();
+  solution.light_seconds = before.light_seconds + light_seconds;
   return solution;
 }
 
@@ -127,9 +149,15 @@ int bake(const rad::app::BakeOptions& options) {
        {&options.out_png, &options.out_gltf, &options.out_elements, &options.log}) {
     if (!output->empty()) rad::check_writable(*output);
   }
+  const Stopwatch wall;
+  PhaseSeconds phases;
+  rad::app::ProgressBar phase_line(options.solver.stop_unshot);
+  if (!options.quiet) phase_line.phase("loading");
   rad::LoadOptions loading;
   loading.scene = options.selection.scene_index;
   const rad::Scene scene = rad::load_gltf(options.scene, loading);
+  phases.load = wall.seconds();
+  phase_line.finish();
   for (const std::string& warning : scene.warnings) warn(options, warning);
   // Checked before the solve, so that a mistyped camera does not cost the whole bake.
   const std::size_t camera =
@@ -140,8 +168,11 @@ int bake(const rad::app::BakeOptions& options) {
                           "emissiveFactor is zero) and it has no KHR_lights_punctual lights; "
                           "add one, or light it with a uniform sky: --sky 1,1,1");
   }
+  if (!options.quiet) phase_line.phase("meshing");
   const rad::MeshingOptions meshing = rad::app::meshing_options(options.solver);
   rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  phases.mesh = wall.seconds() - phases.load;
+  phase_line.finish();
   for (const std::string& warning : rad::clamp_reflectance(mesh, scene.materials)) {
     warn(options, warning);
   }
@@ -162,15 +193,20 @@ int bake(const rad::app::BakeOptions& options) {
     solution =
         solve(options, scene, mesh, options.time_limit - solution.total_seconds, solution, log);
     if (pass + 1 == passes || solution.reason == rad::StopReason::TimeLimit) break;
+    const Stopwatch refining;
     const std::vector<std::uint32_t> marked =
         rad::elements_to_split(mesh, solution.radiosity, refinement);
     rad::RefinedMesh refined = rad::refine(scene, mesh, marked, refinement.element_budget);
+    phases.mesh += refining.seconds();
     if (refined.mesh.element_count() == mesh.element_count()) break;  // nothing left to split
     mesh = std::move(refined.mesh);
     rad::clamp_reflectance(mesh, scene.materials);  // warned about once, above
     mesh_sizes += " -> " + std::to_string(mesh.element_count());
   }
 
+  phases.light = solution.light_seconds;
+  phases.solve = solution.total_seconds;
+  const double before_output = wall.seconds();
   const std::vector<glm::dvec3> shown =
       options.ambient ? solution.radiosity_with_ambient : solution.radiosity;
   const std::vector<glm::vec3> vertex_colors = rad::element_to_vertex_colors(mesh, shown);
@@ -200,21 +236,26 @@ int bake(const rad::app::BakeOptions& options) {
   }
   if (!options.log.empty()) log.write(options.log);
 
+  phases.output = wall.seconds() - before_output;
+
   if (!options.quiet) {
-    const double seconds = solution.total_seconds;
     const std::string patches =
         mesh.single_level() ? "" : " in " + std::to_string(mesh.patch_count()) + " patches";
     const std::string adaptive = options.adaptive ? " (adaptive: " + mesh_sizes + " elements)" : "";
+    // Every row counts, the sky's included, and so does every second, the wall clock's.
+    const double row_seconds = phases.light + phases.solve;
     std::fprintf(stderr,
-                 "radiosity-bake: %s: %zu elements%s%s, %llu shots, %llu %s, %.2f s (%.0f/s), "
-                 "unshot fraction %.3g (%s)\n",
+                 "radiosity-bake: %s: %zu elements%s%s, %llu shots, %llu %s (%.0f/s), unshot "
+                 "fraction %.3g (%s); %.2f s in all: load %.2f, mesh %.2f, lights and sky %.2f, "
+                 "solve %.2f, output %.2f\n",
                  options.scene.filename().c_str(), mesh.element_count(), patches.c_str(),
                  adaptive.c_str(), static_cast<unsigned long long>(solution.total_shots),
                  static_cast<unsigned long long>(solution.total_rows),
                  options.form_factors == rad::app::FormFactorMethod::Reference ? "reference rows"
                                                                                : "hemicubes",
-                 seconds, seconds > 0 ? solution.total_rows / seconds : 0.0,
-                 solution.unshot_fraction, rad::to_string(solution.reason));
+                 row_seconds > 0 ? solution.total_rows / row_seconds : 0.0,
+                 solution.unshot_fraction, rad::to_string(solution.reason), wall.seconds(),
+                 phases.load, phases.mesh, phases.light, phases.solve, phases.output);
   }
   return 0;
 }

@@ -1,6 +1,7 @@
 // radiosity-bake as scripts use it: exit codes, one clear error line for bad input, no partial
 // output files.
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -71,6 +72,40 @@ INSTANTIATE_TEST_SUITE_P(Fixtures, BakeRefusesBadInput,
                            }
                            return name;
                          });
+
+// The summary line counts every phase, not only the shots: a scene under a sky spends most of
+// its time before the first one on a large mesh, and a summary that left it out would lie.
+TEST(BakeCli, SummaryTimesEveryPhaseAndCountsTheSkysHemicubes) {
+  const fs::path png = scratch_png("summary");
+  const auto result =
+      run_command(kBake + " " + (kData / "no_emitter.gltf").string() +
+                  " --sky 1,1,1 --max-shots 20 --width 32 --out-png " + png.string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const std::string& line = result.err;
+  unsigned long long shots = 0, hemicubes = 0;
+  double all = 0, load = 0, mesh = 0, light = 0, solve = 0, output = 0;
+  const std::size_t at = line.find(" shots, ");
+  ASSERT_NE(at, std::string::npos) << line;
+  const std::size_t start = line.rfind(", ", at) + 2;
+  ASSERT_EQ(std::sscanf(line.c_str() + start, "%llu shots, %llu hemicubes", &shots, &hemicubes), 2)
+      << line;
+  const std::size_t in_all = line.find(" s in all: ");
+  ASSERT_NE(in_all, std::string::npos) << line;
+  const std::size_t number = line.rfind(' ', in_all - 1) + 1;
+  ASSERT_EQ(std::sscanf(line.c_str() + number,
+                        "%lf s in all: load %lf, mesh %lf, lights and sky %lf, solve %lf, "
+                        "output %lf",
+                        &all, &load, &mesh, &light, &solve, &output),
+            6)
+      << line;
+  EXPECT_EQ(shots, 20u);
+  // The lone floor's patches render a sky row each before the shots, and the solve reuses them.
+  EXPECT_GE(hemicubes, shots);
+  for (double phase : {load, mesh, light, solve, output}) EXPECT_GE(phase, 0.0) << line;
+  EXPECT_GT(light, 0.0) << line;
+  // Rounded to 0.01 s each; the wall clock holds the phases and a little more.
+  EXPECT_LE(load + mesh + light + solve + output, all + 0.05) << line;
+}
 
 TEST(BakeCli, HelpDocumentsEveryFlagAndExitsZero) {
   const auto result = run_command(kBake + " --help");
