@@ -24,14 +24,14 @@ std::vector<bool> gatherable_patches(const ElementMesh& mesh) {
     return mesh.element_source_triangle[mesh.patch_first_element[patch]];
   };
   for (std::size_t p = 0; p < mesh.patch_count(); ++p) ++patches_of_triangle[source(p)];
-  std::vector<bool> whole(mesh.patch_count());
+  std::vector<bool> gatherable(mesh.patch_count());
   for (std::size_t p = 0; p < mesh.patch_count(); ++p) {
-    whole[p] = patches_of_triangle[source(p)] == 1;
+    gatherable[p] = patches_of_triangle[source(p)] == 1;
     for (std::uint32_t e = mesh.patch_first_element[p]; e < mesh.patch_first_element[p + 1]; ++e) {
-      if (mesh.emission[e] != glm::dvec3(0.0)) whole[p] = false;
+      if (mesh.emission[e] != glm::dvec3(0.0)) gatherable[p] = false;
     }
   }
-  return whole;
+  return gatherable;
 }
 
 std::vector<Box> patch_boxes(const ElementMesh& mesh) {
@@ -54,8 +54,22 @@ struct Groups {
   std::size_t count() const { return first.size() - 1; }
 };
 
+// Calls visit(element) for every element that shares a welded vertex with one of `patch`'s.
+template <typename Visit>
+void for_each_neighbour(const ElementMesh& mesh, std::uint32_t patch, Visit&& visit) {
+  for (std::uint32_t e = mesh.patch_first_element[patch]; e < mesh.patch_first_element[patch + 1];
+       ++e) {
+    for (std::uint32_t v : mesh.element_vertices[e]) {
+      for (std::uint32_t k = mesh.vertex_element_offset[v]; k < mesh.vertex_element_offset[v + 1];
+           ++k) {
+        visit(mesh.vertex_elements[k]);
+      }
+    }
+  }
+}
+
 Groups grow_groups(const ElementMesh& mesh) {
-  const std::vector<bool> whole = gatherable_patches(mesh);
+  const std::vector<bool> gatherable = gatherable_patches(mesh);
   const std::vector<Box> boxes = patch_boxes(mesh);
   const double smallest_cosine = std::cos(glm::radians(kGatherAngleDegrees));
   std::vector<bool> taken(mesh.patch_count(), false);
@@ -65,33 +79,27 @@ Groups grow_groups(const ElementMesh& mesh) {
     groups.first.push_back(static_cast<std::uint32_t>(groups.members.size()));
     groups.members.push_back(seed);
     taken[seed] = true;
-    if (!whole[seed]) continue;
+    if (!gatherable[seed]) continue;
     Box box = boxes[seed];
     const glm::dvec3 normal = mesh.patch_normal[seed];
     const std::uint32_t material = mesh.element_material[mesh.patch_first_element[seed]];
-    for (std::size_t next = groups.first.back(); next < groups.members.size(); ++next) {
-      const std::uint32_t patch = groups.members[next];
-      for (std::uint32_t e = mesh.patch_first_element[patch];
-           e < mesh.patch_first_element[patch + 1]; ++e) {
-        for (std::uint32_t v : mesh.element_vertices[e]) {
-          for (std::uint32_t k = mesh.vertex_element_offset[v];
-               k < mesh.vertex_element_offset[v + 1]; ++k) {
-            const std::uint32_t neighbour = mesh.vertex_elements[k];
-            const std::uint32_t candidate = mesh.element_patch[neighbour];
-            if (taken[candidate] || !whole[candidate] ||
-                mesh.element_material[neighbour] != material ||
-                glm::dot(mesh.patch_normal[candidate], normal) < smallest_cosine) {
-              continue;
-            }
-            Box grown = box;
-            grown.grow(boxes[candidate]);
-            if (grown.diagonal() > mesh.patch_max_edge) continue;
-            box = grown;
-            taken[candidate] = true;
-            groups.members.push_back(candidate);
-          }
-        }
+    auto take_in = [&](std::uint32_t neighbour) {
+      const std::uint32_t candidate = mesh.element_patch[neighbour];
+      if (taken[candidate] || !gatherable[candidate] ||
+          mesh.element_material[neighbour] != material ||
+          glm::dot(mesh.patch_normal[candidate], normal) < smallest_cosine) {
+        return;
       }
+      Box grown = box;
+      grown.grow(boxes[candidate]);
+      if (grown.diagonal() > mesh.patch_max_edge) return;
+      box = grown;
+      taken[candidate] = true;
+      groups.members.push_back(candidate);
+    };
+    // Breadth first: the members list is the queue.
+    for (std::size_t next = groups.first.back(); next < groups.members.size(); ++next) {
+      for_each_neighbour(mesh, groups.members[next], take_in);
     }
   }
   groups.first.push_back(static_cast<std::uint32_t>(groups.members.size()));
