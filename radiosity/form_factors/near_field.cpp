@@ -106,6 +106,21 @@ double NearFieldCorrection::near_factor(std::uint32_t shooter, std::uint32_t rec
   return coincident_.own_share[receiver] * known.exact;
 }
 
+namespace {
+
+// F(dA at `point` -> the part of `to` above its plane). Most receivers lie wholly above, and
+// need no clipped copy: its allocation took about 7% of the gas station's bake (perf).
+double point_to_triangle_above(glm::dvec3 point, glm::dvec3 normal, const Triangle& to) {
+  const bool above = glm::dot(to[0] - point, normal) >= 0.0 &&
+                     glm::dot(to[1] - point, normal) >= 0.0 &&
+                     glm::dot(to[2] - point, normal) >= 0.0;
+  if (above) return point_to_polygon_form_factor(point, normal, to);
+  const std::vector<glm::dvec3> clipped = clip_polygon_to_hemisphere(point, normal, to);
+  return clipped.size() >= 3 ? point_to_polygon_form_factor(point, normal, clipped) : 0.0;
+}
+
+}  // namespace
+
 double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& to,
                                          std::uint32_t receiver) const {
   if (!mesh_.gathered(shooter)) {
@@ -128,11 +143,7 @@ double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& 
       const Triangle from{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
       factor = triangle_form_factor(from, mesh_.normal[e], to, mesh_.normal[receiver]);
     } else if (glm::dot(mesh_.normal[receiver], offset) < 0.0) {  // the receiver faces it
-      const std::vector<glm::dvec3> above =
-          clip_polygon_to_hemisphere(mesh_.centroid[e], mesh_.normal[e], to);
-      if (above.size() >= 3) {
-        factor = point_to_polygon_form_factor(mesh_.centroid[e], mesh_.normal[e], above);
-      }
+      factor = point_to_triangle_above(mesh_.centroid[e], mesh_.normal[e], to);
     }
     weighted += mesh_.area[e] * factor;
   }
