@@ -1,5 +1,6 @@
 #include "app/cli/bake_options.h"
 
+#include <limits>
 #include <string_view>
 
 namespace rad::app {
@@ -25,6 +26,21 @@ glm::dvec3 parse_color(std::string_view flag, std::string_view text) {
   return color;
 }
 
+// At least one output, and at most one of them on standard output.
+void check_outputs(const BakeOptions& options) {
+  int given = 0;
+  int on_stdout = 0;
+  for (const auto* output :
+       {&options.out_png, &options.out_gltf, &options.out_elements, &options.log}) {
+    given += !output->empty();
+    on_stdout += *output == "-";
+  }
+  if (given == 0) {
+    throw UsageError("nothing to write: give --out-png, --out-gltf, --out-elements or --log");
+  }
+  if (on_stdout > 1) throw UsageError("only one output can go to standard output (-)");
+}
+
 }  // namespace
 
 std::string bake_usage() {
@@ -38,7 +54,9 @@ Scene:
   --camera NAME|INDEX     the glTF camera for --out-png, perspective or orthographic
                           (default: the first camera)
 
-Output (at least one; every file is written atomically):
+Output (at least one; FILE - is standard output, for one of them; the files are written
+atomically and together: all are replaced at the end or, if one fails, none; a symbolic link
+is written through, a device or a FIFO in place):
   --out-png FILE          the solved scene seen from the camera (or, without cameras, a
                           framing of the scene), as PNG
   --out-gltf FILE         the meshed scene with baked per-vertex radiosity, unlit materials:
@@ -75,8 +93,8 @@ Adaptive subdivision (the elements refine where the light changes; the patches s
                           T-vertices), solve again from the start (default off)
   --adaptive-threshold T  the relative difference that splits, of the brighter element or of
                           the scene's mean reflected radiosity if more (default 0.25)
-  --adaptive-passes K     refinement rounds after the first solve (default 2)
-  --element-budget N      never more elements than this (default 4 x the first mesh)
+  --adaptive-passes K     refinement rounds after the first solve, 1..16 (default 2)
+  --element-budget N      never more elements than this (default 0: 4 x the first mesh)
   --min-edge L            never split an element whose longest edge is under 2 L, so no
                           element is smaller than L (default max edge / 8)
 
@@ -86,16 +104,17 @@ Lighting (besides emissive materials and the file's KHR_lights_punctual lights):
                           surface (default: no sky)
 
 Solver:
-  --stop-unshot F         stop when the unshot power is at most F of the emitted power
-                          (default 0.001)
-  --max-shots K           stop after K shots (default: no limit)
-  --time-limit S          stop after S seconds of solving (default: no limit)
+  --stop-unshot F         stop when the unshot power is at most F of the emitted power, 0..1
+                          (default 0.001; 0 needs --max-shots or --time-limit)
+  --max-shots K           stop after K shots (default 0: no limit)
+  --time-limit S          stop after S seconds of solving (default 0: no limit)
   --overshoot on|off      overshooting (default on)
   --ambient on|off        add the ambient term to the PNG and the baked colours (default on)
 
 Picture:
-  --width W               image width in pixels (default 512)
-  --height H              image height (default: width / the camera's aspect ratio, else square)
+  --width W               image width in pixels, 1..16384 (default 512)
+  --height H              image height, 1..16384 (default: width / the camera's aspect ratio,
+                          else square)
   --exposure X            multiply radiosity by X before tone mapping (default 1)
   --tone-map clamp|reinhard|aces  (default clamp)
   --gl osmesa|egl         headless OpenGL backend (default osmesa; egl uses a GPU when present)
@@ -156,7 +175,7 @@ BakeOptions parse_bake_options(int argc, const char* const* argv) {
     } else if (arg == "--min-edge") {
       options.refinement.min_edge = parse_positive(arg, value());
     } else if (arg == "--time-limit") {
-      options.time_limit = parse_positive(arg, value());
+      options.time_limit = parse_double_in(arg, value(), 0.0, std::numeric_limits<double>::max());
     } else if (arg == "--sky") {
       options.sky = parse_color(arg, value());
     } else if (arg == "--ambient") {
@@ -166,7 +185,8 @@ BakeOptions parse_bake_options(int argc, const char* const* argv) {
     } else if (arg == "--height") {
       options.height = parse_int_in(arg, value(), 1, 16384);
     } else if (arg == "--exposure") {
-      options.exposure = static_cast<float>(parse_positive(arg, value()));
+      options.exposure = parse_float_in(arg, value(), std::numeric_limits<float>::min(),
+                                        std::numeric_limits<float>::max());
     } else if (arg == "--tone-map") {
       const std::string_view name = value();
       try {
@@ -205,9 +225,11 @@ BakeOptions parse_bake_options(int argc, const char* const* argv) {
     }
     options.solver.patch_max_edge = 0.0;
   }
-  if (options.out_png.empty() && options.out_gltf.empty() && options.out_elements.empty() &&
-      options.log.empty()) {
-    throw UsageError("nothing to write: give --out-png, --out-gltf, --out-elements or --log");
+  check_outputs(options);
+  if (options.solver.stop_unshot == 0.0 && options.solver.max_shots == 0 &&
+      options.time_limit == 0.0) {
+    // Unshot power never reaches exactly 0 in a scene that reflects: the bake would not end.
+    throw UsageError("--stop-unshot 0 never stops on its own; add --max-shots or --time-limit");
   }
   return options;
 }

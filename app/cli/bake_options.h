@@ -31,7 +31,7 @@ struct BakeOptions {
   bool adaptive_resolution = true;  // --adaptive-resolution
   bool single_draw = false;         // --single-draw: one draw per hemicube (for GPUs)
   FormFactorMethod form_factors = FormFactorMethod::Hemicube;
-  double time_limit = 0.0;
+  double time_limit = 0.0;  // seconds; 0: no limit
   bool ambient = true;
   // Adaptive subdivision: solve, split the elements where neighbours differ, solve again.
   bool adaptive = false;

@@ -2,15 +2,40 @@
 
 #include <charconv>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
+#include <cstdio>
+#include <limits>
 
 namespace rad::app {
 namespace {
 
+// Bounds as a user reads them: 1e+300, not 1000000000000000052504760255204420248704468581...
+std::string short_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+std::string short_number(std::integral auto value) {
+  return std::to_string(value);
+}
+
+template <typename Number>
+[[noreturn]] void out_of_range(std::string_view flag, std::string_view text, Number low,
+                               Number high) {
+  throw UsageError(std::string(flag) + " must be between " + short_number(low) + " and " +
+                   short_number(high) + ", got " + std::string(text));
+}
+
+// Any value of the type it is stored in; one past its range is refused with the range.
 template <typename Number>
 Number parse_number(std::string_view flag, std::string_view text) {
   Number value{};
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error == std::errc::result_out_of_range && end == text.data() + text.size()) {
+    out_of_range(flag, text, std::numeric_limits<Number>::lowest(),
+                 std::numeric_limits<Number>::max());
+  }
   if (error != std::errc() || end != text.data() + text.size()) {
     throw UsageError(std::string(flag) + " expects a number, got '" + std::string(text) + "'");
   }
@@ -36,20 +61,19 @@ double parse_positive(std::string_view flag, std::string_view text) {
 
 double parse_double_in(std::string_view flag, std::string_view text, double low, double high) {
   const double value = parse_double(flag, text);
-  if (value < low || value > high) {
-    throw UsageError(std::string(flag) + " must be between " + std::to_string(low) + " and " +
-                     std::to_string(high) + ", got " + std::string(text));
-  }
+  if (value < low || value > high) out_of_range(flag, text, low, high);
   return value;
 }
 
+float parse_float_in(std::string_view flag, std::string_view text, float low, float high) {
+  return static_cast<float>(parse_double_in(flag, text, low, high));
+}
+
 int parse_int_in(std::string_view flag, std::string_view text, int low, int high) {
-  const int value = parse_number<int>(flag, text);
-  if (value < low || value > high) {
-    throw UsageError(std::string(flag) + " must be between " + std::to_string(low) + " and " +
-                     std::to_string(high) + ", got " + std::string(text));
-  }
-  return value;
+  // Read wider than int, so that a value past int's range is refused with low..high too.
+  const long long value = parse_number<long long>(flag, text);
+  if (value < low || value > high) out_of_range(flag, text, low, high);
+  return static_cast<int>(value);
 }
 
 std::uint64_t parse_count(std::string_view flag, std::string_view text) {

@@ -52,9 +52,9 @@ struct SolverSettings {
   std::uint64_t max_shots = 0;  // 0: no limit
 };
 
-// If `flag` is one of --max-edge, --patch-max-edge, --hemicube, --rotate-hemicube, --overshoot,
-// --stop-unshot or
-// --max-shots, reads its value into `settings` and returns true.
+// If `flag` is one of --max-edge, --patch-max-edge, --gather-patches, --hemicube,
+// --rotate-hemicube, --overshoot, --stop-unshot or --max-shots, reads its value into `settings` and
+// returns true.
 bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverSettings& settings);
 
 // Which glTF scene and camera to use, as both executables take them.
@@ -69,9 +69,12 @@ bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSel
 // The meshing the settings ask for.
 MeshingOptions meshing_options(const SolverSettings& settings);
 
+// Each throws UsageError naming the flag, with the range when the value is out of it.
 double parse_double(std::string_view flag, std::string_view text);  // finite
 double parse_positive(std::string_view flag, std::string_view text);
 double parse_double_in(std::string_view flag, std::string_view text, double low, double high);
+// A float within low..high: checked before the narrowing, so that 1e39 is refused, not inf.
+float parse_float_in(std::string_view flag, std::string_view text, float low, float high);
 int parse_int_in(std::string_view flag, std::string_view text, int low, int high);
 std::uint64_t parse_count(std::string_view flag, std::string_view text);
 bool parse_switch(std::string_view flag, std::string_view text);  // on | off

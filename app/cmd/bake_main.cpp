@@ -144,10 +144,32 @@ Solution solve(const rad::app::BakeOptions& options, const rad::Scene& scene,
   return solution;
 }
 
+// The solved scene seen from the camera (or a framing of the scene), for --out-png.
+rad::Image picture(const rad::app::BakeOptions& options, const rad::Scene& scene,
+                   const rad::ElementMesh& mesh, std::size_t camera,
+                   const std::vector<glm::vec3>& vertex_colors) {
+  const double camera_aspect = scene.cameras.empty() ? 0.0 : scene.cameras[camera].aspect;
+  const int height = options.height.value_or(
+      camera_aspect > 0.0
+          ? std::max(1, static_cast<int>(std::lround(options.width / camera_aspect)))
+          : options.width);
+  const double aspect = static_cast<double>(options.width) / height;
+  rad::gl::GpuMesh gpu_mesh(mesh, scene.bounds().center());
+  gpu_mesh.set_colors(vertex_colors);
+  const rad::gl::DisplayPass display;
+  rad::gl::DisplaySettings settings;
+  settings.exposure = options.exposure;
+  settings.tone_map = options.tone_map;
+  return rad::gl::render_snapshot(display, gpu_mesh, rad::initial_view(scene, aspect, camera),
+                                  settings, options.width, height);
+}
+
 int bake(const rad::app::BakeOptions& options) {
+  // Checked before the solve, so that an unwritable output does not cost the whole bake.
+  rad::OutputFiles files;
   for (const auto* output :
        {&options.out_png, &options.out_gltf, &options.out_elements, &options.log}) {
-    if (!output->empty()) rad::check_writable(*output);
+    if (!output->empty()) files.add(*output);
   }
   const Stopwatch wall;
   PhaseSeconds phases;
@@ -212,29 +234,19 @@ int bake(const rad::app::BakeOptions& options) {
   const std::vector<glm::vec3> vertex_colors = rad::element_to_vertex_colors(mesh, shown);
 
   if (!options.out_png.empty()) {
-    const double camera_aspect = scene.cameras.empty() ? 0.0 : scene.cameras[camera].aspect;
-    const int height = options.height.value_or(
-        camera_aspect > 0.0
-            ? std::max(1, static_cast<int>(std::lround(options.width / camera_aspect)))
-            : options.width);
-    const double aspect = static_cast<double>(options.width) / height;
-    rad::gl::GpuMesh gpu_mesh(mesh, scene.bounds().center());
-    gpu_mesh.set_colors(vertex_colors);
-    const rad::gl::DisplayPass display;
-    rad::gl::DisplaySettings settings;
-    settings.exposure = options.exposure;
-    settings.tone_map = options.tone_map;
-    const rad::Image image =
-        rad::gl::render_snapshot(display, gpu_mesh, rad::initial_view(scene, aspect, camera),
-                                 settings, options.width, height);
-    rad::write_png(options.out_png, image);
+    files.write(options.out_png,
+                rad::encode_png(picture(options, scene, mesh, camera, vertex_colors)));
   }
-  if (!options.out_gltf.empty())
-    rad::write_baked_gltf(options.out_gltf, scene, mesh, vertex_colors, options.exposure);
+  if (!options.out_gltf.empty()) {
+    files.write(options.out_gltf, rad::encode_baked_gltf(options.out_gltf, scene, mesh,
+                                                         vertex_colors, options.exposure));
+  }
   if (!options.out_elements.empty()) {
-    rad::write_elements_csv(options.out_elements, mesh, solution.radiosity, solution.unshot);
+    files.write(options.out_elements, rad::elements_csv(mesh, solution.radiosity, solution.unshot));
   }
-  if (!options.log.empty()) log.write(options.log);
+  if (!options.log.empty()) files.write(options.log, log.text());
+  // Every output is staged by now: they replace the old files together, or none does.
+  files.commit();
 
   phases.output = wall.seconds() - before_output;
 

@@ -32,7 +32,7 @@ Solver (also in the window):
   --rotate-hemicube on|off  a random turn of the hemicube each shot (default on)
   --overshoot on|off  overshooting (default on)
   --stop-unshot F     stop when the unshot power is at most F of the emitted (default 0.001)
-  --max-shots K       stop after K shots (default: no limit)
+  --max-shots K       stop after K shots (default 0: no limit)
 
 Window:
   --width W --height H   window size in screen coordinates (default 1280 x 800)
@@ -44,7 +44,8 @@ Window:
 Scripted runs:
   --screenshot FILE   save the window, interface included, as PNG once the solver stops
                       (or after --frames N frames), then exit
-  --frames N          with --screenshot: save after N frames instead
+  --frames N          with --screenshot: save after N frames instead (default 0: once the
+                      solver stops)
   --frame-stats       on exit, print the median time the UI spent on a frame while the solver
                       ran and while it was idle
 

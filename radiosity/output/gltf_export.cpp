@@ -89,9 +89,9 @@ std::string glb_container(const std::string& json_text, const std::string& binar
 
 }  // namespace
 
-void write_baked_gltf(const std::filesystem::path& path, const Scene& scene,
-                      const ElementMesh& mesh, std::span<const glm::vec3> vertex_radiosity,
-                      float exposure) {
+std::string encode_baked_gltf(const std::filesystem::path& path, const Scene& scene,
+                              const ElementMesh& mesh, std::span<const glm::vec3> vertex_radiosity,
+                              float exposure) {
   // Positions are stored as float in world units; for scenes far from the origin a node
   // translation keeps them precise.
   glm::dvec3 low(std::numeric_limits<double>::max()), high(std::numeric_limits<double>::lowest());
@@ -178,7 +178,13 @@ void write_baked_gltf(const std::filesystem::path& path, const Scene& scene,
   document["buffers"] = {gltf_buffer};
 
   const std::string text = document.dump(binary ? -1 : 1);
-  write_file_atomic(path, binary ? glb_container(text, buffer.bytes()) : text + "\n");
+  return binary ? glb_container(text, buffer.bytes()) : text + "\n";
+}
+
+void write_baked_gltf(const std::filesystem::path& path, const Scene& scene,
+                      const ElementMesh& mesh, std::span<const glm::vec3> vertex_radiosity,
+                      float exposure) {
+  write_file_atomic(path, encode_baked_gltf(path, scene, mesh, vertex_radiosity, exposure));
 }
 
 }  // namespace rad

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <span>
+#include <string>
 
 #include <glm/glm.hpp>
 
@@ -18,6 +19,10 @@
 
 namespace rad {
 
+// The bytes write_baked_gltf writes to `path` (whose extension picks the container).
+std::string encode_baked_gltf(const std::filesystem::path& path, const Scene& scene,
+                              const ElementMesh& mesh, std::span<const glm::vec3> vertex_radiosity,
+                              float exposure);
 void write_baked_gltf(const std::filesystem::path& path, const Scene& scene,
                       const ElementMesh& mesh, std::span<const glm::vec3> vertex_radiosity,
                       float exposure);

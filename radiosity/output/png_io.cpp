@@ -10,17 +10,21 @@
 
 namespace rad {
 
-void write_png(const std::filesystem::path& path, const Image& image) {
+std::string encode_png(const Image& image) {
   std::string encoded;
   auto append = [](void* context, void* data, int size) {
     static_cast<std::string*>(context)->append(static_cast<const char*>(data), size);
   };
   if (!stbi_write_png_to_func(append, &encoded, image.width, image.height, 4, image.rgba.data(),
                               image.width * 4)) {
-    throw InputError("cannot encode " + path.string() + " as PNG (" + std::to_string(image.width) +
-                     "x" + std::to_string(image.height) + ")");
+    throw InputError("cannot encode a " + std::to_string(image.width) + "x" +
+                     std::to_string(image.height) + " image as PNG");
   }
-  write_file_atomic(path, encoded);
+  return encoded;
+}
+
+void write_png(const std::filesystem::path& path, const Image& image) {
+  write_file_atomic(path, encode_png(image));
 }
 
 Image read_png(const std::filesystem::path& path) {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace rad {
@@ -13,6 +14,8 @@ struct Image {
   std::vector<std::uint8_t> rgba;  // top row first
 };
 
+// The PNG file's bytes. Throws rad::InputError when the image cannot be encoded.
+std::string encode_png(const Image& image);
 // Throws rad::InputError naming the path when it cannot be written.
 void write_png(const std::filesystem::path& path, const Image& image);
 // Throws rad::InputError naming the path when it cannot be read or decoded.

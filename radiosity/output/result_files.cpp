@@ -1,8 +1,7 @@
 #include "radiosity/output/result_files.h"
 
 #include <cstdio>
-
-#include "radiosity/common/atomic_file.h"
+#include <string>
 
 namespace rad {
 namespace {
@@ -22,9 +21,8 @@ void append_vector(std::string& out, glm::dvec3 v) {
 
 }  // namespace
 
-void write_elements_csv(const std::filesystem::path& path, const ElementMesh& mesh,
-                        const std::vector<glm::dvec3>& radiosity,
-                        const std::vector<glm::dvec3>& unshot) {
+std::string elements_csv(const ElementMesh& mesh, const std::vector<glm::dvec3>& radiosity,
+                         const std::vector<glm::dvec3>& unshot) {
   std::string out =
       "id,cx,cy,cz,nx,ny,nz,area,rho_r,rho_g,rho_b,emit_r,emit_g,emit_b,b_r,b_g,b_b,"
       "unshot_r,unshot_g,unshot_b\n";
@@ -40,7 +38,7 @@ void write_elements_csv(const std::filesystem::path& path, const ElementMesh& me
     append_vector(out, unshot[e]);
     out += '\n';
   }
-  write_file_atomic(path, out);
+  return out;
 }
 
 void ConvergenceLog::add(std::uint64_t shot, double seconds, std::int64_t shooter,
@@ -53,8 +51,8 @@ void ConvergenceLog::add(std::uint64_t shot, double seconds, std::int64_t shoote
   last_shot_ = shot;
 }
 
-void ConvergenceLog::write(const std::filesystem::path& path) const {
-  write_file_atomic(path, std::string(kHeader) + "\n" + text_);
+std::string ConvergenceLog::text() const {
+  return std::string(kHeader) + "\n" + text_;
 }
 
 }  // namespace rad

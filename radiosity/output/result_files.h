@@ -1,9 +1,8 @@
 #pragma once
 // The solver's results as files for other tools: the per-element CSV and the convergence log.
-// Both are written atomically.
+// Both are built as text, for the caller to write (OutputFiles writes a bake's outputs together).
 
 #include <cstdint>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -15,9 +14,8 @@ namespace rad {
 
 // Header: id,cx,cy,cz,nx,ny,nz,area,rho_r,rho_g,rho_b,emit_r,emit_g,emit_b,b_r,b_g,b_b,
 // unshot_r,unshot_g,unshot_b. `radiosity` is the accumulated B without the ambient term.
-void write_elements_csv(const std::filesystem::path& path, const ElementMesh& mesh,
-                        const std::vector<glm::dvec3>& radiosity,
-                        const std::vector<glm::dvec3>& unshot);
+std::string elements_csv(const ElementMesh& mesh, const std::vector<glm::dvec3>& radiosity,
+                         const std::vector<glm::dvec3>& unshot);
 
 // Rows of shot,seconds,shooter,unshot_fraction,hemicubes.
 class ConvergenceLog {
@@ -27,7 +25,8 @@ class ConvergenceLog {
            std::uint64_t hemicubes);
   std::uint64_t last_shot() const { return last_shot_; }
   bool empty() const { return text_.empty(); }
-  void write(const std::filesystem::path& path) const;
+  // The header line and the rows.
+  std::string text() const;
 
  private:
   std::string text_;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -119,6 +120,7 @@ TEST(BakeCli, HelpDocumentsEveryFlagAndExitsZero) {
 
 TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
   const std::string cornell = (kAssets / "cornell_box.gltf").string();
+  const std::string missing = (kData / "bad/does_not_exist.gltf").string();
   for (const std::string& args :
        {std::string(""), cornell, cornell + " --out-png x.png --width 0",
         cornell + " --out-png x.png --width abc", cornell + " --out-png x.png --gl vulkan",
@@ -126,10 +128,51 @@ TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
         cornell + " --out-png x.png --frobnicate", cornell + " --out-png",
         cornell + " --out-png x.png --adaptive yes",
         cornell + " --out-png x.png --adaptive-passes 0",
-        cornell + " --out-png x.png --adaptive on --form-factors reference"}) {
+        cornell + " --out-png x.png --adaptive on --form-factors reference",
+        // On a missing scene, so that a value wrongly accepted ends in exit 1, not in a bake:
+        // --stop-unshot 0 alone would never end.
+        missing + " --out-png x.png --stop-unshot 0", missing + " --out-png x.png --exposure 1e39",
+        missing + " --out-png x.png --exposure 1e-50",
+        missing + " --out-png x.png --max-shots 99999999999999999999",
+        missing + " --out-png x.png --width 99999999999",
+        missing + " --out-png x.png --time-limit -1", missing + " --out-png - --log -"}) {
     const auto result = run_command(kBake + " " + args);
     EXPECT_EQ(result.exit_code, 2) << args << ": " << result.err;
     EXPECT_EQ(count_lines(result.err), 1) << args << ": " << result.err;
+  }
+}
+
+// A value out of range is refused with the range of the type it is stored in, in short form.
+TEST(BakeCli, OutOfRangeValuesNameTheRangeInShortForm) {
+  const std::string bake =
+      kBake + " " + (kData / "bad/does_not_exist.gltf").string() + " --out-png x.png ";
+  for (const auto& [args, range] : std::vector<std::pair<std::string, std::string>>{
+           {"--exposure 1e39", "between 1.17549e-38 and 3.40282e+38, got 1e39"},
+           {"--patch-max-edge 1e301", "between 0 and 1e+300, got 1e301"},
+           {"--width 99999999999", "between 1 and 16384, got 99999999999"},
+           {"--max-shots 99999999999999999999", "between 0 and 18446744073709551615"}}) {
+    const auto result = run_command(bake + args);
+    EXPECT_EQ(result.exit_code, 2) << args << ": " << result.err;
+    EXPECT_NE(result.err.find(range), std::string::npos) << args << ": " << result.err;
+  }
+}
+
+// 0 is "no limit" for --max-shots and --time-limit, and --stop-unshot 0 goes with either.
+TEST(BakeCli, ZeroMeansNoLimitAndStopUnshotZeroNeedsALimit) {
+  const std::string bake = kBake + " " + (kAssets / "cornell_box.gltf").string() +
+                           " --max-edge 150 --hemicube 32 --quiet --out-png " +
+                           scratch_png("zero").string();
+  for (const std::string& args : {std::string(" --stop-unshot 0 --max-shots 5"),
+                                  std::string(" --stop-unshot 0 --time-limit 0.2"),
+                                  std::string(" --stop-unshot 0.1 --time-limit 0 --max-shots 0")}) {
+    const auto result = run_command(bake + args);
+    EXPECT_EQ(result.exit_code, 0) << args << ": " << result.err;
+  }
+  const auto help = run_command(kBake + " --help");
+  for (const char* line : {"--max-shots K           stop after K shots (default 0: no limit)",
+                           "--time-limit S          stop after S seconds of solving (default 0: "
+                           "no limit)"}) {
+    EXPECT_NE(help.out.find(line), std::string::npos) << line;
   }
 }
 

@@ -1,16 +1,25 @@
 // radiosity-bake's files as other tools read them: the elements CSV, the convergence log and
 // the baked glTF, which loads back with the same geometry and its COLOR_0.
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "radiosity/scene/gltf/gltf_loader.h"
@@ -178,6 +187,167 @@ TEST_F(BakeOutputs, FailedWritesLeaveTheOldFilesAndNoTemporaries) {
     EXPECT_EQ(listing(dir), kOutputs);
   }
   fs::remove_all(dir);
+}
+
+// The bakes below write over the files of one before them, in a fresh folder each.
+class BakeOutputTargets : public testing::Test {
+ protected:
+  void SetUp() override { dir_ = rad::test::scratch_directory("bake-output-targets"); }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static rad::test::CommandResult bake(const std::string& outputs,
+                                       std::optional<std::uintmax_t> max_file_bytes = {}) {
+    return rad::test::run_command(std::string(RADIOSITY_BAKE_EXECUTABLE) + " " +
+                                      (kAssets / "cornell_box.gltf").string() +
+                                      " --max-edge 150 --hemicube 32 --width 32 --quiet " + outputs,
+                                  max_file_bytes);
+  }
+  // A file with bytes that no bake writes, so that a replaced one shows.
+  fs::path old_file(const std::string& name) const {
+    std::ofstream(dir_ / name, std::ios::binary) << kOldBytes;
+    return dir_ / name;
+  }
+  static void expect_one_error_line(const rad::test::CommandResult& result,
+                                    const std::string& words) {
+    EXPECT_EQ(result.exit_code, 1) << result.err;
+    EXPECT_EQ(rad::test::count_lines(result.err), 1) << result.err;
+    EXPECT_NE(result.err.find(words), std::string::npos) << result.err;
+  }
+
+  static inline const std::string kOldBytes = "old bytes\n";
+  fs::path dir_;
+};
+
+// A name too long for the file system is refused before the solve (the first output is not
+// replaced); one just as long as it allows is written, since the temporary's name is short.
+TEST_F(BakeOutputTargets, NamesUpToNameMaxAreWrittenAndLongerOnesRefusedUpFront) {
+  const fs::path png = old_file("a.png");
+  const fs::path longest = dir_ / (std::string(250, 'g') + ".gltf");
+  const auto written = bake("--out-png " + png.string() + " --out-gltf " + longest.string());
+  EXPECT_EQ(written.exit_code, 0) << written.err;
+  EXPECT_GT(fs::file_size(longest), 1000u);
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"a.png", longest.filename().string()}));
+
+  old_file("a.png");
+  const fs::path too_long = dir_ / (std::string(251, 'g') + ".gltf");
+  const auto refused = bake("--out-png " + png.string() + " --out-gltf " + too_long.string());
+  expect_one_error_line(refused, "cannot write " + too_long.string() + ": its name is longer");
+  EXPECT_EQ(rad::test::read_text(png), kOldBytes) << "a.png was replaced";
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"a.png", longest.filename().string()}));
+}
+
+// The picture fits under the file size limit, the glTF does not: neither old file is replaced,
+// and neither temporary stays.
+TEST_F(BakeOutputTargets, AFailedSecondOutputLeavesEveryOldFile) {
+  const fs::path png = old_file("a.png");
+  const fs::path gltf = old_file("b.gltf");
+  const std::string outputs = "--out-png " + png.string() + " --out-gltf " + gltf.string();
+  ASSERT_EQ(bake(outputs).exit_code, 0);
+  const std::uintmax_t png_size = fs::file_size(png);
+  const std::uintmax_t limit = std::max<std::uintmax_t>(2 * png_size, 4096);
+  ASSERT_LT(limit, fs::file_size(gltf)) << "the glTF must not fit";
+  old_file("a.png");
+  old_file("b.gltf");
+  const auto result = bake(outputs, limit);
+  expect_one_error_line(result, "cannot write " + gltf.string());
+  EXPECT_EQ(rad::test::read_text(png), kOldBytes) << "a.png was replaced";
+  EXPECT_EQ(rad::test::read_text(gltf), kOldBytes) << "b.gltf was replaced";
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"a.png", "b.gltf"}));
+}
+
+// Reads a FIFO to its end on a thread, as a script consuming the log would.
+class FifoReader {
+ public:
+  explicit FifoReader(fs::path fifo)
+      : fifo_(std::move(fifo)),
+        inode_(::open(fifo_.c_str(), O_PATH | O_CLOEXEC)),
+        thread_([this] { text_ = rad::test::read_text(fifo_); }) {}
+  // The text read. Opens the FIFO for writing first, so that the reader ends even if the bake
+  // never did; through its own inode, in case the bake replaced the path.
+  std::string finish() {
+    const int fd =
+        ::open(("/proc/self/fd/" + std::to_string(inode_)).c_str(), O_WRONLY | O_NONBLOCK);
+    if (fd >= 0) ::close(fd);
+    thread_.join();
+    ::close(inode_);
+    return text_;
+  }
+
+ private:
+  fs::path fifo_;
+  int inode_;
+  std::string text_;
+  std::thread thread_;
+};
+
+bool is_kind(const fs::path& path, bool (*kind)(mode_t)) {
+  struct stat status {};
+  return ::lstat(path.c_str(), &status) == 0 && kind(status.st_mode);
+}
+bool fifo_mode(mode_t mode) {
+  return S_ISFIFO(mode);
+}
+bool device_mode(mode_t mode) {
+  return S_ISCHR(mode);
+}
+
+TEST_F(BakeOutputTargets, LogOntoAFifoIsWrittenInPlace) {
+  const fs::path fifo = dir_ / "log.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0) << std::strerror(errno);
+  FifoReader reader(fifo);
+  const auto result = bake("--log " + fifo.string());
+  const std::string text = reader.finish();
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(text.rfind("shot,seconds,shooter,unshot_fraction,hemicubes\n", 0), 0u) << text;
+  EXPECT_TRUE(is_kind(fifo, fifo_mode)) << "the FIFO was replaced";
+  EXPECT_EQ(listing(dir_), std::set<std::string>{"log.fifo"});
+}
+
+// A null device of the test's own (as /dev/null is, 1,3): written in place, not replaced. Not
+// /dev/null itself, which a bake that replaced its outputs would turn into a file for everyone.
+TEST_F(BakeOutputTargets, LogOntoADeviceIsWrittenInPlace) {
+  const fs::path device = dir_ / "null";
+  if (::mknod(device.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0) {
+    GTEST_SKIP() << "cannot make a device node here: " << std::strerror(errno);
+  }
+  const auto result = bake("--log " + device.string());
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(is_kind(device, device_mode)) << "the device was replaced";
+  EXPECT_EQ(listing(dir_), std::set<std::string>{"null"});
+}
+
+TEST_F(BakeOutputTargets, ASymlinkedOutputStaysALinkAndItsTargetIsReplaced) {
+  fs::create_directory(dir_ / "real");
+  const fs::path target = old_file("real/elements.csv");
+  const fs::path link = dir_ / "elements.csv";
+  fs::create_symlink("real/elements.csv", link);
+  const auto result = bake("--out-elements " + link.string());
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  ASSERT_TRUE(fs::is_symlink(link)) << "the link was replaced";
+  EXPECT_EQ(fs::read_symlink(link), "real/elements.csv");
+  EXPECT_EQ(rad::test::read_text(target).rfind("id,cx,cy,cz,", 0), 0u) << "the target is old";
+  EXPECT_EQ(listing(dir_), (std::set<std::string>{"elements.csv", "real"}));
+  EXPECT_EQ(listing(dir_ / "real"), std::set<std::string>{"elements.csv"});
+}
+
+// Read-only by its mode bits, which root's writes would ignore: the bake refuses, root too.
+TEST_F(BakeOutputTargets, AReadOnlyTargetIsRefused) {
+  const fs::path png = old_file("a.png");
+  fs::permissions(png, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  const auto result = bake("--out-png " + png.string());
+  expect_one_error_line(result, "cannot write " + png.string() + ": it is read-only");
+  EXPECT_EQ(rad::test::read_text(png), kOldBytes);
+}
+
+TEST_F(BakeOutputTargets, DashIsStandardOutput) {
+  const auto result =
+      rad::test::run_command("sh -c 'cd " + dir_.string() + " && " + RADIOSITY_BAKE_EXECUTABLE +
+                             " " + (kAssets / "cornell_box.gltf").string() +
+                             " --max-edge 150 --hemicube 32 --quiet --out-elements -'");
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.out.rfind("id,cx,cy,cz,", 0), 0u) << result.out.substr(0, 200);
+  EXPECT_GT(rad::test::count_lines(result.out), 100);
+  EXPECT_EQ(listing(dir_), std::set<std::string>{}) << "no file named -";
 }
 
 }  // namespace

@@ -99,16 +99,24 @@ TEST_F(AtomicFile, FailedWriteThrowsAndLeavesTheOldFileAndNoTemporary) {
 }
 
 // A process killed mid-write has no chance to remove its temporary file. That is accepted: it
-// is named <target>.tmp<pid>, which nothing that opens the target or globs its extension will
-// read, and the target itself still holds the old bytes.
+// is named .radiosity-<pid>-<n>.tmp, hidden, which nothing that opens the target or globs its
+// extension will read, and the target itself still holds the old bytes.
 TEST_F(AtomicFile, KilledWriteLeavesTheOldFileAndAtMostANamedTemporary) {
   EXPECT_EXIT(write_under_the_limit(target_, false), testing::KilledBySignal(SIGXFSZ), "");
   EXPECT_TRUE(read_text(target_) == kOldBytes) << old_file_changed();
   const std::set<std::string> left = others();
   EXPECT_LE(left.size(), 1u);
   for (const std::string& name : left) {
-    EXPECT_TRUE(std::regex_match(name, std::regex(R"(picture\.png\.tmp[0-9]+)"))) << name;
+    EXPECT_TRUE(std::regex_match(name, std::regex(R"(\.radiosity-[0-9]+-[0-9]+\.tmp)"))) << name;
   }
+}
+
+// The temporary's name is short whatever the target's: a name of NAME_MAX characters is written.
+TEST_F(AtomicFile, WritesATargetWhoseNameIsAsLongAsTheFileSystemAllows) {
+  const fs::path target = dir_ / std::string(255, 'n');
+  rad::write_file_atomic(target, kNewBytes);
+  EXPECT_TRUE(read_text(target) == kNewBytes);
+  EXPECT_EQ(others(), std::set<std::string>{target.filename().string()});
 }
 
 TEST_F(AtomicFile, MissingFolderThrowsNamingThePath) {
