@@ -99,6 +99,18 @@ void keep_mode(int fd, const fs::path& target) {
   if (::stat(target.c_str(), &status) == 0) ::fchmod(fd, status.st_mode & 07777);
 }
 
+// Standard output, or the device or FIFO that `target` is: opened for writing, never replaced.
+void write_in_place(const fs::path& path, const fs::path& target, std::string_view bytes) {
+  const bool is_stdout = path == "-";
+  if (is_stdout) std::fflush(stdout);  // nothing printed before may come after the bytes
+  const int fd =
+      is_stdout ? STDOUT_FILENO : ::open(target.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) refuse_with_errno(path, "cannot open it");
+  const bool written = write_all(fd, bytes);
+  const bool closed = is_stdout || ::close(fd) == 0;
+  if (!written || !closed) refuse_with_errno(path, "writing failed");
+}
+
 }  // namespace
 
 OutputFiles::~OutputFiles() {
@@ -158,13 +170,7 @@ void OutputFiles::commit() {
   // In place first: if one fails, no old file has been replaced yet.
   for (Output& output : outputs_) {
     if (!output.in_place || !output.staged) continue;
-    const bool is_stdout = output.path == "-";
-    const int fd =
-        is_stdout ? STDOUT_FILENO : ::open(output.target.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
-    if (fd < 0) refuse_with_errno(output.path, "cannot open it");
-    const bool written = write_all(fd, output.bytes);
-    const bool closed = is_stdout || ::close(fd) == 0;
-    if (!written || !closed) refuse_with_errno(output.path, "writing failed");
+    write_in_place(output.path, output.target, output.bytes);
     output.staged = false;
   }
   for (Output& output : outputs_) {
