@@ -34,6 +34,8 @@ radiosity_test(test_atomic_file LABEL unit
   SOURCES radiosity/common/test_atomic_file.cpp LIBS radiosity_common)
 radiosity_test(test_gltf_loader LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_loader.cpp LIBS radiosity_gltf radiosity_mesh)
+radiosity_test(test_gltf_external_files LABEL unit
+  SOURCES radiosity/scene/gltf/test_gltf_external_files.cpp LIBS radiosity_gltf)
 radiosity_test(test_gltf_coverage LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_coverage.cpp LIBS radiosity_gltf radiosity_mesh)
 radiosity_test(test_meshing LABEL unit SOURCES radiosity/mesh/test_meshing.cpp LIBS radiosity_mesh)

@@ -53,6 +53,8 @@ Scene:
   --scene INDEX           the glTF scene to load (default: the file's `scene`, else 0)
   --camera NAME|INDEX     the glTF camera for --out-png, perspective or orthographic
                           (default: the first camera)
+  --allow-outside-files   read buffers and images that the file's URIs place outside its
+                          folder (default: refused)
 
 Output (at least one; FILE - is standard output, for one of them; the files are written
 atomically and together: all are replaced at the end or, if one fails, none; a symbolic link

@@ -92,10 +92,19 @@ bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSel
   } else if (flag == "--camera") {
     selection.camera = arguments.value();
     if (selection.camera.empty()) throw UsageError("--camera expects a camera name or index");
+  } else if (flag == "--allow-outside-files") {
+    selection.files_anywhere = true;
   } else {
     return false;
   }
   return true;
+}
+
+LoadOptions loading_options(const SceneSelection& selection) {
+  LoadOptions loading;
+  loading.scene = selection.scene_index;
+  loading.files_anywhere = selection.files_anywhere;
+  return loading;
 }
 
 MeshingOptions meshing_options(const SolverSettings& settings) {

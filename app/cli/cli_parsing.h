@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "radiosity/mesh/element_mesh.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
 
 namespace rad::app {
 
@@ -59,12 +60,17 @@ bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverS
 
 // Which glTF scene and camera to use, as both executables take them.
 struct SceneSelection {
-  int scene_index = -1;  // --scene INDEX; -1: the file's default
-  std::string camera;    // --camera NAME|INDEX; empty: the first camera
+  int scene_index = -1;         // --scene INDEX; -1: the file's default
+  std::string camera;           // --camera NAME|INDEX; empty: the first camera
+  bool files_anywhere = false;  // --allow-outside-files
 };
 
-// If `flag` is --scene or --camera, reads its value into `selection` and returns true.
+// If `flag` is --scene, --camera or --allow-outside-files, reads it into `selection` and returns
+// true.
 bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSelection& selection);
+
+// How the selection asks for the file to be loaded.
+LoadOptions loading_options(const SceneSelection& selection);
 
 // The meshing the settings ask for.
 MeshingOptions meshing_options(const SolverSettings& settings);

@@ -175,9 +175,8 @@ int bake(const rad::app::BakeOptions& options) {
   PhaseSeconds phases;
   rad::app::ProgressBar phase_line(options.solver.stop_unshot);
   if (!options.quiet) phase_line.phase("loading");
-  rad::LoadOptions loading;
-  loading.scene = options.selection.scene_index;
-  const rad::Scene scene = rad::load_gltf(options.scene, loading);
+  const rad::Scene scene =
+      rad::load_gltf(options.scene, rad::app::loading_options(options.selection));
   phases.load = wall.seconds();
   phase_line.finish();
   for (const std::string& warning : scene.warnings) warn(options, warning);

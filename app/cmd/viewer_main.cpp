@@ -119,9 +119,7 @@ int run_viewer(const rad::app::ViewerOptions& options) {
       glfwSetDropCallback(window.window(), on_drop);
       const std::filesystem::path scene =
           options.scene.empty() ? rad::app::bundled_asset("cornell_box.gltf") : options.scene;
-      rad::LoadOptions loading;
-      loading.scene = options.selection.scene_index;
-      viewer.open(scene, loading, options.selection.camera);
+      viewer.open(scene, rad::app::loading_options(options.selection), options.selection.camera);
 
       std::uint64_t frames = 0;
       double last = glfwGetTime();

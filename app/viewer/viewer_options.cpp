@@ -23,6 +23,8 @@ Solver (also in the window):
   --scene INDEX       the glTF scene to load (default: the file's `scene`, else 0)
   --camera NAME|INDEX the glTF camera to start from, perspective or orthographic (default: the
                       first camera)
+  --allow-outside-files  read buffers and images that the file's URIs place outside its folder
+                      (default: refused)
   --max-edge L        longest element edge in scene units (default 1/16 of the scene's size)
   --patch-max-edge L  longest patch edge: patches shoot, elements receive (default: twice the
                       max edge; 0: every element is its own patch)

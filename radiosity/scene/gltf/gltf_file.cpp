@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/scene/gltf/gltf_external_files.h"
 #include "radiosity/scene/gltf/gltf_reading.h"
 
 namespace rad::gltf {
@@ -79,7 +80,7 @@ void GltfFile::refuse(const std::string& problem) const {
   throw InputError(name + ": " + problem);
 }
 
-GltfFile parse_gltf(const std::filesystem::path& path) {
+GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere) {
   GltfFile file;
   file.name = path.string();
   std::error_code ignored;
@@ -98,6 +99,8 @@ GltfFile parse_gltf(const std::filesystem::path& path) {
   tinygltf::TinyGLTF reader;
   std::string image_problem;
   reader.SetImageLoader(&decode_image_unless_in_buffer_view, &image_problem);
+  ExternalFiles external(path, files_anywhere);
+  reader.SetFsCallbacks(external.callbacks());
   std::string error;
   std::string warning;
   const std::string base_dir = path.parent_path().string();
@@ -111,6 +114,7 @@ GltfFile parse_gltf(const std::filesystem::path& path) {
                                        reinterpret_cast<const char*>(bytes.data()), size, base_dir);
   if (!loaded) {
     if (!image_problem.empty()) file.refuse(image_problem);
+    if (!external.refusal().empty()) file.refuse(external.refusal());
     // Compressed meshes leave accessors without data or buffers shorter than declared, which
     // tinygltf reports as a broken file before any extension could be checked; name the
     // compression instead, as the user must re-export without it.

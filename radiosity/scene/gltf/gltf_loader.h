@@ -11,6 +11,8 @@ namespace rad {
 
 struct LoadOptions {
   int scene = -1;  // the glTF scene to load; -1: the file's `scene`, else scene 0
+  // Read buffers and images that the file's URIs place outside its folder (`..`, links out).
+  bool files_anywhere = false;
 };
 
 // Loads a .gltf (external or embedded buffers) or .glb file. Throws InputError with a one-line

@@ -34,7 +34,9 @@ struct GltfFile {
 
 // Reads the file (glTF JSON or GLB, told apart by its first bytes) with tinygltf. Images stored
 // in buffer views are left undecoded until decoded_image() has checked their range.
-GltfFile parse_gltf(const std::filesystem::path& path);
+// Files its URIs name are read only from the scene's folder unless `files_anywhere`
+// (gltf_external_files.h).
+GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere = false);
 
 // Whether this loader follows extension `name` (reads what it adds or changes in the data).
 bool understood_extension(const std::string& name);
