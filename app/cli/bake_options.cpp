@@ -55,6 +55,7 @@ Scene:
                           (default: the first camera)
   --allow-outside-files   read buffers and images that the file's URIs place outside its
                           folder (default: refused)
+  --max-json-depth N      refuse JSON nested deeper than N levels, 1..4096 (default 128)
 
 Output (at least one; FILE - is standard output, for one of them; the files are written
 atomically and together: all are replaced at the end or, if one fails, none; a symbolic link

@@ -94,6 +94,11 @@ bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSel
     if (selection.camera.empty()) throw UsageError("--camera expects a camera name or index");
   } else if (flag == "--allow-outside-files") {
     selection.files_anywhere = true;
+  } else if (flag == "--max-json-depth") {
+    // No more than tinygltf's recursive parser survives on a default stack with room to spare
+    // (4,000 levels parse; 20,000 overflow).
+    selection.max_json_depth =
+        static_cast<std::size_t>(parse_int_in(flag, arguments.value(), 1, 4096));
   } else {
     return false;
   }
@@ -104,6 +109,7 @@ LoadOptions loading_options(const SceneSelection& selection) {
   LoadOptions loading;
   loading.scene = selection.scene_index;
   loading.files_anywhere = selection.files_anywhere;
+  loading.max_json_depth = selection.max_json_depth;
   return loading;
 }
 

@@ -63,10 +63,11 @@ struct SceneSelection {
   int scene_index = -1;         // --scene INDEX; -1: the file's default
   std::string camera;           // --camera NAME|INDEX; empty: the first camera
   bool files_anywhere = false;  // --allow-outside-files
+  std::size_t max_json_depth = kDefaultMaxJsonDepth;  // --max-json-depth
 };
 
-// If `flag` is --scene, --camera or --allow-outside-files, reads it into `selection` and returns
-// true.
+// If `flag` is --scene, --camera, --allow-outside-files or --max-json-depth, reads it into
+// `selection` and returns true.
 bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSelection& selection);
 
 // How the selection asks for the file to be loaded.

@@ -25,6 +25,7 @@ Solver (also in the window):
                       first camera)
   --allow-outside-files  read buffers and images that the file's URIs place outside its folder
                       (default: refused)
+  --max-json-depth N  refuse JSON nested deeper than N levels, 1..4096 (default 128)
   --max-edge L        longest element edge in scene units (default 1/16 of the scene's size)
   --patch-max-edge L  longest patch edge: patches shoot, elements receive (default: twice the
                       max edge; 0: every element is its own patch)

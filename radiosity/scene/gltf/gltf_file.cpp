@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstring>
@@ -64,14 +65,41 @@ bool decode_image_unless_in_buffer_view(tinygltf::Image* image, int index, std::
   return false;
 }
 
-// The JSON of the file: all of a .gltf, the first chunk of a GLB (after the 12-byte header and
-// the chunk's length and type), whose bounds tinygltf has checked before loading it.
-std::string_view json_text(const std::vector<unsigned char>& bytes, bool is_glb) {
+// How deeply the JSON's objects and arrays nest (strings skipped, escapes included), counted
+// without parsing: tinygltf's parser recurses once a level, and a small file nested some ten
+// thousand levels deep overflows the stack before any check of ours could run.
+std::size_t json_depth(std::string_view json) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false;
+  for (std::size_t k = 0; k < json.size(); ++k) {
+    const char c = json[k];
+    if (in_string) {
+      if (c == '\\') {
+        ++k;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == '}' || c == ']') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+// The JSON of the file: all of a .gltf, or a GLB's first chunk (after the 12-byte header and the
+// chunk's length and type) where its length fits the file; empty where it does not, which
+// tinygltf then refuses. Safe before tinygltf has checked anything.
+std::string_view json_of(const std::vector<unsigned char>& bytes, bool is_glb) {
   const std::string_view all(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   if (!is_glb) return all;
+  if (bytes.size() < 20) return {};
   const std::size_t length = std::size_t{bytes[12]} | std::size_t{bytes[13]} << 8 |
                              std::size_t{bytes[14]} << 16 | std::size_t{bytes[15]} << 24;
-  return all.substr(20, length);
+  return length <= bytes.size() - 20 ? all.substr(20, length) : std::string_view{};
 }
 
 }  // namespace
@@ -80,7 +108,8 @@ void GltfFile::refuse(const std::string& problem) const {
   throw InputError(name + ": " + problem);
 }
 
-GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere) {
+GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere,
+                    std::size_t max_json_depth) {
   GltfFile file;
   file.name = path.string();
   std::error_code ignored;
@@ -107,6 +136,11 @@ GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere) {
   const auto size = static_cast<unsigned int>(bytes.size());
   // Choose by content: files named .glb that hold JSON (and the reverse) are common enough.
   const bool is_glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  if (const std::size_t depth = json_depth(json_of(bytes, is_glb)); depth > max_json_depth) {
+    file.refuse("nests its JSON " + std::to_string(depth) + " levels deep, past the limit of " +
+                std::to_string(max_json_depth) +
+                " (no exporter writes that; --max-json-depth raises the limit)");
+  }
   const bool loaded =
       is_glb
           ? reader.LoadBinaryFromMemory(&file.model, &error, &warning, bytes.data(), size, base_dir)
@@ -141,7 +175,7 @@ GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere) {
   // pass over its JSON: on 100 MB files up to a third of tinygltf's parse time, and no memory
   // beyond the parse's peak.
   if (requires_unsupported_extension(file.model)) {
-    file.extension_carriers = extension_carriers(json_text(bytes, is_glb));
+    file.extension_carriers = extension_carriers(json_of(bytes, is_glb));
   }
   return file;
 }

@@ -449,7 +449,7 @@ class SceneAssembler {
 }  // namespace
 
 Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
-  GltfFile file = gltf::parse_gltf(path, options.files_anywhere);
+  GltfFile file = gltf::parse_gltf(path, options.files_anywhere, options.max_json_depth);
   Scene scene;
   scene.source = path;
   scene.warnings = file.parser_warnings;

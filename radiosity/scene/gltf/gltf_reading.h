@@ -15,6 +15,8 @@
 #include <tiny_gltf.h>
 #include <glm/glm.hpp>
 
+#include "radiosity/scene/gltf/gltf_loader.h"
+
 #include "radiosity/scene/scene.h"
 
 namespace rad::gltf {
@@ -35,8 +37,9 @@ struct GltfFile {
 // Reads the file (glTF JSON or GLB, told apart by its first bytes) with tinygltf. Images stored
 // in buffer views are left undecoded until decoded_image() has checked their range.
 // Files its URIs name are read only from the scene's folder unless `files_anywhere`
-// (gltf_external_files.h).
-GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere = false);
+// (gltf_external_files.h); JSON nested deeper than `max_json_depth` is refused before parsing.
+GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere = false,
+                    std::size_t max_json_depth = kDefaultMaxJsonDepth);
 
 // Whether this loader follows extension `name` (reads what it adds or changes in the data).
 bool understood_extension(const std::string& name);

@@ -135,7 +135,9 @@ TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
         missing + " --out-png x.png --exposure 1e-50",
         missing + " --out-png x.png --max-shots 99999999999999999999",
         missing + " --out-png x.png --width 99999999999",
-        missing + " --out-png x.png --time-limit -1", missing + " --out-png - --log -"}) {
+        missing + " --out-png x.png --time-limit -1", missing + " --out-png - --log -",
+        missing + " --out-png x.png --max-json-depth 0",
+        missing + " --out-png x.png --max-json-depth 5000"}) {
     const auto result = run_command(kBake + " " + args);
     EXPECT_EQ(result.exit_code, 2) << args << ": " << result.err;
     EXPECT_EQ(count_lines(result.err), 1) << args << ": " << result.err;

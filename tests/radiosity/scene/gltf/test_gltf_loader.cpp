@@ -7,10 +7,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "radiosity/common/errors.h"
 #include "radiosity/scene/scene.h"
+#include "tests/support/run_command.h"
 #include "tests/support/vector_match.h"
 
 namespace rad {
@@ -468,6 +470,46 @@ INSTANTIATE_TEST_SUITE_P(
       }
       return name;
     });
+
+// JSON nested far past anything an exporter writes is refused before tinygltf's recursive
+// parser sees it: 20,000 levels in `extras` (a 40 KB file) overflowed its stack. Brackets inside
+// strings do not count, and the limit can be raised.
+TEST(GltfHostile, DeepNestingIsRefusedBeforeParsing) {
+  const std::filesystem::path dir = test::scratch_directory("gltf-deep");
+  auto write = [&](const std::string& name, const std::string& extras) {
+    const std::filesystem::path path = dir / name;
+    std::ofstream(path) << R"({"asset":{"version":"2.0","extras":)" << extras << "}}";
+    return path;
+  };
+  const std::size_t deep = 20000;
+  const auto hostile = write("deep.gltf", std::string(deep, '[') + std::string(deep, ']'));
+  try {
+    load_gltf(hostile);
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("20002 levels deep"), std::string::npos) << message;
+    EXPECT_NE(message.find("--max-json-depth"), std::string::npos) << message;
+  }
+  // 200 levels: refused at the default, past it with a higher limit (then the file is refused
+  // for having no triangles, which is tinygltf's parse done).
+  const auto nested = write("nested.gltf", std::string(200, '[') + std::string(200, ']'));
+  LoadOptions raised;
+  raised.max_json_depth = 300;
+  EXPECT_THROW(load_gltf(nested), InputError);
+  try {
+    load_gltf(nested, raised);
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("no triangles"), std::string::npos) << error.what();
+  }
+  // Brackets in a string are text, not nesting.
+  const auto quoted = write("quoted.gltf", "\"" + std::string(deep, '[') + "\\\"\"");
+  try {
+    load_gltf(quoted);
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("no triangles"), std::string::npos) << error.what();
+  }
+}
 
 }  // namespace
 }  // namespace rad
