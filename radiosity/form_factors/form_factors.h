@@ -43,13 +43,15 @@ struct RowPrecision {
   std::array<int, 3> levels{0, 0, 0};
   std::array<double, 2> below{0.0, 0.0};
 
-  int at(double importance) const {
+  // Which of `levels` a shot of this importance gets.
+  std::size_t level(double importance) const {
     std::size_t level = 0;
     for (std::size_t k = 0; k < below.size(); ++k) {
       if (importance < below[k]) level = k + 1;
     }
-    return levels[level];
+    return level;
   }
+  int at(double importance) const { return levels[level(importance)]; }
   bool operator==(const RowPrecision&) const = default;
 };
 

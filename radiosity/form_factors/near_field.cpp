@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "radiosity/form_factors/polygon_form_factor.h"
+#include "radiosity/mesh/box.h"
 
 namespace rad {
 
@@ -29,14 +30,11 @@ NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSour
       patch_longest_edge_[p] = longest(corners[0], corners[1], corners[2]);
       continue;
     }
-    glm::dvec3 low(mesh.corner(mesh.patch_first_element[p], 0)), high(low);
+    Box box;
     for (std::uint32_t e = mesh.patch_first_element[p]; e < mesh.patch_first_element[p + 1]; ++e) {
-      for (int k = 0; k < 3; ++k) {
-        low = glm::min(low, mesh.corner(e, k));
-        high = glm::max(high, mesh.corner(e, k));
-      }
+      for (int k = 0; k < 3; ++k) box.grow(mesh.corner(e, k));
     }
-    patch_longest_edge_[p] = glm::length(high - low);
+    patch_longest_edge_[p] = box.diagonal();
   }
 }
 

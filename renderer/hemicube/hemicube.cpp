@@ -169,6 +169,10 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options)
     const double diagonal = mesh.vertex_count() ? glm::length(high - low) : 0.0;
     box_margin_ = 1e-5 * diagonal;
   }
+  precision_.below = {options.half_resolution_below, options.quarter_resolution_below};
+  for (std::size_t k = 0; k < precision_.levels.size(); ++k) {
+    precision_.levels[k] = layouts_[std::min(k, layouts_.size() - 1)].resolution();
+  }
   slot_level_.assign(batch_, 0);
   drawn_elements_.resize(batch_);
   face_ends_.resize(batch_);
@@ -196,10 +200,7 @@ Hemicube::~Hemicube() {
 }
 
 std::size_t Hemicube::level(double importance) const {
-  std::size_t level = 0;
-  if (importance < options_.half_resolution_below) level = 1;
-  if (importance < options_.quarter_resolution_below) level = 2;
-  return std::min(level, layouts_.size() - 1);
+  return std::min(precision_.level(importance), layouts_.size() - 1);
 }
 
 FormFactorTraits Hemicube::traits() const {
@@ -208,10 +209,7 @@ FormFactorTraits Hemicube::traits() const {
   traits.preferred_batch = batch_;
   const double side = 2.0 / options_.resolution;
   traits.pixel_factor = side * side / std::numbers::pi;
-  traits.precision.below = {options_.half_resolution_below, options_.quarter_resolution_below};
-  for (std::size_t k = 0; k < traits.precision.levels.size(); ++k) {
-    traits.precision.levels[k] = layouts_[std::min(k, layouts_.size() - 1)].resolution();
-  }
+  traits.precision = precision_;
   return traits;
 }
 

@@ -103,6 +103,7 @@ class Hemicube final : public FormFactorSource {
   HemicubeOptions options_;
   // The resolutions shots may use, finest (N) first; each slot's column of the atlas is N wide.
   std::vector<HemicubeLayout> layouts_;
+  RowPrecision precision_;  // the resolution of layouts_ each importance gets (traits())
   std::vector<std::size_t> slot_level_;  // per slot of the batch being rendered
   std::size_t batch_;
   ShaderProgram program_;
