@@ -96,6 +96,9 @@ struct Scene {
   std::vector<Camera> cameras;
   std::vector<PunctualLight> lights;
   std::vector<std::string> warnings;  // things skipped or approximated while loading
+  // How many of the file's images were decoded: each at most once, and only those a material of
+  // the scene reads through a texture's `source`.
+  std::size_t decoded_images = 0;
 
   std::size_t triangle_count() const { return triangle_material.size(); }
   Bounds bounds() const;

@@ -7,6 +7,8 @@ radiosity_add_library(radiosity_gltf
   gltf_extensions.cpp
   gltf_nodes.cpp
   gltf_accessors.cpp
+  gltf_accessor_budget.cpp
+  gltf_images.cpp
   gltf_materials.cpp
   gltf_lights.cpp)
 target_link_libraries(radiosity_gltf

@@ -59,7 +59,8 @@ std::optional<std::filesystem::path> ExternalFiles::allowed(const std::string& p
 }
 
 bool ExternalFiles::exists(const std::string& path, void* self) {
-  return static_cast<ExternalFiles*>(self)->allowed(path).has_value();
+  auto* files = static_cast<ExternalFiles*>(self);
+  return files->deferred_.count(path) != 0 || files->allowed(path).has_value();
 }
 
 std::string ExternalFiles::expand(const std::string& path, void*) {
@@ -68,24 +69,26 @@ std::string ExternalFiles::expand(const std::string& path, void*) {
 
 bool ExternalFiles::read(std::vector<unsigned char>* out, std::string* error,
                          const std::string& path, void* self) {
+  auto* files = static_cast<ExternalFiles*>(self);
+  if (files->deferred_.count(path) != 0) {
+    // tinygltf refuses an empty image; the placeholder only has to reach the image callback.
+    out->assign(1, 0);
+    files->last_deferred_ = path;
+    return true;
+  }
+  if (files->read_now(path, *out)) return true;
+  if (error) *error = "not read";
+  return false;
+}
+
+bool ExternalFiles::read_now(const std::string& path, std::vector<unsigned char>& out) {
   // Checked again here: the callbacks may be called in another order by a later tinygltf.
-  const std::optional<std::filesystem::path> file =
-      static_cast<ExternalFiles*>(self)->allowed(path);
-  if (!file) {
-    if (error) *error = "not read";
-    return false;
-  }
+  const std::optional<std::filesystem::path> file = allowed(path);
+  if (!file) return false;
   std::ifstream stream(*file, std::ios::binary);
-  if (!stream) {
-    if (error) *error = "cannot be opened";
-    return false;
-  }
-  out->assign(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
-  if (stream.bad()) {
-    if (error) *error = "cannot be read";
-    return false;
-  }
-  return true;
+  if (!stream) return false;
+  out.assign(std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>());
+  return !stream.bad();
 }
 
 bool ExternalFiles::write(std::string* error, const std::string&, const std::vector<unsigned char>&,

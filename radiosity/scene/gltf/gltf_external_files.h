@@ -7,7 +7,10 @@
 
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <tiny_gltf.h>
 
@@ -27,6 +30,17 @@ class ExternalFiles {
   // none was.
   const std::string& refusal() const { return refusal_; }
 
+  // The image files at `paths` (as tinygltf names them: the scene's folder joined with the
+  // percent-decoded URI) are not opened while tinygltf parses: exists() answers yes without
+  // looking and read() hands back a one-byte placeholder, so that only the images a material of
+  // the scene uses are ever opened, by read_now(), when they are decoded.
+  void defer(std::set<std::string> paths) { deferred_ = std::move(paths); }
+  // The path the last read() stood in for with a placeholder, once; empty when it read a file.
+  std::string take_deferred() { return std::exchange(last_deferred_, {}); }
+  // Reads `path` with the checks read() applies; false (and refusal() says why, where the file
+  // exists but may not be read) when it is not read.
+  bool read_now(const std::string& path, std::vector<unsigned char>& out);
+
  private:
   static bool exists(const std::string& path, void* self);
   static std::string expand(const std::string& path, void* self);
@@ -40,6 +54,8 @@ class ExternalFiles {
   std::filesystem::path folder_;  // the scene file's, canonical
   bool anywhere_;
   std::string refusal_;
+  std::set<std::string> deferred_;
+  std::string last_deferred_;
 };
 
 }  // namespace rad::gltf

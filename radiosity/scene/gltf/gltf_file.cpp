@@ -42,29 +42,6 @@ std::vector<std::string> split_lines(const std::string& text) {
   return lines;
 }
 
-std::string describe_image(const tinygltf::Image& image, int index) {
-  std::string text = "image " + std::to_string(index);
-  if (!image.name.empty()) text += " \"" + image.name + "\"";
-  if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) text += " (" + image.uri + ")";
-  return text;
-}
-
-// tinygltf passes an image stored in a buffer view to this loader without checking that the view
-// lies inside its buffer, so those images are only decoded later by decoded_image().
-// `problem` (a std::string) receives the message for an image that fails to decode.
-bool decode_image_unless_in_buffer_view(tinygltf::Image* image, int index, std::string* error,
-                                        std::string* warning, int width, int height,
-                                        const unsigned char* bytes, int size, void* problem) {
-  if (image->bufferView >= 0) return true;
-  if (tinygltf::LoadImageData(image, index, error, warning, width, height, bytes, size, nullptr)) {
-    return true;
-  }
-  *static_cast<std::string*>(problem) =
-      describe_image(*image, index) +
-      " cannot be decoded (not a PNG or JPEG, or damaged); replace it or re-export the file";
-  return false;
-}
-
 // How deeply the JSON's objects and arrays nest (strings skipped, escapes included), counted
 // without parsing: tinygltf's parser recurses once a level, and a small file nested some ten
 // thousand levels deep overflows the stack before any check of ours could run.
@@ -108,10 +85,10 @@ void GltfFile::refuse(const std::string& problem) const {
   throw InputError(name + ": " + problem);
 }
 
-GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere,
-                    std::size_t max_json_depth) {
+GltfFile parse_gltf(const std::filesystem::path& path, const LoadOptions& options) {
   GltfFile file;
   file.name = path.string();
+  file.options = options;
   std::error_code ignored;
   if (std::filesystem::is_directory(path, ignored)) {
     file.refuse("is a directory, not a glTF file; give the path of a .gltf or .glb file");
@@ -126,9 +103,10 @@ GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere,
   if (bytes.size() > UINT_MAX) file.refuse("is larger than the 4 GiB glTF allows");
 
   tinygltf::TinyGLTF reader;
-  std::string image_problem;
-  reader.SetImageLoader(&decode_image_unless_in_buffer_view, &image_problem);
-  ExternalFiles external(path, files_anywhere);
+  file.external = std::make_unique<ExternalFiles>(path, options.files_anywhere);
+  ExternalFiles& external = *file.external;
+  ImageCapture capture{&external, &file.image_sources};
+  reader.SetImageLoader(&capture_image, &capture);
   reader.SetFsCallbacks(external.callbacks());
   std::string error;
   std::string warning;
@@ -136,10 +114,16 @@ GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere,
   const auto size = static_cast<unsigned int>(bytes.size());
   // Choose by content: files named .glb that hold JSON (and the reverse) are common enough.
   const bool is_glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-  if (const std::size_t depth = json_depth(json_of(bytes, is_glb)); depth > max_json_depth) {
+  const std::string_view json = json_of(bytes, is_glb);
+  if (const std::size_t depth = json_depth(json); depth > options.max_json_depth) {
     file.refuse("nests its JSON " + std::to_string(depth) + " levels deep, past the limit of " +
-                std::to_string(max_json_depth) +
+                std::to_string(options.max_json_depth) +
                 " (no exporter writes that; --max-json-depth raises the limit)");
+  }
+  // Image files wait until a material of the scene needs them (most files name none, and then
+  // pay for no scan).
+  if (json.find("\"images\"") != std::string_view::npos) {
+    external.defer(image_file_paths(json, base_dir));
   }
   const bool loaded =
       is_glb
@@ -147,7 +131,6 @@ GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere,
           : reader.LoadASCIIFromString(&file.model, &error, &warning,
                                        reinterpret_cast<const char*>(bytes.data()), size, base_dir);
   if (!loaded) {
-    if (!image_problem.empty()) file.refuse(image_problem);
     if (!external.refusal().empty()) file.refuse(external.refusal());
     // Compressed meshes leave accessors without data or buffers shorter than declared, which
     // tinygltf reports as a broken file before any extension could be checked; name the
@@ -175,32 +158,10 @@ GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere,
   // pass over its JSON: on 100 MB files up to a third of tinygltf's parse time, and no memory
   // beyond the parse's peak.
   if (requires_unsupported_extension(file.model)) {
-    file.extension_carriers = extension_carriers(json_of(bytes, is_glb));
+    file.extension_carriers = extension_carriers(json);
   }
+  file.image_sources.resize(file.model.images.size());
   return file;
-}
-
-const tinygltf::Image& decoded_image(GltfFile& file, int index) {
-  tinygltf::Image& image = file.model.images.at(static_cast<std::size_t>(index));
-  if (image.image.empty() && image.bufferView >= 0) {
-    const std::span<const unsigned char> bytes =
-        checked_buffer_view(file, image.bufferView, describe_image(image, index));
-    std::string error;
-    std::string warning;
-    if (bytes.size() > INT_MAX ||
-        !tinygltf::LoadImageData(&image, index, &error, &warning, 0, 0, bytes.data(),
-                                 static_cast<int>(bytes.size()), nullptr)) {
-      file.refuse(describe_image(image, index) + " in bufferView " +
-                  std::to_string(image.bufferView) +
-                  " cannot be decoded (not a PNG or JPEG, or damaged); re-export the file");
-    }
-  }
-  if (image.image.empty()) {
-    file.refuse(describe_image(image, index) +
-                " could not be loaded (missing or unreadable file); put it next to the glTF "
-                "file or re-export with embedded textures");
-  }
-  return image;
 }
 
 std::string describe_primitive(const GltfFile& file, int mesh, int primitive) {

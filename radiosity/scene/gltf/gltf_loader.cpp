@@ -57,7 +57,9 @@ bool is_degenerate(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c
 class SceneAssembler {
  public:
   SceneAssembler(GltfFile& file, Scene& scene)
-      : file_(file), scene_(scene), readings_(gltf::convert_materials(file, scene)) {}
+      : file_(file), scene_(scene), materials_(file, scene) {}
+
+  const gltf::MaterialTable& materials() const { return materials_; }
 
   void add_tree(const std::vector<int>& roots) {
     const auto& nodes = file_.model.nodes;
@@ -191,9 +193,7 @@ class SceneAssembler {
     double alpha =
         reading.alpha_factor * (vertex_alpha[0] + vertex_alpha[1] + vertex_alpha[2]) / 3.0;
     if (reading.alpha_texture >= 0) {
-      alpha *= texture_mean(
-                   readings_.alpha_textures[static_cast<std::size_t>(reading.alpha_texture)], uv)
-                   .x;
+      alpha *= texture_mean(materials_.alpha_texture(reading.alpha_texture), uv).x;
     }
     return alpha;
   }
@@ -237,7 +237,7 @@ class SceneAssembler {
     if (mode == TINYGLTF_MODE_TRIANGLES && order.size() % 3 != 0) ++ragged_primitives_;
     const std::uint32_t material = material_index(primitive.material, where);
     const gltf::MaterialReading reading =
-        primitive.material >= 0 ? readings_.materials[material] : gltf::MaterialReading{};
+        primitive.material >= 0 ? materials_.use(material) : gltf::MaterialReading{};
     const std::vector<glm::dvec2> base_uv =
         texcoords(primitive, reading.base_color, where, points.size());
     const std::vector<glm::dvec2> emissive_uv =
@@ -326,7 +326,7 @@ class SceneAssembler {
 
   std::uint32_t material_index(int gltf_material, const std::string& where) {
     if (gltf_material >= 0) {
-      if (static_cast<std::size_t>(gltf_material) >= readings_.materials.size()) {
+      if (static_cast<std::size_t>(gltf_material) >= materials_.size()) {
         file_.refuse(where + " refers to material " + std::to_string(gltf_material) +
                      ", which does not exist; re-export the file");
       }
@@ -432,7 +432,7 @@ class SceneAssembler {
 
   GltfFile& file_;
   Scene& scene_;
-  gltf::MaterialReadings readings_;
+  gltf::MaterialTable materials_;
   int default_material_ = -1;
   bool uses_base_color_uv_ = false;
   bool uses_emissive_uv_ = false;
@@ -449,14 +449,17 @@ class SceneAssembler {
 }  // namespace
 
 Scene load_gltf(const std::filesystem::path& path, const LoadOptions& options) {
-  GltfFile file = gltf::parse_gltf(path, options.files_anywhere, options.max_json_depth);
+  GltfFile file = gltf::parse_gltf(path, options);
   Scene scene;
   scene.source = path;
   scene.warnings = file.parser_warnings;
   gltf::check_extensions(file, scene.warnings);
   SceneAssembler assembler(file, scene);
-  assembler.add_tree(gltf::scene_roots(file, options.scene));
+  const std::vector<int> roots = gltf::scene_roots(file, options.scene);
+  gltf::check_accessor_budget(file, roots, assembler.materials());
+  assembler.add_tree(roots);
   assembler.finish();
+  scene.decoded_images = file.decoded_images;
   return scene;
 }
 

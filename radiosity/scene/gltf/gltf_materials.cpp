@@ -4,6 +4,8 @@
 #include <compare>
 #include <cstring>
 #include <map>
+#include <memory>
+#include <set>
 
 #include "radiosity/scene/gltf/gltf_reading.h"
 
@@ -33,13 +35,12 @@ std::string describe_material(const tinygltf::Material& material, std::size_t in
 
 // Colour textures are stored sRGB-encoded (glTF requires it for base colour and emission); the
 // solver works in linear light. Alpha is dropped: elements are opaque.
-std::vector<glm::vec3> linear_texels(const GltfFile& file, const tinygltf::Image& image,
+std::vector<glm::vec3> linear_texels(const GltfFile& file, const DecodedImage& image,
                                      const std::string& what) {
   const std::size_t bytes_per_channel = image.bits == 16 ? 2 : 1;
-  const std::size_t channels = static_cast<std::size_t>(std::max(image.component, 0));
+  const std::size_t channels = static_cast<std::size_t>(std::max(image.channels, 0));
   const std::size_t texel_count = static_cast<std::size_t>(image.width) * image.height;
-  if ((image.bits != 8 && image.bits != 16) || channels == 0 ||
-      image.image.size() < texel_count * channels * bytes_per_channel) {
+  if ((image.bits != 8 && image.bits != 16) || channels == 0 || channels > 4 || !image.pixels) {
     file.refuse(what + " decoded to an unexpected pixel layout (" + std::to_string(image.bits) +
                 " bits, " + std::to_string(channels) + " channels); save it as 8-bit RGB PNG");
   }
@@ -49,7 +50,7 @@ std::vector<glm::vec3> linear_texels(const GltfFile& file, const tinygltf::Image
     return table;
   }();
   auto channel = [&](std::size_t texel, std::size_t c) {
-    const unsigned char* at = image.image.data() + (texel * channels + c) * bytes_per_channel;
+    const unsigned char* at = image.pixels.get() + (texel * channels + c) * bytes_per_channel;
     if (bytes_per_channel == 1) return kByteToLinear[*at];
     std::uint16_t value;
     std::memcpy(&value, at, sizeof value);
@@ -157,15 +158,15 @@ TextureCoordinates texture_coordinates(const GltfFile& file, const tinygltf::Tex
 
 // The alpha channel of an image as a grey texture (alpha is stored linearly, not as sRGB), or
 // an empty one when the image has no alpha.
-std::vector<glm::vec3> alpha_texels(const tinygltf::Image& image) {
-  const std::size_t channels = static_cast<std::size_t>(std::max(image.component, 0));
+std::vector<glm::vec3> alpha_texels(const DecodedImage& image) {
+  const std::size_t channels = static_cast<std::size_t>(std::max(image.channels, 0));
   if (channels != 2 && channels != 4) return {};
   const std::size_t bytes_per_channel = image.bits == 16 ? 2 : 1;
   const std::size_t texel_count = static_cast<std::size_t>(image.width) * image.height;
   std::vector<glm::vec3> texels(texel_count);
   for (std::size_t t = 0; t < texel_count; ++t) {
     const unsigned char* at =
-        image.image.data() + (t * channels + channels - 1) * bytes_per_channel;
+        image.pixels.get() + (t * channels + channels - 1) * bytes_per_channel;
     float alpha = *at / 255.0f;
     if (bytes_per_channel == 2) {
       std::uint16_t value;
@@ -177,12 +178,40 @@ std::vector<glm::vec3> alpha_texels(const tinygltf::Image& image) {
   return texels;
 }
 
+// The names of the extensions texture `texture` carries, for messages ("MSFT_texture_dds").
+std::string extension_names(const tinygltf::Texture& texture) {
+  std::string names;
+  for (const auto& [name, value] : texture.extensions) names += (names.empty() ? "" : ", ") + name;
+  return names;
+}
+
+}  // namespace
+
 // Converts each glTF texture on first use; textures with the same image and wrap modes (glTF
 // textures differing only in filtering, or listed twice) share one entry in Scene::textures.
+// Each image is decoded once: its pixels become linear texels (and, where a MASK material needs
+// them, alpha texels) at once, and the decoded pixels are let go before the next image.
 class TextureTable {
  public:
-  TextureTable(GltfFile& file, Scene& scene) : file_(file), scene_(scene) {}
+  TextureTable(GltfFile& file, Scene& scene)
+      : file_(file), scene_(scene), images_(file.model.images.size()) {
+    // Which images a MASK material reads alpha from, known before any is decoded.
+    const auto& model = file_.model;
+    for (const tinygltf::Material& material : model.materials) {
+      const int texture = material.pbrMetallicRoughness.baseColorTexture.index;
+      if (material.alphaMode != "MASK" || texture < 0 ||
+          static_cast<std::size_t>(texture) >= model.textures.size()) {
+        continue;
+      }
+      const int image = model.textures[static_cast<std::size_t>(texture)].source;
+      if (image >= 0 && static_cast<std::size_t>(image) < images_.size()) {
+        images_[static_cast<std::size_t>(image)].needs_alpha = true;
+      }
+    }
+  }
 
+  // The scene texture `info` refers to, or -1 where its texture has no image this loader reads
+  // (warned about once per texture).
   int scene_texture(const tinygltf::TextureInfo& info, const std::string& user) {
     const auto& textures = file_.model.textures;
     if (info.index < 0 || static_cast<std::size_t>(info.index) >= textures.size()) {
@@ -195,10 +224,23 @@ class TextureTable {
     }
     const tinygltf::Texture& texture = textures[static_cast<std::size_t>(info.index)];
     const std::string what = "texture " + std::to_string(info.index) + " (used by " + user + ")";
-    if (texture.source < 0 ||
+    if (texture.source >= 0 &&
         static_cast<std::size_t>(texture.source) >= file_.model.images.size()) {
-      file_.refuse(what + " has no image this loader can read (PNG or JPEG through `source`); " +
-                   "re-export with PNG or JPEG textures");
+      file_.refuse(what + " refers to image " + std::to_string(texture.source) +
+                   ", which does not exist; re-export the file");
+    }
+    if (texture.source < 0) {
+      // Only an extension's image (DDS, WebP, Basis Universal), which glTF lets a loader
+      // without the extension go without: the factor stands alone, as a loader must do.
+      if (unreadable_.insert(info.index).second) {
+        const std::string extensions = extension_names(texture);
+        scene_.warnings.push_back(
+            what + " has no PNG or JPEG image (no `source`" +
+            (extensions.empty() ? ""
+                                : "; only " + extensions + ", which this loader does not read") +
+            "); the material's factor is used alone");
+      }
+      return -1;
     }
     tinygltf::Sampler sampler;
     if (texture.sampler >= 0) {
@@ -211,29 +253,42 @@ class TextureTable {
     const Key key{texture.source, wrap_mode(sampler.wrapS), wrap_mode(sampler.wrapT)};
     if (const auto known = known_.find(key); known != known_.end()) return known->second;
 
-    const tinygltf::Image& image = decoded_image(file_, texture.source);
+    const tinygltf::Image& image = file_.model.images[static_cast<std::size_t>(texture.source)];
+    Image& cached = images_[static_cast<std::size_t>(texture.source)];
     Texture converted;
     converted.name = !image.name.empty()  ? image.name
                      : !image.uri.empty() ? image.uri.substr(0, 100)
                                           : "image " + std::to_string(texture.source);
-    converted.width = image.width;
-    converted.height = image.height;
-    converted.texels = linear_texels(file_, image, what);
+    if (cached.first_texture >= 0) {
+      // The same image under other wrap modes: its texels are already converted.
+      const Texture& first = scene_.textures[static_cast<std::size_t>(cached.first_texture)];
+      converted.width = first.width;
+      converted.height = first.height;
+      converted.texels = first.texels;
+    } else {
+      const DecodedImage decoded = decode_image(file_, texture.source);
+      converted.width = decoded.width;
+      converted.height = decoded.height;
+      converted.texels = linear_texels(file_, decoded, what);
+      if (cached.needs_alpha) cached.alpha = alpha_texels(decoded);
+    }
     converted.wrap_s = key.wrap_s;
     converted.wrap_t = key.wrap_t;
     scene_.textures.push_back(std::move(converted));
     const int index = static_cast<int>(scene_.textures.size() - 1);
+    if (cached.first_texture < 0) cached.first_texture = index;
     known_.emplace(key, index);
     image_of_.push_back(texture.source);
     return index;
   }
 
   // The alpha of scene texture `index` with its wrap modes, or an empty Texture without alpha.
-  Texture alpha_of(int index) {
+  Texture alpha_of(int index) const {
     const Texture& colour = scene_.textures[static_cast<std::size_t>(index)];
     Texture alpha;
     alpha.name = colour.name + " (alpha)";
-    alpha.texels = alpha_texels(decoded_image(file_, image_of_[static_cast<std::size_t>(index)]));
+    alpha.texels =
+        images_[static_cast<std::size_t>(image_of_[static_cast<std::size_t>(index)])].alpha;
     if (alpha.texels.empty()) return alpha;
     alpha.width = colour.width;
     alpha.height = colour.height;
@@ -249,17 +304,22 @@ class TextureTable {
     WrapMode wrap_t;
     auto operator<=>(const Key&) const = default;
   };
+  // What is kept of a glTF image once decoded.
+  struct Image {
+    bool needs_alpha = false;
+    int first_texture = -1;        // the scene texture first converted from it
+    std::vector<glm::vec3> alpha;  // its alpha as grey texels, where needs_alpha
+  };
   GltfFile& file_;
   Scene& scene_;
+  std::vector<Image> images_;  // one per glTF image
   std::map<Key, int> known_;
   std::vector<int> image_of_;  // glTF image per scene texture
+  std::set<int> unreadable_;   // glTF textures without an image this loader reads, warned about
 };
 
-}  // namespace
-
-MaterialReadings convert_materials(GltfFile& file, Scene& scene) {
-  TextureTable textures(file, scene);
-  MaterialReadings readings;
+MaterialTable::MaterialTable(GltfFile& file, Scene& scene)
+    : file_(file), scene_(scene), textures_(std::make_unique<TextureTable>(file, scene)) {
   const auto& materials = file.model.materials;
   for (std::size_t m = 0; m < materials.size(); ++m) {
     const tinygltf::Material& source = materials[m];
@@ -274,14 +334,11 @@ MaterialReadings convert_materials(GltfFile& file, Scene& scene) {
         emissive_strength(file, source, what);
     MaterialReading reading;
     if (pbr.baseColorTexture.index >= 0) {
-      const std::string user = what + " as base colour";
-      material.base_color_texture = textures.scene_texture(pbr.baseColorTexture, user);
-      reading.base_color = texture_coordinates(file, pbr.baseColorTexture, user);
+      reading.base_color =
+          texture_coordinates(file, pbr.baseColorTexture, what + " as base colour");
     }
     if (source.emissiveTexture.index >= 0) {
-      const std::string user = what + " as emission";
-      material.emissive_texture = textures.scene_texture(source.emissiveTexture, user);
-      reading.emissive = texture_coordinates(file, source.emissiveTexture, user);
+      reading.emissive = texture_coordinates(file, source.emissiveTexture, what + " as emission");
     }
     // An unlit material shows its base colour as it is; for radiosity it is an ordinary diffuse
     // surface of that colour, which is how this program's own baked output loads back.
@@ -294,20 +351,42 @@ MaterialReadings convert_materials(GltfFile& file, Scene& scene) {
         file.refuse(what + " has alphaCutoff " + std::to_string(reading.alpha_cutoff) +
                     ", which must be a number >= 0; fix the material and re-export");
       }
-      if (material.base_color_texture >= 0) {
-        Texture alpha = textures.alpha_of(material.base_color_texture);
-        if (!alpha.texels.empty()) {
-          readings.alpha_textures.push_back(std::move(alpha));
-          reading.alpha_texture = static_cast<int>(readings.alpha_textures.size() - 1);
-        }
-      }
     } else if (source.alphaMode == "BLEND") {
       scene.warnings.push_back(what + " is alphaMode BLEND; it is treated as opaque");
     }
     scene.materials.push_back(std::move(material));
-    readings.materials.push_back(reading);
+    readings_.push_back(reading);
   }
-  return readings;
+  used_.assign(readings_.size(), false);
+}
+
+MaterialTable::~MaterialTable() = default;
+
+const MaterialReading& MaterialTable::use(std::size_t index) {
+  MaterialReading& reading = readings_[index];
+  if (used_[index]) return reading;
+  used_[index] = true;
+  const tinygltf::Material& source = file_.model.materials[index];
+  const std::string what = describe_material(source, index);
+  Material& material = scene_.materials[index];
+  if (source.pbrMetallicRoughness.baseColorTexture.index >= 0) {
+    material.base_color_texture = textures_->scene_texture(
+        source.pbrMetallicRoughness.baseColorTexture, what + " as base colour");
+    if (material.base_color_texture < 0) reading.base_color = {};
+  }
+  if (source.emissiveTexture.index >= 0) {
+    material.emissive_texture =
+        textures_->scene_texture(source.emissiveTexture, what + " as emission");
+    if (material.emissive_texture < 0) reading.emissive = {};
+  }
+  if (reading.mask && material.base_color_texture >= 0) {
+    Texture alpha = textures_->alpha_of(material.base_color_texture);
+    if (!alpha.texels.empty()) {
+      alpha_textures_.push_back(std::move(alpha));
+      reading.alpha_texture = static_cast<int>(alpha_textures_.size() - 1);
+    }
+  }
+  return reading;
 }
 
 }  // namespace rad::gltf

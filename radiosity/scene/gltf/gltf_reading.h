@@ -1,12 +1,15 @@
 #pragma once
 // Internal to the glTF loader: the parsed file with its name for error messages, checked accessor
 // and buffer-view reads, and the conversion of materials and textures. tinygltf parses the JSON
-// and decodes images but trusts every offset and index in the file; these functions do not.
+// but trusts every offset and index in the file; these functions do not. Images are decoded here,
+// not by tinygltf, and only those a material of the chosen scene uses.
 
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
+#include <set>
 #include <span>
 #include <string>
 #include <string_view>
@@ -15,15 +18,27 @@
 #include <tiny_gltf.h>
 #include <glm/glm.hpp>
 
+#include "radiosity/scene/gltf/gltf_external_files.h"
 #include "radiosity/scene/gltf/gltf_loader.h"
 
 #include "radiosity/scene/scene.h"
 
 namespace rad::gltf {
 
+// Where the encoded bytes of a glTF image are, as parsing left them: nothing is decoded (nor,
+// for a file, opened) until a material of the scene uses the image.
+struct ImageSource {
+  std::string path;                  // a file, read through GltfFile::external when decoded
+  std::vector<unsigned char> bytes;  // a data URI's bytes (neither: a buffer view, or missing)
+};
+
 struct GltfFile {
   std::string name;  // the path as the user gave it
+  LoadOptions options;
   tinygltf::Model model;
+  std::unique_ptr<ExternalFiles> external;   // reads the image files, when decoded
+  std::vector<ImageSource> image_sources;    // one per image of model.images
+  std::size_t decoded_images = 0;            // how many decode_image() has decoded
   std::vector<std::string> parser_warnings;  // tinygltf's, one per line
   // Each extension some object in the file carries, with the first such object; read only from
   // a file that requires an extension this loader does not support (the one case that needs
@@ -34,12 +49,35 @@ struct GltfFile {
   [[noreturn]] void refuse(const std::string& problem) const;
 };
 
-// Reads the file (glTF JSON or GLB, told apart by its first bytes) with tinygltf. Images stored
-// in buffer views are left undecoded until decoded_image() has checked their range.
-// Files its URIs name are read only from the scene's folder unless `files_anywhere`
-// (gltf_external_files.h); JSON nested deeper than `max_json_depth` is refused before parsing.
-GltfFile parse_gltf(const std::filesystem::path& path, bool files_anywhere = false,
-                    std::size_t max_json_depth = kDefaultMaxJsonDepth);
+// Reads the file (glTF JSON or GLB, told apart by its first bytes) with tinygltf, leaving every
+// image undecoded and every image file unopened (image_sources says where each one is).
+// Files its URIs name are read only from the scene's folder unless options.files_anywhere
+// (gltf_external_files.h); JSON nested deeper than options.max_json_depth is refused before
+// parsing.
+GltfFile parse_gltf(const std::filesystem::path& path, const LoadOptions& options = {});
+
+// For parse_gltf: the paths tinygltf will ask for as the files of the images the JSON lists
+// (the scene's folder `base_dir` joined with each percent-decoded URI), less those a buffer also
+// names. Nothing where `json` does not parse.
+std::set<std::string> image_file_paths(std::string_view json, const std::string& base_dir);
+
+// For tinygltf::TinyGLTF::SetImageLoader, with `user_data` an ImageCapture: records where each
+// image's bytes are instead of decoding them.
+struct ImageCapture {
+  ExternalFiles* files;
+  std::vector<ImageSource>* sources;
+};
+bool capture_image(tinygltf::Image* image, int index, std::string* error, std::string* warning,
+                   int width, int height, const unsigned char* bytes, int size, void* user_data);
+
+// The pixels of a decoded image as stb_image left them: `channels` per pixel, 8 or 16 bits each.
+struct DecodedImage {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  int bits = 8;
+  std::unique_ptr<unsigned char, void (*)(void*)> pixels{nullptr, nullptr};
+};
 
 // Whether this loader follows extension `name` (reads what it adds or changes in the data).
 bool understood_extension(const std::string& name);
@@ -57,8 +95,11 @@ std::optional<std::map<std::string, std::string>> extension_carriers(std::string
 // optional one this loader ignores.
 void check_extensions(const GltfFile& file, std::vector<std::string>& warnings);
 
-// glTF image `index` with its pixels, decoded in place first if it lives in a buffer view.
-const tinygltf::Image& decoded_image(GltfFile& file, int index);
+// Decodes glTF image `index` (PNG or JPEG) after reading its size from its header: an image of
+// more than options.max_image_pixels pixels, or one stb_image's 16-bit path cannot hold, is
+// refused before any pixel is decoded. Counts the decode in file.decoded_images and lets go of
+// the encoded bytes.
+DecodedImage decode_image(GltfFile& file, int index);
 
 // "node 3" or `node 3 "Lamp"`, for messages.
 std::string describe_node(const GltfFile& file, int index);
@@ -110,19 +151,54 @@ struct MaterialReading {
   bool mask = false;
   double alpha_cutoff = 0.5;
   double alpha_factor = 1.0;
-  int alpha_texture = -1;  // index into MaterialReadings::alpha_textures, or -1
+  int alpha_texture = -1;  // for MaterialTable::alpha_texture, or -1
 };
 
-struct MaterialReadings {
-  std::vector<MaterialReading> materials;  // one per glTF material
+class TextureTable;  // gltf_materials.cpp
+
+// The scene's materials. Every glTF material's factors and texture references are read and
+// checked up front, into scene.materials in the file's order; a material's textures are decoded
+// when a primitive of the scene first uses it, so that images of unused materials (and of other
+// scenes) are never opened, and each image is decoded once however many textures share it.
+class MaterialTable {
+ public:
+  MaterialTable(GltfFile& file, Scene& scene);
+  MaterialTable(const MaterialTable&) = delete;
+  MaterialTable& operator=(const MaterialTable&) = delete;
+  ~MaterialTable();
+
+  std::size_t size() const { return readings_.size(); }
+  // How material `index` reads its textures as its references say, before any is decoded (one
+  // may yet turn out to have no image this loader reads: use() then drops it).
+  const MaterialReading& planned(std::size_t index) const { return readings_[index]; }
+  // Material `index` as a primitive uses it; its textures are converted on its first use. A
+  // texture without an image this loader reads is warned about once, and the material keeps
+  // its factor alone.
+  const MaterialReading& use(std::size_t index);
+  // The alpha texture MaterialReading::alpha_texture names.
+  const Texture& alpha_texture(int index) const {
+    return alpha_textures_[static_cast<std::size_t>(index)];
+  }
+
+ private:
+  GltfFile& file_;
+  Scene& scene_;
+  std::unique_ptr<TextureTable> textures_;
+  std::vector<MaterialReading> readings_;  // one per glTF material
+  std::vector<bool> used_;
   // The alpha channels of MASK materials' base colour textures, as grey textures (not
   // sRGB-decoded: glTF stores alpha linearly), with the base colour texture's wrap modes.
-  std::vector<Texture> alpha_textures;
+  std::vector<Texture> alpha_textures_;
 };
 
-// Fills scene.materials (one per glTF material, same order) and scene.textures (each distinct
-// image and wrap mode once, sRGB-decoded); returns how each material reads its textures.
-MaterialReadings convert_materials(GltfFile& file, Scene& scene);
+// Refuses, before any accessor is read, a scene whose accessors would expand to more than
+// file.options.max_accessor_bytes as this loader reads them: the values read (positions,
+// indices, texture coordinates, colours, morph targets, in the doubles they become) and the
+// triangle corners built from them, an accessor shared by several primitives once per use, as
+// each use allocates anew. Accessors without a buffer view are zeros of any count at no cost in
+// the file, so the file's size bounds nothing.
+void check_accessor_budget(const GltfFile& file, const std::vector<int>& roots,
+                           const MaterialTable& materials);
 
 // Adds the KHR_lights_punctual light that node `node` carries, if any, placed by `world`.
 void add_node_light(const GltfFile& file, int node, const glm::dmat4& world, Scene& scene);
