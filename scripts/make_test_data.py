@@ -10,6 +10,7 @@ import pathlib
 import struct
 
 import make_coverage_data
+import make_texture_source_data
 
 from gltf_writer import (CLAMP_TO_EDGE, FLOAT, LINE_LOOP, LINE_STRIP, LINES, MIRRORED_REPEAT,
                          POINTS, REPEAT, TRIANGLE_FAN, TRIANGLE_STRIP, UNSIGNED_BYTE,
@@ -293,6 +294,7 @@ def main():
     mixed_degenerate()
     bad_fixtures()
     make_coverage_data.main()
+    make_texture_source_data.main()
 
 
 if __name__ == "__main__":

@@ -38,6 +38,10 @@ radiosity_test(test_gltf_external_files LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_external_files.cpp LIBS radiosity_gltf)
 radiosity_test(test_gltf_coverage LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_coverage.cpp LIBS radiosity_gltf radiosity_mesh)
+radiosity_test(test_gltf_texture_sources LABEL unit
+  SOURCES radiosity/scene/gltf/test_gltf_texture_sources.cpp LIBS radiosity_gltf radiosity_mesh)
+radiosity_test(test_gltf_limits LABEL unit
+  SOURCES radiosity/scene/gltf/test_gltf_limits.cpp LIBS radiosity_gltf)
 radiosity_test(test_meshing LABEL unit SOURCES radiosity/mesh/test_meshing.cpp LIBS radiosity_mesh)
 radiosity_test(test_adaptive LABEL unit
   SOURCES radiosity/mesh/test_adaptive.cpp LIBS radiosity_mesh radiosity_solve)
