@@ -129,8 +129,8 @@ def shared_image():
 # The breakfast room's shape: 14 materials, 6 images, 3 of them .dds behind MSFT_texture_dds
 # beside PNG sources. Texture k's PNG is uniform ROOM_COLOURS[k]; materials 0..2 use textures
 # 0..2, material 3 texture 0 again with base colour factor (0.5, 0.5, 0.5); materials 4..13 are
-# factor-only, grey (k / 16).
-ROOM_COLOURS = [(255, 128, 0), (64, 255, 192), (255, 255, 255)]
+# factor-only, grey (k / 16), and material 13 emits (1, 1, 1), so that the scene bakes.
+ROOM_COLOURS = [(255, 128, 0), (64, 255, 192), (192, 64, 128)]
 
 
 def breakfast_room():
@@ -143,7 +143,9 @@ def breakfast_room():
     materials.append(doc.add_material("Tinted", base_color=(0.5, 0.5, 0.5),
                                       base_color_texture={"index": textures[0]}))
     materials += [doc.add_material("Plain%d" % k, base_color=(k / 16, k / 16, k / 16))
-                  for k in range(4, 14)]
+                  for k in range(4, 13)]
+    materials.append(doc.add_material("Lamp", base_color=(13 / 16, 13 / 16, 13 / 16),
+                                      emissive=(1, 1, 1)))
     textured_quads(doc, materials)
     doc.json["extensionsUsed"] = ["MSFT_texture_dds"]
     doc.write(SOURCES / "breakfast_room.gltf")

@@ -56,6 +56,11 @@ Scene:
   --allow-outside-files   read buffers and images that the file's URIs place outside its
                           folder (default: refused)
   --max-json-depth N      refuse JSON nested deeper than N levels, 1..4096 (default 128)
+  --max-image-pixels N    refuse an image of more than N pixels, read from its header before
+                          decoding, 1..2^48 (default 67108864: 8192 x 8192)
+  --max-accessor-bytes N  refuse a scene whose accessors would expand to more than N bytes
+                          as they are read, each use of a shared one counted (default
+                          4294967296: 4 GiB)
 
 Output (at least one; FILE - is standard output, for one of them; the files are written
 atomically and together: all are replaced at the end or, if one fails, none; a symbolic link

@@ -80,6 +80,13 @@ std::uint64_t parse_count(std::string_view flag, std::string_view text) {
   return parse_number<std::uint64_t>(flag, text);
 }
 
+std::uint64_t parse_count_in(std::string_view flag, std::string_view text, std::uint64_t low,
+                             std::uint64_t high) {
+  const std::uint64_t value = parse_count(flag, text);
+  if (value < low || value > high) out_of_range(flag, text, low, high);
+  return value;
+}
+
 bool parse_switch(std::string_view flag, std::string_view text) {
   if (text == "on") return true;
   if (text == "off") return false;
@@ -99,6 +106,12 @@ bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSel
     // (4,000 levels parse; 20,000 overflow).
     selection.max_json_depth =
         static_cast<std::size_t>(parse_int_in(flag, arguments.value(), 1, 4096));
+  } else if (flag == "--max-image-pixels") {
+    // stb_image decodes no side longer than 2^24 pixels.
+    selection.max_image_pixels = parse_count_in(flag, arguments.value(), 1, std::uint64_t{1} << 48);
+  } else if (flag == "--max-accessor-bytes") {
+    selection.max_accessor_bytes =
+        parse_count_in(flag, arguments.value(), 1, std::numeric_limits<std::uint64_t>::max());
   } else {
     return false;
   }
@@ -110,6 +123,8 @@ LoadOptions loading_options(const SceneSelection& selection) {
   loading.scene = selection.scene_index;
   loading.files_anywhere = selection.files_anywhere;
   loading.max_json_depth = selection.max_json_depth;
+  loading.max_image_pixels = selection.max_image_pixels;
+  loading.max_accessor_bytes = selection.max_accessor_bytes;
   return loading;
 }
 

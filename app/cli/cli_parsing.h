@@ -63,11 +63,13 @@ struct SceneSelection {
   int scene_index = -1;         // --scene INDEX; -1: the file's default
   std::string camera;           // --camera NAME|INDEX; empty: the first camera
   bool files_anywhere = false;  // --allow-outside-files
-  std::size_t max_json_depth = kDefaultMaxJsonDepth;  // --max-json-depth
+  std::size_t max_json_depth = kDefaultMaxJsonDepth;            // --max-json-depth
+  std::uint64_t max_image_pixels = kDefaultMaxImagePixels;      // --max-image-pixels
+  std::uint64_t max_accessor_bytes = kDefaultMaxAccessorBytes;  // --max-accessor-bytes
 };
 
-// If `flag` is --scene, --camera, --allow-outside-files or --max-json-depth, reads it into
-// `selection` and returns true.
+// If `flag` is --scene, --camera, --allow-outside-files, --max-json-depth, --max-image-pixels or
+// --max-accessor-bytes, reads it into `selection` and returns true.
 bool parse_scene_flag(std::string_view flag, ArgumentReader& arguments, SceneSelection& selection);
 
 // How the selection asks for the file to be loaded.
@@ -84,6 +86,8 @@ double parse_double_in(std::string_view flag, std::string_view text, double low,
 float parse_float_in(std::string_view flag, std::string_view text, float low, float high);
 int parse_int_in(std::string_view flag, std::string_view text, int low, int high);
 std::uint64_t parse_count(std::string_view flag, std::string_view text);
+std::uint64_t parse_count_in(std::string_view flag, std::string_view text, std::uint64_t low,
+                             std::uint64_t high);
 bool parse_switch(std::string_view flag, std::string_view text);  // on | off
 
 }  // namespace rad::app

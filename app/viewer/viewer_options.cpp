@@ -26,6 +26,11 @@ Solver (also in the window):
   --allow-outside-files  read buffers and images that the file's URIs place outside its folder
                       (default: refused)
   --max-json-depth N  refuse JSON nested deeper than N levels, 1..4096 (default 128)
+  --max-image-pixels N  refuse an image of more than N pixels, read from its header before
+                      decoding, 1..2^48 (default 67108864: 8192 x 8192)
+  --max-accessor-bytes N  refuse a scene whose accessors would expand to more than N bytes as
+                      they are read, each use of a shared one counted (default 4294967296:
+                      4 GiB)
   --max-edge L        longest element edge in scene units (default 1/16 of the scene's size)
   --patch-max-edge L  longest patch edge: patches shoot, elements receive (default: twice the
                       max edge; 0: every element is its own patch)

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/hostile_gltf.h"
 #include "tests/support/run_command.h"
 
 namespace fs = std::filesystem;
@@ -137,7 +138,11 @@ TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
         missing + " --out-png x.png --width 99999999999",
         missing + " --out-png x.png --time-limit -1", missing + " --out-png - --log -",
         missing + " --out-png x.png --max-json-depth 0",
-        missing + " --out-png x.png --max-json-depth 5000"}) {
+        missing + " --out-png x.png --max-json-depth 5000",
+        missing + " --out-png x.png --max-image-pixels 0",
+        missing + " --out-png x.png --max-image-pixels 281474976710657",
+        missing + " --out-png x.png --max-accessor-bytes 0",
+        missing + " --out-png x.png --max-accessor-bytes 4GiB"}) {
     const auto result = run_command(kBake + " " + args);
     EXPECT_EQ(result.exit_code, 2) << args << ": " << result.err;
     EXPECT_EQ(count_lines(result.err), 1) << args << ": " << result.err;
@@ -152,7 +157,9 @@ TEST(BakeCli, OutOfRangeValuesNameTheRangeInShortForm) {
            {"--exposure 1e39", "between 1.17549e-38 and 3.40282e+38, got 1e39"},
            {"--patch-max-edge 1e301", "between 0 and 1e+300, got 1e301"},
            {"--width 99999999999", "between 1 and 16384, got 99999999999"},
-           {"--max-shots 99999999999999999999", "between 0 and 18446744073709551615"}}) {
+           {"--max-shots 99999999999999999999", "between 0 and 18446744073709551615"},
+           {"--max-image-pixels 0", "between 1 and 281474976710656, got 0"},
+           {"--max-accessor-bytes 0", "between 1 and 18446744073709551615, got 0"}}) {
     const auto result = run_command(bake + args);
     EXPECT_EQ(result.exit_code, 2) << args << ": " << result.err;
     EXPECT_NE(result.err.find(range), std::string::npos) << args << ": " << result.err;
@@ -176,6 +183,51 @@ TEST(BakeCli, ZeroMeansNoLimitAndStopUnshotZeroNeedsALimit) {
                            "no limit)"}) {
     EXPECT_NE(help.out.find(line), std::string::npos) << line;
   }
+}
+
+// The loader's bounds on work (issue #14 item 2): each hostile file is refused with exit 1 and one
+// line naming the limit's flag, before the work, and no picture is written.
+TEST(BakeCli, LoadLimitsRefuseWithOneLineNamingTheirFlag) {
+  const fs::path dir = rad::test::scratch_directory("bake-cli-limits");
+  fs::create_directories(dir / "large");
+  fs::create_directories(dir / "wide");
+  fs::create_directories(dir / "zeros");
+  const fs::path large = rad::test::textured_scene_with_image(
+      kData, dir / "large", rad::test::png_header_only(16384, 16384, 8));
+  const fs::path wide = rad::test::textured_scene_with_image(
+      kData, dir / "wide",
+      rad::test::png_header_only(23171, 23171, 16, rad::test::PngColour::Grey));
+  const fs::path zeros = dir / "zeros" / "zeros.gltf";
+  std::ofstream(zeros) << rad::test::zero_accessor_gltf(std::uint64_t{1} << 24, 8);
+  const fs::path png = dir / "out.png";
+  for (const auto& [args, words] : std::vector<std::pair<std::string, std::string>>{
+           {large.string(), "past the limit of 67108864; scale it down, or --max-image-pixels"},
+           {wide.string() + " --max-image-pixels 1099511627776",
+            "at 16 bits per channel, more than the image decoder can hold (2 GiB of pixels) "
+            "whatever --max-image-pixels allows"},
+           {zeros.string(), "would expand to 10.5 GiB"},
+           {zeros.string(), "past the limit of 4 GiB; --max-accessor-bytes raises it"},
+           {zeros.string() + " --max-accessor-bytes 1000000000", "past the limit of 954 MiB"}}) {
+    // Bounded memory: the refusals come before the gigabytes were asked for.
+    const auto result = run_command("sh -c 'ulimit -v 4194304 && exec " + kBake + " " + args +
+                                    " --out-png " + png.string() + "'");
+    EXPECT_EQ(result.exit_code, 1) << args << ": " << result.err;
+    EXPECT_EQ(count_lines(result.err), 1) << args << ": " << result.err;
+    EXPECT_NE(result.err.find(words), std::string::npos) << args << ": " << result.err;
+    EXPECT_FALSE(fs::exists(png));
+  }
+}
+
+// Issue #16: a texture with a PNG source beside MSFT_texture_dds bakes (it was refused over the
+// .dds no texture reads).
+TEST(BakeCli, BakesATextureWhoseDdsExtensionHasAPngSource) {
+  const fs::path png = scratch_png("dds-fallback");
+  const auto result = run_command(
+      kBake + " " + (kData / "texture_sources/breakfast_room.gltf").string() + " --out-png " +
+      png.string() + " --width 32 --height 32 --max-edge 1 --hemicube 16 --quiet");
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(result.err.empty()) << result.err;
+  EXPECT_TRUE(fs::exists(png));
 }
 
 TEST(BakeCli, UnwritableOutputIsBadInputAndLeavesNothing) {

@@ -160,7 +160,7 @@ TEST(GltfTextureSources, BreakfastRoomShapeLoadsWithCorrectTextureMeans) {
   ASSERT_EQ(scene.textures.size(), 3u);
   ASSERT_EQ(scene.warnings.size(), 1u) << all(scene.warnings);
   const std::array<glm::dvec3, 3> colours = {linear(255, 128, 0), linear(64, 255, 192),
-                                             linear(255, 255, 255)};
+                                             linear(192, 64, 128)};
   for (std::size_t m = 0; m < 3; ++m) {
     SCOPED_TRACE("material " + std::to_string(m));
     EXPECT_EQ(scene.materials[m].base_color_texture, static_cast<int>(m));
@@ -173,6 +173,7 @@ TEST(GltfTextureSources, BreakfastRoomShapeLoadsWithCorrectTextureMeans) {
     EXPECT_EQ(scene.materials[m].base_color_texture, -1);
     EXPECT_TRUE(Near(scene.materials[m].base_color, glm::dvec3(m / 16.0))) << m;
   }
+  EXPECT_TRUE(Near(scene.materials[13].emission, glm::dvec3(1.0)));
 }
 
 }  // namespace
