@@ -6,10 +6,9 @@
 
 #include <climits>
 #include <cstdint>
+#include <optional>
 
 #include <stb_image.h>
-
-#include <nlohmann/json.hpp>
 
 #include "radiosity/scene/gltf/gltf_reading.h"
 
@@ -47,61 +46,139 @@ std::string percent_decoded(const std::string& uri) {
   return decoded;
 }
 
-// The `uri` of each element of the top-level `images` and `buffers` arrays. SAX, for the reasons
-// gltf_extensions.cpp gives (iterative, builds nothing); it is the parser tinygltf uses, so it
-// reads the same strings.
-class UriScan {
- public:
-  using json = nlohmann::json;
+// A JSON string's text from its contents between the quotes, escapes decoded; nothing for a
+// malformed escape (the image is then read while parsing, as before: correct, only not lazy).
+std::optional<std::string> json_string(std::string_view raw) {
+  std::string text;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (raw[i] != '\\') {
+      text += raw[i];
+      continue;
+    }
+    if (++i == raw.size()) return std::nullopt;
+    switch (raw[i]) {
+      case '"':
+      case '\\':
+      case '/':
+        text += raw[i];
+        break;
+      case 'b':
+        text += '\b';
+        break;
+      case 'f':
+        text += '\f';
+        break;
+      case 'n':
+        text += '\n';
+        break;
+      case 'r':
+        text += '\r';
+        break;
+      case 't':
+        text += '\t';
+        break;
+      case 'u': {
+        // As UTF-8; a surrogate pair makes one code point.
+        const auto hex4 = [&](std::size_t at) -> std::optional<unsigned> {
+          if (at + 4 > raw.size()) return std::nullopt;
+          unsigned value = 0;
+          for (std::size_t k = at; k < at + 4; ++k) {
+            const char h = raw[k];
+            const int digit = h >= '0' && h <= '9'   ? h - '0'
+                              : h >= 'a' && h <= 'f' ? h - 'a' + 10
+                              : h >= 'A' && h <= 'F' ? h - 'A' + 10
+                                                     : -1;
+            if (digit < 0) return std::nullopt;
+            value = value * 16 + static_cast<unsigned>(digit);
+          }
+          return value;
+        };
+        std::optional<unsigned> code = hex4(i + 1);
+        if (!code) return std::nullopt;
+        i += 4;
+        if (*code >= 0xD800 && *code < 0xDC00) {
+          const std::optional<unsigned> low =
+              i + 2 < raw.size() && raw[i + 1] == '\\' && raw[i + 2] == 'u' ? hex4(i + 3)
+                                                                            : std::nullopt;
+          if (!low || *low < 0xDC00 || *low >= 0xE000) return std::nullopt;
+          code = 0x10000 + ((*code - 0xD800) << 10) + (*low - 0xDC00);
+          i += 6;
+        }
+        if (*code < 0x80) {
+          text += static_cast<char>(*code);
+        } else if (*code < 0x800) {
+          text += static_cast<char>(0xC0 | *code >> 6);
+          text += static_cast<char>(0x80 | (*code & 0x3F));
+        } else if (*code < 0x10000) {
+          text += static_cast<char>(0xE0 | *code >> 12);
+          text += static_cast<char>(0x80 | (*code >> 6 & 0x3F));
+          text += static_cast<char>(0x80 | (*code & 0x3F));
+        } else {
+          text += static_cast<char>(0xF0 | *code >> 18);
+          text += static_cast<char>(0x80 | (*code >> 12 & 0x3F));
+          text += static_cast<char>(0x80 | (*code >> 6 & 0x3F));
+          text += static_cast<char>(0x80 | (*code & 0x3F));
+        }
+        break;
+      }
+      default:
+        return std::nullopt;
+    }
+  }
+  return text;
+}
 
+// The `uri` of each element of the top-level `images` and `buffers` arrays, data URIs left out.
+// One pass over the bytes that follows nesting and member names, not a parse: nlohmann's SAX
+// parser took about 2 s over a .gltf holding 64 MB of base64 buffers, as long as tinygltf's
+// whole load; this pass skips through strings by memchr. A file tinygltf then fails
+// to parse makes no difference, and one this pass misreads only has its images read eagerly.
+struct TopLevelUris {
   std::vector<std::string> images;
   std::vector<std::string> buffers;
-
-  bool null() { return value_done(); }
-  bool boolean(bool) { return value_done(); }
-  bool number_integer(json::number_integer_t) { return value_done(); }
-  bool number_unsigned(json::number_unsigned_t) { return value_done(); }
-  bool number_float(json::number_float_t, const json::string_t&) { return value_done(); }
-  bool binary(json::binary_t&) { return value_done(); }
-  bool string(json::string_t& text) {
-    if (uri_next_ && depth_ == 3) {
-      if (section_ == "images") images.push_back(text);
-      if (section_ == "buffers") buffers.push_back(text);
-    }
-    return value_done();
-  }
-  bool start_object(std::size_t) { return open(); }
-  bool start_array(std::size_t) { return open(); }
-  bool end_object() { return close(); }
-  bool end_array() { return close(); }
-  bool key(json::string_t& name) {
-    if (depth_ == 1) section_ = name;
-    uri_next_ = depth_ == 3 && name == "uri";
-    return true;
-  }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) {
-    return false;
-  }
-
- private:
-  bool open() {
-    ++depth_;
-    uri_next_ = false;
-    return true;
-  }
-  bool close() {
-    --depth_;
-    return value_done();
-  }
-  bool value_done() {
-    uri_next_ = false;
-    return true;
-  }
-
-  int depth_ = 0;  // 1 inside the top-level object, 3 inside an element of its arrays
-  std::string section_;
-  bool uri_next_ = false;
 };
+
+TopLevelUris top_level_uris(std::string_view json) {
+  TopLevelUris uris;
+  std::vector<bool> is_array;  // per open level
+  std::string section;         // the top-level member being read
+  std::string member;          // the member being read at depth 3 (an element's)
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (c == '{' || c == '[') {
+      is_array.push_back(c == '[');
+    } else if ((c == '}' || c == ']') && !is_array.empty()) {
+      is_array.pop_back();
+    } else if (c == '"') {
+      // The closing quote: the next one not escaped by an odd run of backslashes (memchr-fast
+      // through a base64 buffer's megabytes).
+      std::size_t end = i;
+      for (;;) {
+        end = json.find('"', end + 1);
+        if (end == std::string_view::npos) break;
+        std::size_t backslashes = 0;
+        while (json[end - 1 - backslashes] == '\\') ++backslashes;
+        if (backslashes % 2 == 0) break;
+      }
+      if (end == std::string_view::npos) break;
+      const std::string_view raw = json.substr(i + 1, end - i - 1);
+      i = end;
+      const std::size_t depth = is_array.size();
+      if ((depth != 1 && depth != 3) || is_array.back()) continue;
+      const std::size_t next = json.find_first_not_of(" \t\n\r", end + 1);
+      const bool is_key = next != std::string_view::npos && json[next] == ':';
+      if (is_key) {
+        (depth == 1 ? section : member) = json_string(raw).value_or("");
+      } else if (depth == 3 && member == "uri" && raw.rfind("data:", 0) != 0 &&
+                 (section == "images" || section == "buffers")) {
+        if (std::optional<std::string> uri = json_string(raw)) {
+          (section == "images" ? uris.images : uris.buffers).push_back(std::move(*uri));
+        }
+      }
+    }
+  }
+  return uris;
+}
 
 // tinygltf's JoinPath: the scene's folder, a slash unless it ends in one, the file name.
 std::string joined(const std::string& base_dir, const std::string& file) {
@@ -112,8 +189,7 @@ std::string joined(const std::string& base_dir, const std::string& file) {
 }  // namespace
 
 std::set<std::string> image_file_paths(std::string_view json, const std::string& base_dir) {
-  UriScan scan;
-  if (!nlohmann::json::sax_parse(json.begin(), json.end(), &scan)) return {};
+  const TopLevelUris scan = top_level_uris(json);
   std::set<std::string> paths;
   for (const std::string& uri : scan.images) paths.insert(joined(base_dir, percent_decoded(uri)));
   // A file that is also a buffer is read while parsing, as buffers must be.

@@ -58,7 +58,7 @@ GltfFile parse_gltf(const std::filesystem::path& path, const LoadOptions& option
 
 // For parse_gltf: the paths tinygltf will ask for as the files of the images the JSON lists
 // (the scene's folder `base_dir` joined with each percent-decoded URI), less those a buffer also
-// names. Nothing where `json` does not parse.
+// names.
 std::set<std::string> image_file_paths(std::string_view json, const std::string& base_dir);
 
 // For tinygltf::TinyGLTF::SetImageLoader, with `user_data` an ImageCapture: records where each

@@ -14,6 +14,7 @@
 
 #include "radiosity/common/errors.h"
 #include "radiosity/scene/gltf/gltf_loader.h"
+#include "radiosity/scene/gltf/gltf_reading.h"
 #include "radiosity/scene/texture_mean.h"
 #include "tests/support/vector_match.h"
 
@@ -174,6 +175,22 @@ TEST(GltfTextureSources, BreakfastRoomShapeLoadsWithCorrectTextureMeans) {
     EXPECT_TRUE(Near(scene.materials[m].base_color, glm::dvec3(m / 16.0))) << m;
   }
   EXPECT_TRUE(Near(scene.materials[13].emission, glm::dvec3(1.0)));
+}
+
+// The image files parsing leaves unopened, found in the JSON by a pass over its bytes: as
+// tinygltf names them (the folder joined with the percent-decoded URI, JSON escapes decoded),
+// without data URIs, without a file a buffer also names, and only from the top-level arrays.
+TEST(GltfTextureSources, ImageFilesAreNamedAsTinygltfAsksForThem) {
+  const std::string json = R"({"asset":{"version":"2.0","extras":{"images":[{"uri":"no.png"}]}},
+    "buffers":[{"byteLength":4,"uri":"shared.bin"},{"uri":"data:application/octet-stream;base64,AAAA"}],
+    "images":[{"name":"a \"quoted\" \\ name","uri":"tex\/a%20b.png"},
+              {"uri":"data:image/png;base64,iVBORw0KGgo="},
+              {"extras":{"uri":"nested.png"},"uri":"caf\u00e9+1.png"},
+              {"uri":"shared.bin"}]})";
+  const std::set<std::string> paths = gltf::image_file_paths(json, "scene");
+  EXPECT_EQ(paths, (std::set<std::string>{"scene/tex/a b.png", "scene/caf\xc3\xa9 1.png"}));
+  EXPECT_EQ(gltf::image_file_paths(json, ""),
+            (std::set<std::string>{"tex/a b.png", "caf\xc3\xa9 1.png"}));
 }
 
 }  // namespace
