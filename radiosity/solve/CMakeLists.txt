@@ -5,5 +5,6 @@ radiosity_add_library(radiosity_solve
   shooter_queue.cpp
   progressive_solver.cpp
   direct_solver.cpp
-  lights.cpp)
+  lights.cpp
+  light_rays.cpp)
 target_link_libraries(radiosity_solve PUBLIC radiosity_form_factors radiosity_mesh)

@@ -12,8 +12,8 @@
 // E cos(theta) / pi; a sky of radiosity S gives S times the fraction of the hemisphere that
 // sees it.
 //
-// The geometry (which element each direction from a light reaches) is GL work; it sits behind
-// LightTransport, implemented by renderer/lights/light_buffers.h, so this file stays free of GL.
+// The geometry (how much of each element a light reaches) sits behind LightTransport,
+// implemented by light_rays.h: exact solid angles and shadow rays.
 
 #include <functional>
 #include <vector>
@@ -46,14 +46,16 @@ glm::dvec3 intensity_towards(const PunctualLight& light, glm::dvec3 direction, d
 class LightTransport {
  public:
   virtual ~LightTransport() = default;
-  // For a point source at `position`: for every direction that meets the front of an element j,
-  // adds intensity(direction, distance) x the solid angle of that direction's pixel to flux[j]
-  // (candela x steradian = lumen). Backs of elements block but receive nothing.
+  // For a point source at `position`: adds to flux[j] the integral of intensity(direction,
+  // distance) over the solid angle in which the light sees the front of element j unblocked
+  // (candela x steradian = lumen). Backs of elements block but receive nothing. `intensity` may
+  // be called from several threads at once.
   using Intensity = std::function<glm::dvec3(glm::dvec3 direction, double distance)>;
   virtual void add_point_flux(glm::dvec3 position, const Intensity& intensity,
                               std::vector<glm::dvec3>& flux) = 0;
   // For parallel light travelling along unit `direction` with `illuminance` (lux) across the
-  // beam: adds illuminance x the beam's cross-section that lands on the front of element j.
+  // beam: adds illuminance x the beam's cross-section that lands unblocked on the front of
+  // element j.
   virtual void add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminance,
                                  std::vector<glm::dvec3>& flux) = 0;
 };

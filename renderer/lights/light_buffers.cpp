@@ -1,43 +1,16 @@
 #include "renderer/lights/light_buffers.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
 
-#include <glm/gtc/matrix_transform.hpp>
-
 #include "radiosity/common/errors.h"
 #include "renderer/gl/gl_context.h"
-#include "renderer/hemicube/hemicube.h"
 
 namespace rad::gl {
 
 namespace {
-
-// The six faces of a point light's cube, (forward, up); together their 90-degree frusta cover
-// every direction once.
-constexpr std::array<std::pair<glm::dvec3, glm::dvec3>, 6> kCubeFaces = {{
-    {{1, 0, 0}, {0, 0, 1}},
-    {{-1, 0, 0}, {0, 0, 1}},
-    {{0, 1, 0}, {0, 0, 1}},
-    {{0, -1, 0}, {0, 0, 1}},
-    {{0, 0, 1}, {0, 1, 0}},
-    {{0, 0, -1}, {0, 1, 0}},
-}};
-
-// The near plane as a fraction of the scene's diagonal: reversed Z keeps float depth precise
-// however small it is, and only a surface closer than this to the light is cut away.
-constexpr double kNearFraction = 1e-6;
-
-// Solid angle of the rectangle [x0, x1] x [y0, y1] on the plane at distance 1 from the eye,
-// from the closed form for a rectangle with a corner at the foot of the perpendicular,
-// atan(x y / sqrt(1 + x^2 + y^2)), by inclusion and exclusion. The six faces sum to 4 pi.
-double rectangle_solid_angle(double x0, double x1, double y0, double y1) {
-  auto corner = [](double x, double y) { return std::atan(x * y / std::sqrt(1 + x * x + y * y)); };
-  return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
-}
 
 int checked_resolution(int resolution, const char* what) {
   if (resolution < 16 || resolution > 4096) {
@@ -45,17 +18,6 @@ int checked_resolution(int resolution, const char* what) {
                      " is outside 16..4096");
   }
   return resolution;
-}
-
-// Pixels are counted by their centres, so an element edge that runs along a pixel row gains
-// or loses up to half a pixel all along it, while a slanted edge averages out. Scenes are full
-// of axis-aligned edges: the views are turned by a fixed, odd rotation so that few such edges
-// line up with the pixel grid (test_lights.cpp's point light over a plane checks the worst
-// element).
-glm::dvec3 turned(glm::dvec3 v) {
-  static const glm::dmat3 rotation(
-      glm::rotate(glm::dmat4(1.0), 0.5, glm::normalize(glm::dvec3(1.0, 2.0, 3.0))));
-  return rotation * v;
 }
 
 // A unit vector perpendicular to unit `v`, turned away from the axes.
@@ -70,8 +32,7 @@ glm::dvec3 perpendicular(glm::dvec3 v) {
 
 LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& options)
     : mesh_(mesh), options_(options), program_({"hemicube.vert", "hemicube.frag"}) {
-  const int cube = checked_resolution(options.cube_resolution, "point light cube");
-  const int parallel = checked_resolution(options.parallel_resolution, "directional light");
+  const int parallel = checked_resolution(options.parallel_resolution, "parallel view");
   glm::dvec3 low(INFINITY), high(-INFINITY);
   for (const glm::dvec3& p : mesh.vertex_position) {
     low = glm::min(low, p);
@@ -80,15 +41,6 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
   origin_ = mesh.vertex_count() ? 0.5 * (low + high) : glm::dvec3(0.0);
   low_ = mesh.vertex_count() ? low - origin_ : glm::dvec3(0.0);
   high_ = mesh.vertex_count() ? high - origin_ : glm::dvec3(0.0);
-
-  pixel_solid_angle_.resize(static_cast<std::size_t>(cube) * cube);
-  const double pixel = 2.0 / cube;
-  for (int y = 0; y < cube; ++y) {
-    for (int x = 0; x < cube; ++x) {
-      pixel_solid_angle_[static_cast<std::size_t>(y) * cube + x] = rectangle_solid_angle(
-          -1 + x * pixel, -1 + (x + 1) * pixel, -1 + y * pixel, -1 + (y + 1) * pixel);
-    }
-  }
 
   std::vector<glm::vec3> positions(mesh.vertex_count());
   for (std::size_t v = 0; v < positions.size(); ++v) {
@@ -102,9 +54,8 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
   }
   geometry_ = std::make_unique<ItemGeometry>(positions, indices);
 
-  // One atlas serves both: the cube's six faces side by side, or the directional view.
-  atlas_width_ = std::max(6 * cube, parallel);
-  atlas_height_ = std::max(cube, parallel);
+  atlas_width_ = parallel;
+  atlas_height_ = parallel;
   target_ = std::make_unique<ItemBuffer>(atlas_width_, atlas_height_, "light buffers");
   view_projection_location_ = program_.uniform("view_projection");
   horizon_location_ = program_.uniform("horizon");
@@ -159,41 +110,6 @@ void LightBuffers::read_back(int width, int height, bool with_items, bool with_d
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-void LightBuffers::add_point_flux(glm::dvec3 position, const Intensity& intensity,
-                                  std::vector<glm::dvec3>& flux) {
-  const int n = options_.cube_resolution;
-  const double near = kNearFraction * std::max(glm::length(high_ - low_), 1e-30);
-  const glm::dvec3 eye = position - origin_;
-  clear();
-  for (std::size_t f = 0; f < kCubeFaces.size(); ++f) {
-    const glm::dvec3 forward = turned(kCubeFaces[f].first), up = turned(kCubeFaces[f].second);
-    draw(face_view_projection(forward, up, eye, near), static_cast<int>(f) * n, 0, n);
-  }
-  read_back(6 * n, n, true, true);
-
-  const double pixel = 2.0 / n;
-  const std::size_t stride = 6 * static_cast<std::size_t>(n);
-  for (std::size_t f = 0; f < kCubeFaces.size(); ++f) {
-    const glm::dvec3 forward = turned(kCubeFaces[f].first), up = turned(kCubeFaces[f].second);
-    const glm::dvec3 right = glm::cross(forward, up);
-    for (int y = 0; y < n; ++y) {
-      const double v = -1 + (y + 0.5) * pixel;
-      for (int x = 0; x < n; ++x) {
-        const std::size_t at = y * stride + f * n + x;
-        const std::uint32_t item = items_[at];
-        if (item == 0 || item == kBackFaceItem || !(depths_[at] > 0.0f)) continue;
-        // Through the pixel's centre: depth = near / (distance along forward).
-        const double u = -1 + (x + 0.5) * pixel;
-        const glm::dvec3 ray = forward + u * right + v * up;
-        const double length = glm::length(ray);
-        const double distance = near / depths_[at] * length;
-        flux[item - 1] += intensity(ray / length, distance) *
-                          pixel_solid_angle_[static_cast<std::size_t>(y) * n + x];
-      }
-    }
-  }
-}
-
 ParallelView LightBuffers::render_parallel(glm::dvec3 direction, bool items, bool depths) {
   const int m = options_.parallel_resolution;
   ParallelView view;
@@ -217,7 +133,7 @@ ParallelView LightBuffers::render_parallel(glm::dvec3 direction, bool items, boo
   view.depth_low = low.z - margin;
   view.depth_span = size.z + 2 * margin;
   // Rows: x = (right . p - centre) / half, y likewise along up; depth from 1 at the light's
-  // side of the bounds to 0 at the far side (reversed, like the cube); w = 1.
+  // side of the bounds to 0 at the far side (reversed Z); w = 1.
   glm::dmat4 clip_from_mesh(0.0);
   for (int c = 0; c < 3; ++c) {
     clip_from_mesh[c][0] = view.right[c] / view.half;
@@ -246,12 +162,12 @@ void LightBuffers::add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminanc
 std::vector<glm::dvec3> direct_irradiance(const ElementMesh& mesh,
                                           const std::vector<PunctualLight>& lights,
                                           std::optional<glm::dvec3> sky, FormFactorSource& rows,
-                                          const LightBufferOptions& options,
+                                          const LightRayOptions& options,
                                           const SkyOptions& sky_options) {
   std::vector<glm::dvec3> irradiance(mesh.element_count(), glm::dvec3(0.0));
   if (!lights.empty()) {
-    LightBuffers buffers(mesh, options);
-    irradiance = light_irradiance(mesh, lights, buffers);
+    LightRays rays(mesh, options);
+    irradiance = light_irradiance(mesh, lights, rays);
   }
   if (!sky || *sky == glm::dvec3(0.0)) return irradiance;
   if (sky_from_rows(mesh, sky_options)) {

@@ -1,12 +1,11 @@
 #pragma once
-// The lights' item buffers: radiosity/solve/lights.h's LightTransport on the GPU. The elements are
-// drawn with a z-buffer as an item buffer of element ids, with the hemicube's shaders:
-//   - around a point or spot light, into the six full faces of a cube centred on it; each pixel
-//     hands intensity(direction, distance) x its exact solid angle to the element it shows;
-//   - for a directional light, orthographically along its direction across the scene's bounds;
-//     each pixel hands illuminance x its area to the element it shows.
-// Only the front of an element receives (the back of a surface blocks but shows no id), as in
-// the hemicube. The caller owns the context and any lock around its use.
+// Orthographic item and depth buffers of the elements along a direction, with the hemicube's
+// shaders: the sky's parallel passes (sky.h) read their depths. Direct light from punctual lights
+// is not counted in pixels here but computed per element by closed form
+// (radiosity/solve/light_rays.h); add_parallel_flux remains as the pixel-counting estimator that
+// bench_sky compares the sky's depth-map estimator with. Only the front of an element shows its
+// id (the back of a surface blocks but shows none), as in the hemicube. The caller owns the
+// context and any lock around its use.
 
 #include <cstdint>
 #include <memory>
@@ -18,6 +17,7 @@
 
 #include "radiosity/form_factors/form_factors.h"
 #include "radiosity/mesh/element_mesh.h"
+#include "radiosity/solve/light_rays.h"
 #include "radiosity/solve/lights.h"
 #include "renderer/gl/gl.h"
 #include "renderer/gl/shader_program.h"
@@ -27,8 +27,7 @@
 namespace rad::gl {
 
 struct LightBufferOptions {
-  int cube_resolution = 512;       // N: each face of a point light's cube is N x N pixels
-  int parallel_resolution = 1024;  // M: a directional light sees the scene in M x M pixels
+  int parallel_resolution = 1024;  // M: a view along a direction sees the scene in M x M pixels
 };
 
 // An orthographic view along a direction, square, a little wider than the mesh's bounds across
@@ -43,18 +42,18 @@ struct ParallelView {
   double depth_low = 0.0, depth_span = 0.0;
 };
 
-class LightBuffers final : public LightTransport {
+class LightBuffers {
  public:
-  // Throws InputError when a resolution is outside 16..4096.
+  // Throws InputError when the resolution is outside 16..4096.
   LightBuffers(const ElementMesh& mesh, const LightBufferOptions& options = {});
-  ~LightBuffers() override;
+  ~LightBuffers();
   LightBuffers(const LightBuffers&) = delete;
   LightBuffers& operator=(const LightBuffers&) = delete;
 
-  void add_point_flux(glm::dvec3 position, const Intensity& intensity,
-                      std::vector<glm::dvec3>& flux) override;
+  // For parallel light along unit `direction` with `illuminance`: adds illuminance x the area of
+  // the pixels that show the front of element j to flux[j].
   void add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminance,
-                         std::vector<glm::dvec3>& flux) override;
+                         std::vector<glm::dvec3>& flux);
 
   // Renders the elements orthographically along unit `direction` into M x M pixels and reads back
   // their items (items()) or their depths (depths()), row-major from the bottom left. One pass:
@@ -76,9 +75,8 @@ class LightBuffers final : public LightTransport {
   LightBufferOptions options_;
   ShaderProgram program_;
   glm::dvec3 origin_{0.0};
-  glm::dvec3 low_{0.0}, high_{0.0};        // the mesh's bounds, relative to origin_
-  std::vector<double> pixel_solid_angle_;  // one cube face, N x N, row-major
-  std::vector<std::uint32_t> items_;       // read back: element id + 1, or 0
+  glm::dvec3 low_{0.0}, high_{0.0};   // the mesh's bounds, relative to origin_
+  std::vector<std::uint32_t> items_;  // read back: element id + 1, or 0
   std::vector<float> depths_;
   int atlas_width_ = 0, atlas_height_ = 0;
   std::uint64_t parallel_passes_ = 0;
@@ -91,13 +89,13 @@ class LightBuffers final : public LightTransport {
 };
 
 // The irradiance (program units, radiosity/solve/lights.h) every element receives directly from
-// `lights` and, if given, a uniform sky of that radiosity: from the patches' rows, computed by
-// `rows`, on a mesh of few patches, else by parallel passes (sky.h). Builds LightBuffers only
-// when there are lights. GL context current.
+// `lights` (by closed form and shadow rays: radiosity/solve/light_rays.h) and, if given, a
+// uniform sky of that radiosity: from the patches' rows, computed by `rows`, on a mesh of few
+// patches, else by parallel passes (sky.h). GL context current when there is a sky.
 std::vector<glm::dvec3> direct_irradiance(const ElementMesh& mesh,
                                           const std::vector<PunctualLight>& lights,
                                           std::optional<glm::dvec3> sky, FormFactorSource& rows,
-                                          const LightBufferOptions& options = {},
+                                          const LightRayOptions& options = {},
                                           const SkyOptions& sky_options = {});
 
 }  // namespace rad::gl

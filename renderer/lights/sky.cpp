@@ -74,9 +74,7 @@ std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& opt
   const std::size_t count = mesh.element_count();
   std::vector<double> seen(count, 0.0), weight(count, 0.0);
   if (count == 0) return seen;
-  // A small cube resolution keeps the buffers' atlas to the one depth map.
   LightBufferOptions buffer_options;
-  buffer_options.cube_resolution = 16;
   buffer_options.parallel_resolution = options.resolution;
   LightBuffers buffers(mesh, buffer_options);
   const int m = buffers.parallel_resolution();

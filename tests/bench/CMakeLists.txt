@@ -14,3 +14,8 @@ target_link_libraries(radiosity-bench PRIVATE radiosity_cli radiosity_hemicube r
 # by parallel passes").
 radiosity_add_executable(bench_sky bench_sky.cpp)
 target_link_libraries(bench_sky PRIVATE radiosity_light_buffers radiosity_gltf)
+
+# Direct light by closed form and shadow rays against a depth map's render time (BENCHMARKS.md,
+# "Direct light by closed form").
+radiosity_add_executable(bench_lights bench_lights.cpp)
+target_link_libraries(bench_lights PRIVATE radiosity_light_buffers radiosity_gltf)

@@ -58,7 +58,6 @@ rad::Scene city() {
 // directions and the same ratio.
 std::vector<double> counted_fractions(const rad::ElementMesh& mesh, int directions) {
   rad::gl::LightBufferOptions options;
-  options.cube_resolution = 16;
   rad::gl::LightBuffers buffers(mesh, options);
   std::vector<dvec3> flux(mesh.element_count(), dvec3(0.0));
   std::vector<double> weight(mesh.element_count(), 0.0);

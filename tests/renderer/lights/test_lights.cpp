@@ -1,6 +1,7 @@
 // Punctual lights and the uniform sky against closed forms: the inverse square cosine law under
 // a point light, the spot cone's falloff as KHR_lights_punctual defines it, E cos(theta) from a
-// directional light, the range cut-off, exact shadows, and a sky seen through the opening of a
+// directional light, the range cut-off, exact shadows (through direct_irradiance, the program's
+// way in: light_rays.h does the lights), and a sky seen through the opening of a
 // box (the parallel-plate form factor). Irradiance is in program units (radiosity/solve/lights.h):
 // lux / pi, so a light of pi candela 1 m above a surface gives it irradiance 1.
 #include <algorithm>
@@ -149,12 +150,12 @@ TEST(Lights, PointLightAbovePlaneFollowsTheInverseSquareCosineLaw) {
   const std::vector<dvec3> irradiance = irradiance_of(mesh, {light});
   const Errors errors = compare(
       mesh, irradiance, [&](dvec3 p) { return point_irradiance(light, p); }, light.position, 1.0);
-  // Each element's pixels, counted by their centres, miss or gain part of a pixel along its
-  // edges. Measured (N = 512): 0.93% at worst per element within 1 of the light's foot (where
-  // the elements are seen from above), 0.39% at worst per ring, 6e-6 over the whole floor.
-  EXPECT_LT(errors.worst_element, 0.015);
-  EXPECT_LT(errors.worst_ring, 0.01);
-  EXPECT_LT(errors.total, 1e-4);
+  // Each element receives I x its exact solid angle (radiosity/solve/light_rays.h), so what is
+  // left is the reference's own quadrature error. Measured: 5e-6 at worst per element (it was
+  // 0.93% with pixels counted in a cube of item buffers), 3e-6 per ring, 3e-8 in all.
+  EXPECT_LT(errors.worst_element, 1e-4);
+  EXPECT_LT(errors.worst_ring, 1e-4);
+  EXPECT_LT(errors.total, 1e-6);
   for (const dvec3& h : irradiance) {
     ASSERT_EQ(h.x, h.y);  // white light
     ASSERT_EQ(h.x, h.z);
@@ -230,9 +231,11 @@ TEST(Lights, SpotConeIsFullInsideZeroOutsideAndFollowsTheSpecBetween) {
   EXPECT_GT(inside, 20);
   EXPECT_GT(between, 20);
   EXPECT_GT(outside, 500);
-  // Measured (N = 512): 0.38% at worst inside, 0.83% between.
-  EXPECT_LT(worst_inside, 0.01);
-  EXPECT_LT(worst_between, 0.02);
+  // Inside the cone: the exact solid angle. Between, the falloff is sampled at 16 points of
+  // each element. Measured: 2e-6 inside (the reference's quadrature), 0.54% between (0.38% and
+  // 0.83% with counted pixels).
+  EXPECT_LT(worst_inside, 1e-4);
+  EXPECT_LT(worst_between, 0.01);
 }
 
 TEST(Lights, DirectionalLightOnATiltedPlaneGivesECosTheta) {
@@ -250,10 +253,9 @@ TEST(Lights, DirectionalLightOnATiltedPlaneGivesECosTheta) {
   sun.intensity = kPi;
   const std::vector<dvec3> irradiance = irradiance_of(mesh, {sun});
   const Errors errors = compare(mesh, irradiance, [&](dvec3) { return std::cos(tilt); });
-  // Measured (M = 1024): 0.25% at worst per element (pixels counted by their centres), 4e-6
-  // over the plane.
-  EXPECT_LT(errors.worst_element, 0.005);
-  EXPECT_LT(errors.total, 1e-4);
+  // Illuminance x projected area: exact to rounding (0.25% per element with counted pixels).
+  EXPECT_LT(errors.worst_element, 1e-12);
+  EXPECT_LT(errors.total, 1e-12);
 
   // From below it meets only the plane's back, which receives nothing.
   sun.direction = {0.0, 0.0, 1.0};
@@ -278,12 +280,13 @@ TEST(Lights, RangeCutsThePointLightOffWithTheSpecWindow) {
     }
   }
   EXPECT_GT(beyond, 500);
-  // Inside the range, the inverse square law times the window, read at each pixel's distance.
-  // Measured: 0.52% at worst per element near the light's foot, 0.03% per ring, 5e-7 in all.
+  // Inside the range, the inverse square law times the window, sampled at 16 points of each
+  // element. Measured: 1e-5 at worst per element near the light's foot, 0.13% per ring (the
+  // ring the window ends in), 3e-5 in all.
   const Errors errors = compare(
       mesh, irradiance, [&](dvec3 p) { return point_irradiance(light, p); }, light.position, 1.0);
-  EXPECT_LT(errors.worst_element, 0.015);
-  EXPECT_LT(errors.worst_ring, 0.01);
+  EXPECT_LT(errors.worst_element, 1e-4);
+  EXPECT_LT(errors.worst_ring, 0.005);
   EXPECT_LT(errors.total, 1e-4);
 }
 

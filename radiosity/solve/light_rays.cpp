@@ -1,0 +1,134 @@
+#include "radiosity/solve/light_rays.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <string>
+#include <thread>
+
+#include "radiosity/common/errors.h"
+
+namespace rad {
+
+namespace {
+
+// Elements are dealt to the threads in blocks of this many, in turn, so that a shadowed corner
+// of the scene (cheap) or a lit one (dear) spreads over all of them.
+constexpr std::uint32_t kBlock = 256;
+
+// The corners of the 4^levels pieces of the unit triangle by midpoint subdivision, as weights
+// of corners 1 and 2. Every piece has a quarter of its parent's area.
+std::vector<std::array<glm::dvec2, 3>> pieces_of(int levels) {
+  std::vector<std::array<glm::dvec2, 3>> pieces = {
+      {glm::dvec2(0, 0), glm::dvec2(1, 0), glm::dvec2(0, 1)}};
+  for (int level = 0; level < levels; ++level) {
+    std::vector<std::array<glm::dvec2, 3>> finer;
+    finer.reserve(4 * pieces.size());
+    for (const auto& [a, b, c] : pieces) {
+      const glm::dvec2 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+      finer.push_back({a, ab, ca});
+      finer.push_back({ab, b, bc});
+      finer.push_back({ca, bc, c});
+      finer.push_back({ab, bc, ca});
+    }
+    pieces = std::move(finer);
+  }
+  return pieces;
+}
+
+}  // namespace
+
+double triangle_solid_angle(glm::dvec3 eye, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+  const glm::dvec3 ra = a - eye, rb = b - eye, rc = c - eye;
+  const double la = glm::length(ra), lb = glm::length(rb), lc = glm::length(rc);
+  // The triple product from the edges, not the three long vectors: for a small, distant
+  // triangle they are nearly parallel and their own triple product would cancel to noise.
+  const double triple = std::abs(glm::dot(ra, glm::cross(b - a, c - a)));
+  const double denominator =
+      la * lb * lc + glm::dot(ra, rb) * lc + glm::dot(ra, rc) * lb + glm::dot(rb, rc) * la;
+  return 2.0 * std::atan2(triple, denominator);
+}
+
+LightRays::LightRays(const ElementMesh& mesh, const LightRayOptions& options)
+    : mesh_(mesh), bvh_(mesh) {
+  if (options.levels < 0 || options.levels > 5) {
+    throw InputError("light ray levels " + std::to_string(options.levels) +
+                     " is outside 0..5 (4^levels shadow rays per element)");
+  }
+  pieces_ = pieces_of(options.levels);
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  threads_ = options.threads > 0 ? static_cast<unsigned>(options.threads) : hardware;
+  glm::dvec3 low(INFINITY), high(-INFINITY);
+  for (const glm::dvec3& p : mesh.vertex_position) {
+    low = glm::min(low, p);
+    high = glm::max(high, p);
+  }
+  reach_ = mesh.vertex_count() ? 2.0 * glm::length(high - low) + 1.0 : 1.0;
+}
+
+template <typename PieceFlux>
+void LightRays::add_over_pieces(PieceFlux&& piece_flux, std::vector<glm::dvec3>& flux) {
+  const auto count = static_cast<std::uint32_t>(mesh_.element_count());
+  const unsigned threads = std::clamp<unsigned>(count / kBlock, 1u, threads_);
+  std::atomic<std::uint64_t> rays{0};
+  auto add_share = [&](unsigned share) {
+    std::uint64_t cast = 0;
+    for (std::uint32_t first = share * kBlock; first < count; first += threads * kBlock) {
+      for (std::uint32_t e = first; e < std::min(count, first + kBlock); ++e) {
+        const glm::dvec3 origin = mesh_.corner(e, 0);
+        const glm::dvec3 edge1 = mesh_.corner(e, 1) - origin, edge2 = mesh_.corner(e, 2) - origin;
+        auto at = [&](glm::dvec2 w) { return origin + w.x * edge1 + w.y * edge2; };
+        glm::dvec3 sum(0.0);
+        for (const auto& [a, b, c] : pieces_) sum += piece_flux(e, at(a), at(b), at(c), cast);
+        flux[e] += sum;
+      }
+    }
+    rays += cast;
+  };
+  if (threads <= 1) {
+    add_share(0);
+  } else {
+    std::vector<std::jthread> workers;
+    for (unsigned t = 1; t < threads; ++t) workers.emplace_back(add_share, t);
+    add_share(0);
+  }
+  rays_cast_ += rays;
+}
+
+void LightRays::add_point_flux(glm::dvec3 position, const Intensity& intensity,
+                               std::vector<glm::dvec3>& flux) {
+  add_over_pieces(
+      [&](std::uint32_t e, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c,
+          std::uint64_t& rays) -> glm::dvec3 {
+        // A plane triangle faces the light with all of itself or none.
+        if (!(glm::dot(mesh_.normal[e], position - a) > 0.0)) return glm::dvec3(0.0);
+        const glm::dvec3 centre = (a + b + c) / 3.0;
+        const glm::dvec3 to_centre = centre - position;
+        const double distance = glm::length(to_centre);
+        const glm::dvec3 power = intensity(to_centre / distance, distance);
+        if (power == glm::dvec3(0.0)) return power;  // outside a spot's cone, beyond the range
+        ++rays;
+        if (bvh_.occluded(position, centre, e)) return glm::dvec3(0.0);
+        return power * triangle_solid_angle(position, a, b, c);
+      },
+      flux);
+}
+
+void LightRays::add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminance,
+                                  std::vector<glm::dvec3>& flux) {
+  const glm::dvec3 forward = glm::normalize(direction);
+  const double share = 1.0 / static_cast<double>(pieces_.size());  // the pieces are congruent
+  add_over_pieces(
+      [&](std::uint32_t e, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c,
+          std::uint64_t& rays) -> glm::dvec3 {
+        const double cos_incidence = -glm::dot(mesh_.normal[e], forward);
+        if (!(cos_incidence > 0.0)) return glm::dvec3(0.0);
+        const glm::dvec3 centre = (a + b + c) / 3.0;
+        ++rays;
+        if (bvh_.occluded(centre, centre - reach_ * forward, e)) return glm::dvec3(0.0);
+        return illuminance * (share * mesh_.area[e] * cos_incidence);
+      },
+      flux);
+}
+
+}  // namespace rad
