@@ -70,6 +70,8 @@ radiosity_test(test_hemicube LABEL gl
 radiosity_test(test_solve_gl LABEL gl
   SOURCES renderer/hemicube/test_solve_gl.cpp
   LIBS radiosity_hemicube radiosity_solve radiosity_gltf)
+radiosity_test(test_furnace LABEL gl
+  SOURCES renderer/hemicube/test_furnace.cpp LIBS radiosity_hemicube radiosity_solve)
 radiosity_test(test_lights LABEL gl
   SOURCES renderer/lights/test_lights.cpp LIBS radiosity_light_buffers radiosity_gltf)
 radiosity_test(test_snapshot LABEL snapshot

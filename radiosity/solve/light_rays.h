@@ -8,11 +8,13 @@
 // Solid angles add up, so an unshadowed element under a uniform point light receives exactly
 // I x Omega(element), however small it is; the pieces only sample what varies across it (the
 // spot's falloff, the range window, shadows). Visibility comes from shadow rays through a BVH:
-// on llvmpipe they are cheaper than a depth cube of the same scene (BENCHMARKS.md), they need
-// no GL context, and a shadow edge is as sharp as the pieces are. Only the front of an element
-// receives; any surface, front or back, blocks.
+// for a point light they cost about what rendering a depth cube of the same scene costs on
+// llvmpipe (BENCHMARKS.md, "Direct light by closed form"), they need no GL context and no depth
+// bias, and a shadow edge is as sharp as the pieces are, not a depth map's pixels. Only the
+// front of an element receives; any surface, front or back, blocks.
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include <glm/glm.hpp>

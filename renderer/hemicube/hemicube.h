@@ -59,7 +59,7 @@ struct HemicubeOptions {
 
 // Clip from mesh-relative positions for a 90-degree square view from `eye` along `forward`
 // with `up` (image x along forward x up): reversed Z, depth = near / distance along forward, no
-// far plane. The hemicube's faces use it, and so do the point lights' cubes (light_buffers.h).
+// far plane. The hemicube's faces use it.
 glm::mat4 face_view_projection(glm::dvec3 forward, glm::dvec3 up, glm::dvec3 eye, double near);
 
 class Hemicube final : public FormFactorSource {

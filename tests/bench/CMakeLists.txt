@@ -19,3 +19,8 @@ target_link_libraries(bench_sky PRIVATE radiosity_light_buffers radiosity_gltf)
 # "Direct light by closed form").
 radiosity_add_executable(bench_lights bench_lights.cpp)
 target_link_libraries(bench_lights PRIVATE radiosity_light_buffers radiosity_gltf)
+
+# The closed furnace's rows, columns and worst element against N and the mesh (BENCHMARKS.md,
+# "The furnace per element").
+radiosity_add_executable(bench_furnace bench_furnace.cpp)
+target_link_libraries(bench_furnace PRIVATE radiosity_hemicube radiosity_solve)

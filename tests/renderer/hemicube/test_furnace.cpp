@@ -1,0 +1,98 @@
+// The closed furnace per element (issue #12 item 4): a unit cube inside, reflectance 0.9 and
+// emission 1 on every element, so B = 1 / (1 - 0.9) = 10 everywhere, at 3,072 and 12,288
+// elements (faces of 16 x 16 and 32 x 32 quads). What makes it exact for the gathering form
+// B_i = E_i + rho sum_j F_ij B_j is that every row of a closed scene sums to 1, the near field
+// included: the rows are checked at both densities and N = 64, 128, 256, and the gathered
+// furnace on every element. A shooting solver needs each column, sum_i A_i F_ij / A_j, to be 1
+// too (reciprocity), which the hemicube's aliasing of small receivers breaks: bench_furnace
+// measures that (BENCHMARKS.md, "The furnace per element").
+#include <algorithm>
+#include <cmath>
+#include <span>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/solve/direct_solver.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
+#include "tests/support/gl_test_context.h"
+#include "tests/support/scene_builder.h"
+
+namespace {
+
+using glm::dvec3;
+
+// The furnace with faces of cells x cells quads, one element per triangle, each its own patch.
+rad::ElementMesh furnace(int cells) {
+  rad::Scene scene;
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                            {rad::test::add_material(scene, "furnace", dvec3(0.9))}, cells);
+  rad::MeshingOptions meshing;
+  meshing.max_edge = 1.5 / cells;  // above a cell's diagonal: no splits
+  meshing.gather_patches = false;
+  rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  for (auto& emission : mesh.emission) emission = dvec3(1.0);
+  return mesh;
+}
+
+// The rows of `shooters`, in batches of the source's size.
+std::vector<rad::FormFactorRow> rows_of(rad::FormFactorSource& source,
+                                        const std::vector<std::uint32_t>& shooters) {
+  std::vector<rad::FormFactorRow> rows(shooters.size());
+  const std::size_t batch = std::max<std::size_t>(1, source.traits().preferred_batch);
+  for (std::size_t first = 0; first < shooters.size(); first += batch) {
+    const std::size_t count = std::min(batch, shooters.size() - first);
+    source.compute_rows(std::span(shooters.data() + first, count),
+                        std::span(rows.data() + first, count));
+  }
+  return rows;
+}
+
+TEST(Furnace, EveryRowSumsToOneAtAnyDensityAndResolution) {
+  rad::test::shared_gl_context();
+  for (const int cells : {16, 32}) {
+    const rad::ElementMesh mesh = furnace(cells);
+    ASSERT_EQ(mesh.element_count(), 12u * cells * cells);
+    ASSERT_EQ(mesh.patch_count(), mesh.element_count());
+    // 48 shooters spread over the faces: centres, edges and corners, where the near field
+    // replaces most of the row.
+    std::vector<std::uint32_t> shooters;
+    for (std::uint32_t p = 0; p < mesh.patch_count(); p += mesh.patch_count() / 48) {
+      shooters.push_back(p);
+    }
+    for (const int n : {64, 128, 256}) {
+      rad::gl::HemicubeOptions options;
+      options.resolution = n;
+      options.random_rotation = true;
+      rad::gl::HemicubeFormFactors source(mesh, options);
+      const std::vector<rad::FormFactorRow> rows = rows_of(source, shooters);
+      double worst = 0.0;
+      for (const rad::FormFactorRow& row : rows) {
+        worst = std::max(worst, std::abs(row.sum() - 1.0));
+        EXPECT_EQ(row.blocked, 0.0);
+      }
+      // Measured: 8e-15 at worst (round-off).
+      EXPECT_LT(worst, 1e-9) << mesh.element_count() << " elements, N = " << n;
+    }
+  }
+}
+
+TEST(Furnace, GatheredWithHemicubeRowsEveryElementIsTen) {
+  // Every row of the 3,072-element furnace at N = 64, the coarsest hemicube against the
+  // smallest elements of the targets; Gauss-Seidel gathers B = E + rho F B.
+  rad::test::shared_gl_context();
+  const rad::ElementMesh mesh = furnace(16);
+  rad::gl::HemicubeOptions options;
+  options.resolution = 64;
+  rad::gl::HemicubeFormFactors source(mesh, options, 0);
+  const rad::FormFactorMatrix matrix = rad::compute_form_factor_matrix(mesh, source);
+  const rad::DirectSolution solution = rad::solve_direct(mesh, matrix, 1e-9);
+  double worst = 0.0;
+  for (const dvec3& b : solution.radiosity) worst = std::max(worst, std::abs(b.x / 10.0 - 1.0));
+  // The target is 0.5%; measured 4e-9 (the solve's tolerance). The same rows shot
+  // progressively put the worst element 2.0% off (bench_furnace).
+  EXPECT_LT(worst, 1e-6);
+}
+
+}  // namespace
