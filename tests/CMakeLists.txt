@@ -57,6 +57,8 @@ radiosity_test(test_hemicube_layout LABEL unit
 radiosity_test(test_form_factor_decorators LABEL unit
   SOURCES radiosity/form_factors/test_form_factor_decorators.cpp LIBS radiosity_form_factors)
 radiosity_test(test_solver LABEL unit SOURCES radiosity/solve/test_solver.cpp LIBS radiosity_solve)
+radiosity_test(test_light_rays LABEL unit
+  SOURCES radiosity/solve/test_light_rays.cpp LIBS radiosity_solve)
 
 # renderer/
 radiosity_test(test_shader_log LABEL gl SOURCES renderer/gl/test_shader_log.cpp LIBS radiosity_gl)
@@ -72,6 +74,8 @@ radiosity_test(test_hemicube LABEL gl
 radiosity_test(test_solve_gl LABEL gl
   SOURCES renderer/hemicube/test_solve_gl.cpp
   LIBS radiosity_hemicube radiosity_solve radiosity_gltf)
+radiosity_test(test_furnace LABEL gl
+  SOURCES renderer/hemicube/test_furnace.cpp LIBS radiosity_hemicube radiosity_solve)
 radiosity_test(test_lights LABEL gl
   SOURCES renderer/lights/test_lights.cpp LIBS radiosity_light_buffers radiosity_gltf)
 radiosity_test(test_snapshot LABEL snapshot
