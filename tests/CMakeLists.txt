@@ -53,6 +53,9 @@ radiosity_test(test_hemicube_layout LABEL unit
 radiosity_test(test_form_factor_decorators LABEL unit
   SOURCES radiosity/form_factors/test_form_factor_decorators.cpp LIBS radiosity_form_factors)
 radiosity_test(test_solver LABEL unit SOURCES radiosity/solve/test_solver.cpp LIBS radiosity_solve)
+radiosity_test(test_view LABEL unit SOURCES radiosity/scene/test_view.cpp LIBS radiosity_scene)
+radiosity_test(test_exposure LABEL unit
+  SOURCES radiosity/output/test_exposure.cpp LIBS radiosity_output)
 
 # renderer/
 radiosity_test(test_shader_log LABEL gl SOURCES renderer/gl/test_shader_log.cpp LIBS radiosity_gl)

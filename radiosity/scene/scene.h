@@ -34,6 +34,9 @@ struct Material {
   glm::dvec3 emission{0.0};    // emissiveFactor x KHR_materials_emissive_strength (radiosity units)
   int base_color_texture = -1;  // index into Scene::textures, or -1
   int emissive_texture = -1;    // index into Scene::textures, or -1
+  // glTF's doubleSided: the back of the surface shows too. The solver still lights the front
+  // only; the framing (view.h) counts such a surface as a wall from either side.
+  bool double_sided = false;
 };
 
 // A perspective or orthographic camera placed in the world (glTF cameras look down their local

@@ -1,10 +1,97 @@
 #include "radiosity/scene/view.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace rad {
+namespace {
+
+constexpr int kEnclosureRays = 64;
+
+// The first surface a ray from the point meets in one direction.
+struct FirstHit {
+  double t = std::numeric_limits<double>::infinity();  // none
+  bool seen_from_inside = false;  // the front of a surface, or a double-sided one
+};
+
+// One pass over the scene's triangles for all the rays at once (Moeller-Trumbore): these queries
+// run once per scene opened, where building a BVH would cost more than it saves.
+std::vector<FirstHit> first_hits(const Scene& scene, glm::dvec3 origin,
+                                 const std::vector<glm::dvec3>& directions) {
+  std::vector<FirstHit> hits(directions.size());
+  for (std::size_t t = 0; t < scene.triangle_count(); ++t) {
+    const glm::dvec3 a = scene.corner_position[3 * t];
+    const glm::dvec3 edge1 = scene.corner_position[3 * t + 1] - a;
+    const glm::dvec3 edge2 = scene.corner_position[3 * t + 2] - a;
+    const glm::dvec3 to_origin = origin - a;
+    const glm::dvec3 normal = glm::cross(edge1, edge2);  // the front side's
+    const Material& material = scene.materials[scene.triangle_material[t]];
+    for (std::size_t r = 0; r < directions.size(); ++r) {
+      const glm::dvec3 p = glm::cross(directions[r], edge2);
+      const double determinant = glm::dot(edge1, p);
+      if (std::abs(determinant) < 1e-300) continue;  // parallel, or degenerate
+      const double inverse = 1.0 / determinant;
+      const double u = glm::dot(to_origin, p) * inverse;
+      if (u < 0.0 || u > 1.0) continue;
+      const glm::dvec3 q = glm::cross(to_origin, edge1);
+      const double v = glm::dot(directions[r], q) * inverse;
+      if (v < 0.0 || u + v > 1.0) continue;
+      const double distance = glm::dot(edge2, q) * inverse;
+      if (distance <= 0.0 || distance >= hits[r].t) continue;
+      hits[r].t = distance;
+      hits[r].seen_from_inside = material.double_sided || glm::dot(normal, directions[r]) < 0.0;
+    }
+  }
+  return hits;
+}
+
+// Directions spread evenly over the sphere (a Fibonacci lattice): deterministic, so the same
+// scene always opens with the same view.
+std::vector<glm::dvec3> sphere_directions(int count) {
+  std::vector<glm::dvec3> directions;
+  const double golden_angle = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  for (int k = 0; k < count; ++k) {
+    const double y = 1.0 - (2.0 * k + 1.0) / count;
+    const double radius = std::sqrt(std::max(0.0, 1.0 - y * y));
+    const double angle = golden_angle * k;
+    directions.emplace_back(radius * std::cos(angle), y, radius * std::sin(angle));
+  }
+  return directions;
+}
+
+}  // namespace
+
+double enclosure(const Scene& scene, glm::dvec3 point) {
+  const std::vector<FirstHit> hits = first_hits(scene, point, sphere_directions(kEnclosureRays));
+  const auto inside = std::count_if(hits.begin(), hits.end(), [](const FirstHit& hit) {
+    return std::isfinite(hit.t) && hit.seen_from_inside;
+  });
+  return static_cast<double>(inside) / kEnclosureRays;
+}
+
+Camera interior_camera(const Scene& scene) {
+  const Bounds bounds = scene.bounds();
+  const glm::dvec3 extent = bounds.max - bounds.min;
+  Camera camera;
+  camera.name = "inside";
+  // Wider than the outside framing's: the room is all around, and the eye is close to it.
+  camera.yfov = 1.0;
+  // glTF's cameras look down -Z; along the longest horizontal axis, that way.
+  camera.forward = extent.x > extent.z ? glm::dvec3(-1.0, 0.0, 0.0) : glm::dvec3(0.0, 0.0, -1.0);
+  camera.up = glm::dvec3(0.0, 1.0, 0.0);
+  // Step back from the centre three quarters of the way to whatever is behind it (the wall, or
+  // the bounds where that side is open), which keeps a clearance from the wall behind.
+  const glm::dvec3 center = bounds.center();
+  const double behind = first_hits(scene, center, {-camera.forward}).front().t;
+  const double open_side = 0.5 * glm::dot(extent, glm::abs(camera.forward));
+  camera.position = center - 0.75 * std::min(behind, open_side) * camera.forward;
+  camera.znear = std::max(1e-6, 1e-4 * bounds.diagonal());
+  return camera;
+}
 
 View camera_view(const Scene& scene, const Camera& camera) {
   const Bounds bounds = scene.bounds();
@@ -24,7 +111,13 @@ View camera_view(const Scene& scene, const Camera& camera) {
 }
 
 View initial_view(const Scene& scene, double aspect, std::size_t camera) {
-  if (scene.cameras.empty()) return camera_view(scene, frame_scene(scene.bounds(), aspect));
+  if (scene.cameras.empty()) {
+    const Bounds bounds = scene.bounds();
+    if (enclosure(scene, bounds.center()) >= kEnclosedFraction) {
+      return camera_view(scene, interior_camera(scene));
+    }
+    return camera_view(scene, frame_scene(bounds, aspect));
+  }
   return camera_view(scene, scene.cameras.at(camera));
 }
 

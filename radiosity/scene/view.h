@@ -26,9 +26,22 @@ struct View {
 // The view through `camera`. Near and far come from the camera where given, else from the
 // scene's size.
 View camera_view(const Scene& scene, const Camera& camera);
-// The view a scene opens with: through scene.cameras[camera], or a framing of the scene's bounds
-// at this aspect ratio when it has no cameras.
+// The view a scene opens with: through scene.cameras[camera]; when it has no cameras, from inside
+// if its centre is enclosed (a room: interior_camera), else a framing of its bounds from outside.
 View initial_view(const Scene& scene, double aspect, std::size_t camera = 0);
+
+// The fraction of rays from `point`, in directions spread evenly over the sphere, whose first hit
+// is a wall seen from inside: the front of a surface, or either side of a double-sided one. Near
+// 1 inside a closed room; low outside, in an open scene, or inside a solid object (whose
+// one-sided faces turn their backs to the point).
+double enclosure(const Scene& scene, glm::dvec3 point);
+// What counts as enclosed: a room may have a doorway or a window, not a missing wall.
+inline constexpr double kEnclosedFraction = 0.9;
+
+// A camera inside the room around the bounds' centre: level, looking along the longest horizontal
+// extent (glTF's up is +Y), from most of the way back towards the wall behind, so that the far
+// wall and the walls beside it fill the picture.
+Camera interior_camera(const Scene& scene);
 
 // World-to-clip for positions relative to `origin`, with the image's aspect ratio.
 glm::mat4 view_projection(const View& view, double aspect, glm::dvec3 origin);

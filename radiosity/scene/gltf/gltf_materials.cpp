@@ -272,6 +272,7 @@ MaterialReadings convert_materials(GltfFile& file, Scene& scene) {
     material.emission =
         unit_factor(file, source.emissiveFactor, glm::dvec3(0.0), what + " emissiveFactor") *
         emissive_strength(file, source, what);
+    material.double_sided = source.doubleSided;
     MaterialReading reading;
     if (pbr.baseColorTexture.index >= 0) {
       const std::string user = what + " as base colour";
