@@ -2,6 +2,7 @@
 # atomically: PNG pictures, the baked glTF, the element table and the convergence log.
 radiosity_add_library(radiosity_output
   vertex_colors.cpp
+  exposure.cpp
   result_files.cpp
   gltf_export.cpp
   png_io.cpp)
