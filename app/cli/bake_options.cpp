@@ -118,7 +118,13 @@ Picture:
   --width W               image width in pixels, 1..16384 (default 512)
   --height H              image height, 1..16384 (default: width / the camera's aspect ratio,
                           else square)
-  --exposure X            multiply radiosity by X before tone mapping (default 1)
+  --exposure auto|X       auto (default): choose the exposure from what the camera sees, so
+                          that 90% of the visible lit surface (by solid angle, emitters left
+                          out) shows below 0.6 of white (linear); X: multiply radiosity by X
+                          before tone mapping instead (1 shows radiosity 1 as white)
+  --exposure-compensation S
+                          brighten (S > 0) or darken the automatic exposure by S stops, -20..20
+                          (default 0)
   --tone-map clamp|reinhard|aces  (default clamp)
   --gl osmesa|egl         headless OpenGL backend (default osmesa; egl uses a GPU when present)
 
@@ -188,8 +194,15 @@ BakeOptions parse_bake_options(int argc, const char* const* argv) {
     } else if (arg == "--height") {
       options.height = parse_int_in(arg, value(), 1, 16384);
     } else if (arg == "--exposure") {
-      options.exposure = parse_float_in(arg, value(), std::numeric_limits<float>::min(),
-                                        std::numeric_limits<float>::max());
+      const std::string_view exposure = value();
+      if (exposure == "auto") {
+        options.exposure.reset();
+      } else {
+        options.exposure = parse_float_in(arg, exposure, std::numeric_limits<float>::min(),
+                                          std::numeric_limits<float>::max());
+      }
+    } else if (arg == "--exposure-compensation") {
+      options.exposure_compensation = parse_float_in(arg, value(), -20.0f, 20.0f);
     } else if (arg == "--tone-map") {
       const std::string_view name = value();
       try {
@@ -229,6 +242,9 @@ BakeOptions parse_bake_options(int argc, const char* const* argv) {
     options.solver.patch_max_edge = 0.0;
   }
   check_outputs(options);
+  if (options.exposure && options.exposure_compensation != 0.0f) {
+    throw UsageError("--exposure-compensation adjusts --exposure auto; drop one of them");
+  }
   if (options.solver.stop_unshot == 0.0 && options.solver.max_shots == 0 &&
       options.time_limit == 0.0) {
     // Unshot power never reaches exactly 0 in a scene that reflects: the bake would not end.

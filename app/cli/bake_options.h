@@ -41,7 +41,10 @@ struct BakeOptions {
   // Picture.
   int width = 512;
   std::optional<int> height;  // default: from the camera's aspect ratio, else square
-  float exposure = 1.0f;
+  // Absolute exposure (a multiplier on radiosity); unset: automatic (radiosity/output/exposure.h),
+  // times 2^exposure_compensation.
+  std::optional<float> exposure;
+  float exposure_compensation = 0.0f;  // stops
   gl::ToneMap tone_map = gl::ToneMap::Clamp;
   gl::HeadlessBackend gl = gl::HeadlessBackend::OSMesa;
   bool quiet = false;

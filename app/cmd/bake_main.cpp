@@ -14,6 +14,7 @@
 #include "radiosity/form_factors/reference_form_factors.h"
 #include "radiosity/mesh/adaptive_refinement.h"
 #include "radiosity/mesh/element_mesh.h"
+#include "radiosity/output/exposure.h"
 #include "radiosity/output/gltf_export.h"
 #include "radiosity/output/png_io.h"
 #include "radiosity/output/result_files.h"
@@ -144,24 +145,47 @@ Solution solve(const rad::app::BakeOptions& options, const rad::Scene& scene,
   return solution;
 }
 
-// The solved scene seen from the camera (or a framing of the scene), for --out-png.
-rad::Image picture(const rad::app::BakeOptions& options, const rad::Scene& scene,
-                   const rad::ElementMesh& mesh, std::size_t camera,
-                   const std::vector<glm::vec3>& vertex_colors) {
+// The picture's size and the view it shows: the camera's, or without cameras the scene seen
+// from inside or framed from outside (rad::initial_view).
+struct Framing {
+  int width = 0;
+  int height = 0;
+  rad::View view;
+  double aspect() const { return static_cast<double>(width) / height; }
+};
+
+Framing framing(const rad::app::BakeOptions& options, const rad::Scene& scene, std::size_t camera) {
   const double camera_aspect = scene.cameras.empty() ? 0.0 : scene.cameras[camera].aspect;
-  const int height = options.height.value_or(
+  Framing result;
+  result.width = options.width;
+  result.height = options.height.value_or(
       camera_aspect > 0.0
           ? std::max(1, static_cast<int>(std::lround(options.width / camera_aspect)))
           : options.width);
-  const double aspect = static_cast<double>(options.width) / height;
+  result.view = rad::initial_view(scene, result.aspect(), camera);
+  return result;
+}
+
+// --exposure X as given, else the automatic exposure of what the picture shows, compensated.
+float exposure(const rad::app::BakeOptions& options, const rad::ElementMesh& mesh,
+               const std::vector<glm::vec3>& vertex_colors, const Framing& framing) {
+  if (options.exposure) return *options.exposure;
+  const double automatic = rad::auto_exposure(mesh, vertex_colors, framing.view, framing.aspect());
+  return static_cast<float>(automatic * std::exp2(options.exposure_compensation));
+}
+
+// The solved scene seen from the camera (or a framing of the scene), for --out-png.
+rad::Image picture(const rad::app::BakeOptions& options, const rad::Scene& scene,
+                   const rad::ElementMesh& mesh, const Framing& framing, float exposure,
+                   const std::vector<glm::vec3>& vertex_colors) {
   rad::gl::GpuMesh gpu_mesh(mesh, scene.bounds().center());
   gpu_mesh.set_colors(vertex_colors);
   const rad::gl::DisplayPass display;
   rad::gl::DisplaySettings settings;
-  settings.exposure = options.exposure;
+  settings.exposure = exposure;
   settings.tone_map = options.tone_map;
-  return rad::gl::render_snapshot(display, gpu_mesh, rad::initial_view(scene, aspect, camera),
-                                  settings, options.width, height);
+  return rad::gl::render_snapshot(display, gpu_mesh, framing.view, settings, framing.width,
+                                  framing.height);
 }
 
 int bake(const rad::app::BakeOptions& options) {
@@ -232,13 +256,15 @@ int bake(const rad::app::BakeOptions& options) {
       options.ambient ? solution.radiosity_with_ambient : solution.radiosity;
   const std::vector<glm::vec3> vertex_colors = rad::element_to_vertex_colors(mesh, shown);
 
+  const Framing view = framing(options, scene, camera);
+  const float chosen_exposure = exposure(options, mesh, vertex_colors, view);
   if (!options.out_png.empty()) {
-    files.write(options.out_png,
-                rad::encode_png(picture(options, scene, mesh, camera, vertex_colors)));
+    files.write(options.out_png, rad::encode_png(picture(options, scene, mesh, view,
+                                                         chosen_exposure, vertex_colors)));
   }
   if (!options.out_gltf.empty()) {
     files.write(options.out_gltf, rad::encode_baked_gltf(options.out_gltf, scene, mesh,
-                                                         vertex_colors, options.exposure));
+                                                         vertex_colors, chosen_exposure));
   }
   if (!options.out_elements.empty()) {
     files.write(options.out_elements, rad::elements_csv(mesh, solution.radiosity, solution.unshot));
@@ -257,16 +283,17 @@ int bake(const rad::app::BakeOptions& options) {
     const double row_seconds = phases.light + phases.solve;
     std::fprintf(stderr,
                  "radiosity-bake: %s: %zu elements%s%s, %llu shots, %llu %s (%.0f/s), unshot "
-                 "fraction %.3g (%s); %.2f s in all: load %.2f, mesh %.2f, lights and sky %.2f, "
-                 "solve %.2f, output %.2f\n",
+                 "fraction %.3g (%s), exposure %.4g (%s); %.2f s in all: load %.2f, mesh %.2f, "
+                 "lights and sky %.2f, solve %.2f, output %.2f\n",
                  options.scene.filename().c_str(), mesh.element_count(), patches.c_str(),
                  adaptive.c_str(), static_cast<unsigned long long>(solution.total_shots),
                  static_cast<unsigned long long>(solution.total_rows),
                  options.form_factors == rad::app::FormFactorMethod::Reference ? "reference rows"
                                                                                : "hemicubes",
                  row_seconds > 0 ? solution.total_rows / row_seconds : 0.0,
-                 solution.unshot_fraction, rad::to_string(solution.reason), wall.seconds(),
-                 phases.load, phases.mesh, phases.light, phases.solve, phases.output);
+                 solution.unshot_fraction, rad::to_string(solution.reason), chosen_exposure,
+                 options.exposure ? "as given" : "automatic", wall.seconds(), phases.load,
+                 phases.mesh, phases.light, phases.solve, phases.output);
   }
   return 0;
 }
