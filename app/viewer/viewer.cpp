@@ -9,6 +9,7 @@
 #include <imgui.h>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/output/exposure.h"
 #include "radiosity/output/gltf_export.h"
 #include "renderer/gl/gl.h"
 
@@ -85,8 +86,8 @@ void Viewer::take_snapshot() {
       }
       camera_selector_.clear();
     }
-    camera_.place(initial_view(*snapshot_->scene, aspect, camera), snapshot_->scene->bounds());
     scene_shown_ = snapshot_->scene;
+    place_camera(initial_view(*snapshot_->scene, aspect, camera));
     sky_on_ = snapshot_->sky.has_value();
     sky_radiosity_ = glm::vec3(snapshot_->sky.value_or(glm::dvec3(1.0)));
     material_edits_.clear();
@@ -126,25 +127,66 @@ void Viewer::upload_colors() {
 
 void Viewer::handle_input(double seconds, int framebuffer_height) {
   const ImGuiIO& io = ImGui::GetIO();
-  if (!io.WantCaptureMouse) {
-    if (io.MouseDown[0]) camera_.orbit(io.MouseDelta.x, io.MouseDelta.y);
-    if (io.MouseDown[1] || io.MouseDown[2]) {
-      camera_.pan(io.MouseDelta.x, io.MouseDelta.y, std::max(framebuffer_height, 1));
+  const glm::dvec2 drag(io.MouseDelta.x, io.MouseDelta.y);
+  if (!io.WantCaptureMouse && flying_) {
+    if (io.MouseDown[0] || io.MouseDown[1]) fly_camera_.look(drag.x, drag.y);
+    if (io.MouseWheel != 0.0f) fly_camera_.change_speed(io.MouseWheel);
+  } else if (!io.WantCaptureMouse) {
+    // Both conventions people know: the glTF sample viewer's (left orbits, right pans, the wheel
+    // zooms) and Blender's (middle orbits, Shift+middle pans, Ctrl+middle zooms).
+    const bool middle = io.MouseDown[2];
+    if (io.MouseDown[0] || (middle && !io.KeyShift && !io.KeyCtrl)) camera_.orbit(drag.x, drag.y);
+    if (io.MouseDown[1] || (middle && io.KeyShift)) {
+      camera_.pan(drag.x, drag.y, std::max(framebuffer_height, 1));
     }
+    if (middle && io.KeyCtrl) camera_.zoom(-0.05 * drag.y);  // dragging up moves in
     if (io.MouseWheel != 0.0f) camera_.zoom(io.MouseWheel);
   }
   if (io.WantCaptureKeyboard) return;
   auto down = [&](int key) { return glfwGetKey(window_, key) == GLFW_PRESS ? 1.0 : 0.0; };
   const glm::dvec3 motion(down(GLFW_KEY_D) - down(GLFW_KEY_A), down(GLFW_KEY_E) - down(GLFW_KEY_Q),
                           down(GLFW_KEY_W) - down(GLFW_KEY_S));
-  if (motion != glm::dvec3(0.0)) camera_.fly(motion, seconds);
+  if (motion == glm::dvec3(0.0)) return;
+  if (flying_) {
+    fly_camera_.move(motion, seconds, io.KeyShift);
+  } else {
+    camera_.fly(motion, seconds);
+  }
+}
+
+void Viewer::place_camera(const View& view) {
+  if (!scene_shown_) return;
+  camera_.place(view, scene_shown_->bounds());
+  fly_camera_.place(view, scene_shown_->bounds());
+}
+
+void Viewer::frame_scene() {
+  if (!scene_shown_) return;
+  // From the direction the camera in use looks in.
+  if (flying_) camera_.place(fly_camera_.view(), scene_shown_->bounds());
+  camera_.frame(scene_shown_->bounds());
+  if (flying_) fly_camera_.place(camera_.view(), scene_shown_->bounds());
+}
+
+void Viewer::set_flying(bool flying) {
+  if (flying == flying_ || !scene_shown_) return;
+  // Each starts from where the other was looking.
+  if (flying) {
+    fly_camera_.place(camera_.view(), scene_shown_->bounds());
+  } else {
+    camera_.place(fly_camera_.view(), scene_shown_->bounds());
+  }
+  flying_ = flying;
 }
 
 void Viewer::key(int key) {
   if (ImGui::GetIO().WantCaptureKeyboard) return;
   switch (key) {
     case GLFW_KEY_F:
-      if (snapshot_->scene) camera_.frame(snapshot_->scene->bounds());
+      frame_scene();
+      break;
+    case GLFW_KEY_V:
+      set_flying(!flying_);
       break;
     case GLFW_KEY_SPACE:
       snapshot_->state == WorkerState::Running ? worker_.pause() : worker_.run();
@@ -189,7 +231,8 @@ void Viewer::draw_scene(int width, int height) {
   // The scene is drawn again only when something it shows has changed (a snapshot arrives at
   // most 25 times a second); other frames copy the last picture and redraw only the panels,
   // which leaves the solver more of the machine.
-  const View view = camera_.view();
+  const View view = current_view();
+  update_exposure(view, width, height);
   const SceneKey key{snapshot_->generation,
                      mode_,
                      wireframe_,
@@ -215,7 +258,7 @@ void Viewer::render_scene(const SceneKey& key) {
   }
   scene_picture_->bind();
   const double aspect = static_cast<double>(key.width) / key.height;
-  const View view = camera_.view();
+  const View view = current_view();
   gl::DisplaySettings settings = display_settings_;
   if (mode_ == DisplayMode::Surface) settings.headlight = 0.6f;
   if (mode_ == DisplayMode::Unshot) settings.exposure = 1.0f;
@@ -239,6 +282,7 @@ void Viewer::draw_panels() {
   draw_stats_panel();
   if (ImGui::CollapsingHeader("Solver", ImGuiTreeNodeFlags_DefaultOpen)) draw_solver_panel();
   if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) draw_display_panel();
+  if (ImGui::CollapsingHeader("Camera", ImGuiTreeNodeFlags_DefaultOpen)) draw_camera_panel();
   if (ImGui::CollapsingHeader("Lighting", ImGuiTreeNodeFlags_DefaultOpen)) draw_lighting_panel();
   if (ImGui::CollapsingHeader("Scene")) draw_scene_panel();
   if (ImGui::Button("Help (F1)")) show_help_ = !show_help_;
@@ -338,10 +382,14 @@ void Viewer::draw_display_panel() {
   ImGui::Checkbox("element wireframe (G)", &wireframe_);
   ImGui::SameLine();
   ImGui::Checkbox("shooter", &highlight_shooter_);
-  float exposure = std::log2(display_settings_.exposure);
-  if (ImGui::SliderFloat("exposure (stops)", &exposure, -8.0f, 8.0f, "%.1f")) {
-    display_settings_.exposure = std::exp2(exposure);
+  if (ImGui::Checkbox("auto exposure", &auto_exposure_)) {
+    // Switching keeps the picture as it is: the fixed exposure starts at the automatic one.
+    exposure_stops_ = auto_exposure_ ? 0.0f : std::log2(display_settings_.exposure);
   }
+  ImGui::SameLine();
+  ImGui::Text("x %.4g", display_settings_.exposure);
+  ImGui::SliderFloat(auto_exposure_ ? "compensation (stops)" : "exposure (stops)", &exposure_stops_,
+                     auto_exposure_ ? -8.0f : -30.0f, auto_exposure_ ? 8.0f : 30.0f, "%.1f");
   int tone_map = static_cast<int>(display_settings_.tone_map);
   if (ImGui::Combo("tone map", &tone_map, kToneMapNames, IM_ARRAYSIZE(kToneMapNames))) {
     display_settings_.tone_map = static_cast<gl::ToneMap>(tone_map);
@@ -354,6 +402,47 @@ void Viewer::draw_display_panel() {
   }
 }
 
+void Viewer::draw_camera_panel() {
+  int flying = flying_ ? 1 : 0;
+  bool changed = ImGui::RadioButton("orbit", &flying, 0);
+  ImGui::SameLine();
+  changed |= ImGui::RadioButton("fly (V)", &flying, 1);
+  if (changed) set_flying(flying == 1);
+  if (flying_) {
+    ImGui::SameLine();
+    ImGui::Text("  %.3g units/s (wheel)", fly_camera_.speed());
+  }
+}
+
+void Viewer::update_exposure(const View& view, int width, int height) {
+  const bool radiosity = mode_ == DisplayMode::RadiosityAmbient || mode_ == DisplayMode::Radiosity;
+  if (!auto_exposure_ || !radiosity || !snapshot_->mesh) {
+    display_settings_.exposure = std::exp2(exposure_stops_);
+    return;
+  }
+  // What the automatic value depends on: the colours shown and where they are seen from.
+  const SceneKey key{snapshot_->generation,
+                     mode_,
+                     false,
+                     false,
+                     view.position,
+                     view.forward,
+                     view.yfov,
+                     0.0f,
+                     0.0f,
+                     gl::ToneMap::Clamp,
+                     width,
+                     height};
+  if (!(key == exposure_key_)) {
+    const auto& colors =
+        mode_ == DisplayMode::Radiosity ? snapshot_->radiosity : snapshot_->radiosity_with_ambient;
+    automatic_exposure_ = auto_exposure(*snapshot_->mesh, colors, view,
+                                        static_cast<double>(width) / std::max(height, 1));
+    exposure_key_ = key;
+  }
+  display_settings_.exposure = static_cast<float>(automatic_exposure_ * std::exp2(exposure_stops_));
+}
+
 void Viewer::draw_scene_panel() {
   ImGui::InputText("##path", open_path_, sizeof open_path_);
   ImGui::SameLine();
@@ -364,13 +453,13 @@ void Viewer::draw_scene_panel() {
   ImGui::TextDisabled("or drop a .gltf / .glb on the window");
   const SolverSnapshot& s = *snapshot_;
   if (!s.scene) return;
-  if (ImGui::Button("Frame scene (F)")) camera_.frame(s.scene->bounds());
+  if (ImGui::Button("Frame scene (F)")) frame_scene();
   for (std::size_t c = 0; c < s.scene->cameras.size(); ++c) {
     ImGui::SameLine();
     const std::string label =
         s.scene->cameras[c].name.empty() ? "camera " + std::to_string(c) : s.scene->cameras[c].name;
     if (ImGui::Button(label.c_str())) {
-      camera_.place(camera_view(*s.scene, s.scene->cameras[c]), s.scene->bounds());
+      place_camera(camera_view(*s.scene, s.scene->cameras[c]));
     }
   }
   ImGui::InputText("##png", screenshot_input_, sizeof screenshot_input_);
@@ -428,17 +517,24 @@ void Viewer::draw_lighting_panel() {
 void Viewer::draw_help_panel() {
   ImGui::SetNextWindowPos(ImVec2(390, 10), ImGuiCond_FirstUseEver);
   ImGui::Begin("Help", &show_help_, ImGuiWindowFlags_AlwaysAutoResize);
-  ImGui::Text("Left drag       orbit");
-  ImGui::Text("Right/mid drag  pan");
-  ImGui::Text("Wheel           zoom");
-  ImGui::Text("W A S D, Q E    fly forward/left/back/right, down/up");
-  ImGui::Text("F               frame the scene");
-  ImGui::Text("Space           run / pause");
-  ImGui::Text("N               one shot");
-  ImGui::Text("R               reset the solution");
-  ImGui::Text("G               element wireframe");
-  ImGui::Text("F12             save a PNG screenshot");
-  ImGui::Text("F1              this help");
+  ImGui::Text("Orbit camera:");
+  ImGui::Text("Left or middle drag      orbit");
+  ImGui::Text("Right or Shift+mid drag  pan");
+  ImGui::Text("Wheel, Ctrl+mid drag     zoom");
+  ImGui::Text("W A S D, Q E             move forward/left/back/right, down/up");
+  ImGui::Text("Fly camera:");
+  ImGui::Text("Left or right drag       look around");
+  ImGui::Text("W A S D, Q E             fly forward/left/back/right, down/up");
+  ImGui::Text("Shift                    fly 4x faster");
+  ImGui::Text("Wheel                    fly faster or slower");
+  ImGui::Text("V                        orbit or fly camera");
+  ImGui::Text("F                        frame the scene");
+  ImGui::Text("Space                    run / pause");
+  ImGui::Text("N                        one shot");
+  ImGui::Text("R                        reset the solution");
+  ImGui::Text("G                        element wireframe");
+  ImGui::Text("F12                      save a PNG screenshot");
+  ImGui::Text("F1                       this help");
   ImGui::Text("Drop a .gltf or .glb file on the window to open it.");
   ImGui::End();
 }

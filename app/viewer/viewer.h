@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/viewer/fly_camera.h"
 #include "app/viewer/orbit_camera.h"
 #include "app/viewer/viewer_options.h"
 #include "app/worker/solver_worker.h"
@@ -54,6 +55,15 @@ class Viewer {
   void draw_lighting_panel();
   void draw_stats_panel();
   void draw_help_panel();
+  void draw_camera_panel();
+  // The camera in use (orbit or fly), and a view for both to take.
+  View current_view() const { return flying_ ? fly_camera_.view() : camera_.view(); }
+  void place_camera(const View& view);
+  void set_flying(bool flying);
+  void frame_scene();  // the whole scene, from the direction the camera in use looks in
+  // Sets display_settings_.exposure: automatic (recomputed when the picture's content or view
+  // changes) times 2^exposure_stops_, or 2^exposure_stops_ alone when automatic is off.
+  void update_exposure(const View& view, int width, int height);
 
   // What the last scene render showed: while it stays the same, the frame reuses the picture.
   struct SceneKey {
@@ -81,6 +91,12 @@ class Viewer {
   bool plot_against_seconds_ = false;
   bool show_help_ = false;
   OrbitCamera camera_;
+  FlyCamera fly_camera_;
+  bool flying_ = false;
+  bool auto_exposure_ = true;
+  float exposure_stops_ = 0.0f;  // compensation when automatic, else the exposure itself
+  double automatic_exposure_ = 1.0;
+  SceneKey exposure_key_;        // what automatic_exposure_ was computed for (its exposure unused)
   std::string camera_selector_;  // for the next scene to arrive: a camera name or index
   std::shared_ptr<const SolverSnapshot> snapshot_;
   std::shared_ptr<const ElementMesh> mesh_on_gpu_;
