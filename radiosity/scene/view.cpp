@@ -18,32 +18,54 @@ struct FirstHit {
   bool seen_from_inside = false;  // the front of a surface, or a double-sided one
 };
 
-// One pass over the scene's triangles for all the rays at once (Moeller-Trumbore): these queries
-// run once per scene opened, where building a BVH would cost more than it saves.
+// One pass over the scene's triangles for all the rays at once: these queries run once per scene
+// opened, where building a BVH would cost more than it saves. As every ray starts at `origin`, a
+// ray can only cross a triangle inside the cone about the origin that holds its corners, which
+// turns most rays away after one dot product; the others cross it when they lie on the same side
+// of the three planes through the origin and each edge (signed volumes).
 std::vector<FirstHit> first_hits(const Scene& scene, glm::dvec3 origin,
                                  const std::vector<glm::dvec3>& directions) {
   std::vector<FirstHit> hits(directions.size());
   for (std::size_t t = 0; t < scene.triangle_count(); ++t) {
-    const glm::dvec3 a = scene.corner_position[3 * t];
-    const glm::dvec3 edge1 = scene.corner_position[3 * t + 1] - a;
-    const glm::dvec3 edge2 = scene.corner_position[3 * t + 2] - a;
-    const glm::dvec3 to_origin = origin - a;
-    const glm::dvec3 normal = glm::cross(edge1, edge2);  // the front side's
-    const Material& material = scene.materials[scene.triangle_material[t]];
+    const glm::dvec3 a = scene.corner_position[3 * t] - origin;
+    const glm::dvec3 b = scene.corner_position[3 * t + 1] - origin;
+    const glm::dvec3 c = scene.corner_position[3 * t + 2] - origin;
+    const glm::dvec3 normal = glm::cross(b - a, c - a);  // the front side's
+    const double plane = glm::dot(a, normal);            // 0: the origin is in its plane
+    if (plane == 0.0) continue;
+    const glm::dvec3 edge_ab = glm::cross(a, b), edge_bc = glm::cross(b, c),
+                     edge_ca = glm::cross(c, a);
+    const bool double_sided = scene.materials[scene.triangle_material[t]].double_sided;
+    // The cone: about the mean of the corners' directions, out to the farthest corner. Where
+    // that is a hemisphere or more it is no longer convex, and every ray is tested.
+    const glm::dvec3 unit_a = glm::normalize(a), unit_b = glm::normalize(b),
+                     unit_c = glm::normalize(c);
+    const glm::dvec3 axis = unit_a + unit_b + unit_c;
+    const double axis_length = glm::length(axis);
+    glm::dvec3 unit_axis(0.0);
+    double cone_cosine = -2.0;  // every ray
+    if (axis_length > 0.0) {
+      unit_axis = axis / axis_length;
+      const double narrowest = std::min(
+          {glm::dot(unit_axis, unit_a), glm::dot(unit_axis, unit_b), glm::dot(unit_axis, unit_c)});
+      // A little wider than exact, so that rounding never loses a ray through a corner.
+      if (narrowest > 0.0) cone_cosine = narrowest - 1e-9;
+    }
     for (std::size_t r = 0; r < directions.size(); ++r) {
-      const glm::dvec3 p = glm::cross(directions[r], edge2);
-      const double determinant = glm::dot(edge1, p);
-      if (std::abs(determinant) < 1e-300) continue;  // parallel, or degenerate
-      const double inverse = 1.0 / determinant;
-      const double u = glm::dot(to_origin, p) * inverse;
-      if (u < 0.0 || u > 1.0) continue;
-      const glm::dvec3 q = glm::cross(to_origin, edge1);
-      const double v = glm::dot(directions[r], q) * inverse;
-      if (v < 0.0 || u + v > 1.0) continue;
-      const double distance = glm::dot(edge2, q) * inverse;
-      if (distance <= 0.0 || distance >= hits[r].t) continue;
+      const glm::dvec3& d = directions[r];
+      if (glm::dot(d, unit_axis) < cone_cosine) continue;
+      const double ab = glm::dot(d, edge_ab);
+      const double bc = glm::dot(d, edge_bc);
+      if ((ab < 0.0) != (bc < 0.0) && ab != 0.0 && bc != 0.0) continue;
+      const double ca = glm::dot(d, edge_ca);
+      const bool all_positive = ab >= 0.0 && bc >= 0.0 && ca >= 0.0;
+      const bool all_negative = ab <= 0.0 && bc <= 0.0 && ca <= 0.0;
+      if (!all_positive && !all_negative) continue;
+      const double towards = glm::dot(d, normal);
+      const double distance = towards != 0.0 ? plane / towards : -1.0;
+      if (distance <= 0.0 || distance >= hits[r].t) continue;  // behind, or farther than a hit
       hits[r].t = distance;
-      hits[r].seen_from_inside = material.double_sided || glm::dot(normal, directions[r]) < 0.0;
+      hits[r].seen_from_inside = double_sided || towards < 0.0;
     }
   }
   return hits;
