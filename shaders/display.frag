@@ -3,6 +3,7 @@
 
 in vec3 radiosity;
 in vec3 view_offset;
+flat in float culled_from_behind;
 
 uniform float exposure;
 uniform int tone_map;     // 0 clamp, 1 Reinhard, 2 ACES (Narkowicz's fit)
@@ -28,6 +29,9 @@ vec3 encode(vec3 c) {
 }
 
 void main() {
+  // glTF draws a material that is not doubleSided from the front only, so a room seen from
+  // outside shows its inside; per fragment, since one draw holds both kinds of material.
+  if (culled_from_behind > 0.5 && !gl_FrontFacing) discard;
   if (overlay.a > 0.0) {
     fragment_color = overlay;
     return;

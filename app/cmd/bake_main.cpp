@@ -178,7 +178,7 @@ float exposure(const rad::app::BakeOptions& options, const rad::ElementMesh& mes
 rad::Image picture(const rad::app::BakeOptions& options, const rad::Scene& scene,
                    const rad::ElementMesh& mesh, const Framing& framing, float exposure,
                    const std::vector<glm::vec3>& vertex_colors) {
-  rad::gl::GpuMesh gpu_mesh(mesh, scene.bounds().center());
+  rad::gl::GpuMesh gpu_mesh(mesh, scene.bounds().center(), scene.materials);
   gpu_mesh.set_colors(vertex_colors);
   const rad::gl::DisplayPass display;
   rad::gl::DisplaySettings settings;

@@ -66,7 +66,8 @@ void Viewer::take_snapshot() {
     gpu_mesh_.reset();
     if (snapshot_->mesh) {
       const Bounds bounds = snapshot_->scene->bounds();
-      gpu_mesh_ = std::make_unique<gl::GpuMesh>(*snapshot_->mesh, bounds.center());
+      gpu_mesh_ = std::make_unique<gl::GpuMesh>(*snapshot_->mesh, bounds.center(),
+                                                snapshot_->scene->materials);
     }
     mesh_on_gpu_ = snapshot_->mesh;
     uploaded_generation_ = 0;

@@ -50,30 +50,35 @@ double exposure_for(std::vector<LuminanceSample> samples) {
 std::vector<LuminanceSample> visible_samples(const ElementMesh& mesh,
                                              std::span<const glm::vec3> vertex_colors,
                                              const View& view, double aspect) {
-  std::vector<LuminanceSample> visible;
-  std::vector<LuminanceSample> all;
-  if (vertex_colors.size() != mesh.vertex_count()) return visible;
+  if (vertex_colors.size() != mesh.vertex_count()) return {};
   // Relative to the eye, for float precision far from the origin.
   const glm::dmat4 to_clip(view_projection(view, aspect, view.position));
   const glm::dvec3 forward = glm::normalize(view.forward);
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    if (mesh.emission[e] != glm::dvec3(0.0)) continue;
-    glm::dvec3 color(0.0);
-    for (const std::uint32_t v : mesh.element_vertices[e]) color += glm::dvec3(vertex_colors[v]);
-    const LuminanceSample sample{luminance(color / 3.0), mesh.area[e]};
-    all.push_back(sample);
-    const glm::dvec3 offset = mesh.centroid[e] - view.position;
-    const glm::dvec4 clip = to_clip * glm::dvec4(offset, 1.0);
-    if (clip.w <= 0.0 || std::abs(clip.x) > clip.w || std::abs(clip.y) > clip.w ||
-        clip.z < -clip.w || clip.z > clip.w) {
-      continue;  // behind the eye, outside the picture, or beyond the near or far plane
+  std::vector<LuminanceSample> visible;
+  std::vector<LuminanceSample> all;
+  const auto gather = [&](bool with_emitters) {
+    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+      if (!with_emitters && mesh.emission[e] != glm::dvec3(0.0)) continue;
+      glm::dvec3 color(0.0);
+      for (const std::uint32_t v : mesh.element_vertices[e]) color += glm::dvec3(vertex_colors[v]);
+      const double shown = luminance(color / 3.0);
+      all.push_back({shown, mesh.area[e]});
+      const glm::dvec3 offset = mesh.centroid[e] - view.position;
+      const glm::dvec4 clip = to_clip * glm::dvec4(offset, 1.0);
+      if (clip.w <= 0.0 || std::abs(clip.x) > clip.w || std::abs(clip.y) > clip.w ||
+          clip.z < -clip.w || clip.z > clip.w) {
+        continue;  // behind the eye, outside the picture, or beyond the near or far plane
+      }
+      const glm::dvec3 towards = view.orthographic ? forward : glm::normalize(offset);
+      const double facing = -glm::dot(mesh.normal[e], towards);
+      if (facing <= 0.0) continue;  // its back, which the one-sided solve leaves dark
+      const double distance_squared = view.orthographic ? 1.0 : glm::dot(offset, offset);
+      visible.push_back({shown, mesh.area[e] * facing / distance_squared});
     }
-    const glm::dvec3 towards = view.orthographic ? forward : glm::normalize(offset);
-    const double facing = -glm::dot(mesh.normal[e], towards);
-    if (facing <= 0.0) continue;  // its back, which the one-sided solve leaves dark
-    const double distance_squared = view.orthographic ? 1.0 : glm::dot(offset, offset);
-    visible.push_back({sample.luminance, mesh.area[e] * facing / distance_squared});
-  }
+  };
+  gather(false);
+  // A scene where everything emits (a furnace) has only emitters to go by.
+  if (all.empty()) gather(true);
   return visible.empty() ? all : visible;
 }
 

@@ -47,7 +47,8 @@ double exposure_for(std::vector<LuminanceSample> samples);
 // welded vertex), so the bake and the viewer, which both show vertex colours, agree. Occlusion is
 // not tested: from inside a room hardly anything hides, and from outside the hidden surfaces are
 // lit much like the visible ones. When no element qualifies (a view of empty space), every
-// element that does not emit counts by its area.
+// element that does not emit counts by its area; where every element emits (a furnace), the
+// emitters count.
 std::vector<LuminanceSample> visible_samples(const ElementMesh& mesh,
                                              std::span<const glm::vec3> vertex_colors,
                                              const View& view, double aspect);

@@ -32,8 +32,8 @@ void DisplayPass::draw(const GpuMesh& mesh, const View& view, double aspect,
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  // Elements are one-sided for the solver, but the viewer may look at their backs (an open
-  // scene from outside); drawing both sides avoids holes in the picture.
+  // The fixed-function cull would take every surface alike: the shaders cull the backs of
+  // one-sided materials only (GpuMesh), and doubleSided ones show from both sides.
   glDisable(GL_CULL_FACE);
 
   program_.use();

@@ -7,9 +7,10 @@ namespace rad::gl {
 namespace {
 constexpr GLuint kPositionAttribute = 0;
 constexpr GLuint kColorAttribute = 1;
+constexpr GLuint kOneSidedAttribute = 2;
 }  // namespace
 
-GpuMesh::GpuMesh(const ElementMesh& mesh, glm::dvec3 origin)
+GpuMesh::GpuMesh(const ElementMesh& mesh, glm::dvec3 origin, std::span<const Material> materials)
     : origin_(origin), vertex_count_(mesh.vertex_count()) {
   std::vector<glm::vec3> positions(mesh.vertex_count());
   for (std::size_t v = 0; v < positions.size(); ++v) {
@@ -35,12 +36,28 @@ GpuMesh::GpuMesh(const ElementMesh& mesh, glm::dvec3 origin)
     glVertexArrayAttribFormat(vao_, attribute, 3, GL_FLOAT, GL_FALSE, 0);
     glVertexArrayAttribBinding(vao_, attribute, attribute);
   }
+  if (materials.empty()) {
+    glDisableVertexArrayAttrib(vao_, kOneSidedAttribute);  // reads the current value, 0
+    return;
+  }
+  std::vector<float> one_sided(mesh.vertex_count(), 0.0f);
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const std::uint32_t material = mesh.element_material[e];
+    const bool culled = material < materials.size() && !materials[material].double_sided;
+    for (const std::uint32_t v : mesh.element_vertices[e]) one_sided[v] = culled ? 1.0f : 0.0f;
+  }
+  glCreateBuffers(1, &one_sided_);
+  glNamedBufferStorage(one_sided_, one_sided.size() * sizeof(float), one_sided.data(), 0);
+  glVertexArrayVertexBuffer(vao_, kOneSidedAttribute, one_sided_, 0, sizeof(float));
+  glEnableVertexArrayAttrib(vao_, kOneSidedAttribute);
+  glVertexArrayAttribFormat(vao_, kOneSidedAttribute, 1, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao_, kOneSidedAttribute, kOneSidedAttribute);
 }
 
 GpuMesh::~GpuMesh() {
   glDeleteVertexArrays(1, &vao_);
-  const GLuint buffers[] = {positions_, colors_, indices_};
-  glDeleteBuffers(3, buffers);
+  const GLuint buffers[] = {positions_, colors_, indices_, one_sided_};
+  glDeleteBuffers(4, buffers);  // a 0 among them is ignored
 }
 
 void GpuMesh::set_colors(std::span<const glm::vec3> colors) {

@@ -1,6 +1,8 @@
 #pragma once
 // The element mesh on the GPU for display: welded vertex positions (relative to an origin), one
-// colour per vertex that the solver's results stream into, and the element triangles.
+// colour per vertex that the solver's results stream into, and the element triangles; with the
+// scene's materials, also which vertices belong to one-sided ones (glTF's doubleSided false),
+// whose backs the display pass culls.
 
 #include <span>
 
@@ -13,7 +15,9 @@ namespace rad::gl {
 
 class GpuMesh {
  public:
-  GpuMesh(const ElementMesh& mesh, glm::dvec3 origin);
+  // Without `materials` every surface shows from both sides. Vertices are welded only within one
+  // material, so a flag per vertex is one per material.
+  GpuMesh(const ElementMesh& mesh, glm::dvec3 origin, std::span<const Material> materials = {});
   ~GpuMesh();
   GpuMesh(const GpuMesh&) = delete;
   GpuMesh& operator=(const GpuMesh&) = delete;
@@ -34,6 +38,7 @@ class GpuMesh {
   GLuint vao_ = 0;
   GLuint positions_ = 0;
   GLuint colors_ = 0;
+  GLuint one_sided_ = 0;  // 0 where no materials were given
   GLuint indices_ = 0;
 };
 

@@ -113,5 +113,17 @@ TEST(Exposure, NothingInViewFallsBackToEverySurfaceThatReflects) {
   EXPECT_NEAR(auto_exposure(f.mesh, f.colors, f.view, 1.0), kAutoExposureLevel / 5.0, 1e-6);
 }
 
+TEST(Exposure, WhereEverythingEmitsTheEmittersCount) {
+  // A furnace: every surface emits, so leaving the emitters out would leave nothing.
+  Scene scene;
+  const auto glowing = test::add_material(scene, "glowing", glm::dvec3(0.5), glm::dvec3(1.0));
+  test::add_box_inside(scene, glm::dvec3(-1.0), glm::dvec3(1.0), {glowing});
+  const ElementMesh mesh = mesh_scene(scene);
+  const std::vector<glm::vec3> colors(mesh.vertex_count(), glm::vec3(2.0f));  // E / (1 - rho)
+  View view;
+  view.forward = glm::dvec3(0.0, 0.0, -1.0);
+  EXPECT_NEAR(auto_exposure(mesh, colors, view, 1.0), kAutoExposureLevel / 2.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace rad

@@ -14,6 +14,7 @@
 #include "renderer/gl/gl_context.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/run_command.h"
+#include "tests/support/scene_builder.h"
 
 namespace fs = std::filesystem;
 
@@ -80,6 +81,43 @@ TEST(Snapshot, OsmesaAndEglAgree) {
   }
   expect_matches(egl, osmesa);
   EXPECT_GT(rad::test::mean_channel(osmesa, 0), 40.0) << "not black";
+}
+
+// A box seen from outside, its walls facing inwards: red nearest the eye (+z), green at the far
+// end (-z). One-sided, the near wall shows its back and is culled, so the far wall shows through;
+// doubleSided, the near wall hides it.
+rad::Image box_from_outside(bool double_sided) {
+  rad::Scene scene;
+  const auto white = rad::test::add_material(scene, "white", glm::dvec3(0.8));
+  const auto green = rad::test::add_material(scene, "green", glm::dvec3(0.1, 0.8, 0.1));
+  const auto red = rad::test::add_material(scene, "red", glm::dvec3(0.8, 0.1, 0.1));
+  for (rad::Material& material : scene.materials) material.double_sided = double_sided;
+  rad::test::add_box_inside(scene, glm::dvec3(-1.0), glm::dvec3(1.0),
+                            {white, white, white, white, green, red});
+  const rad::ElementMesh mesh = rad::mesh_scene(scene);
+  std::vector<glm::dvec3> shown(mesh.element_count());
+  for (std::size_t e = 0; e < shown.size(); ++e) {
+    shown[e] = scene.materials[mesh.element_material[e]].base_color;
+  }
+  const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
+  rad::gl::GpuMesh gpu_mesh(mesh, glm::dvec3(0.0), scene.materials);
+  gpu_mesh.set_colors(rad::element_to_vertex_colors(mesh, shown));
+  rad::View view;
+  view.position = glm::dvec3(0.0, 0.0, 5.0);
+  view.forward = glm::dvec3(0.0, 0.0, -1.0);
+  view.znear = 0.1;
+  view.zfar = 20.0;
+  return rad::gl::render_snapshot(rad::gl::DisplayPass(), gpu_mesh, view, {}, 32, 32);
+}
+
+TEST(Snapshot, OneSidedBacksAreCulledAndDoubleSidedOnesShow) {
+  auto centre = [](const rad::Image& image, int c) {
+    return image.rgba[4 * (16 * image.width + 16) + c];
+  };
+  const rad::Image one_sided = box_from_outside(false);
+  EXPECT_GT(centre(one_sided, 1), 2 * centre(one_sided, 0)) << "the far wall, green, shows";
+  const rad::Image double_sided = box_from_outside(true);
+  EXPECT_GT(centre(double_sided, 0), 2 * centre(double_sided, 1)) << "the near wall, red, hides it";
 }
 
 }  // namespace
