@@ -56,8 +56,10 @@ std::vector<LuminanceSample> visible_samples(const ElementMesh& mesh,
   const glm::dvec3 forward = glm::normalize(view.forward);
   std::vector<LuminanceSample> visible;
   std::vector<LuminanceSample> all;
+  // Every stride-th element: a percentile of 65,536 samples is as good as one of millions.
+  const std::size_t stride = 1 + (mesh.element_count() - 1) / kMaxExposureSamples;
   const auto gather = [&](bool with_emitters) {
-    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    for (std::size_t e = 0; e < mesh.element_count(); e += stride) {
       if (!with_emitters && mesh.emission[e] != glm::dvec3(0.0)) continue;
       glm::dvec3 color(0.0);
       for (const std::uint32_t v : mesh.element_vertices[e]) color += glm::dvec3(vertex_colors[v]);

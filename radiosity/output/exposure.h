@@ -26,6 +26,9 @@ namespace rad {
 inline constexpr double kAutoExposurePercentile = 0.9;
 inline constexpr double kAutoExposureLevel = 0.6;
 
+// Larger meshes are sampled: every k-th element, k = ceil(elements / kMaxExposureSamples).
+inline constexpr std::size_t kMaxExposureSamples = 65536;
+
 struct LuminanceSample {
   double luminance = 0.0;  // linear, Rec. 709 weights
   double weight = 0.0;     // how much of the picture it fills

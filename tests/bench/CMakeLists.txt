@@ -14,3 +14,8 @@ target_link_libraries(radiosity-bench PRIVATE radiosity_cli radiosity_hemicube r
 # by parallel passes").
 radiosity_add_executable(bench_sky bench_sky.cpp)
 target_link_libraries(bench_sky PRIVATE radiosity_light_buffers radiosity_gltf)
+
+# The framing and the automatic exposure on a 250,000-triangle room (BENCHMARKS.md, "Choosing
+# the view").
+radiosity_add_executable(bench_view bench_view.cpp)
+target_link_libraries(bench_view PRIVATE radiosity_output benchmark::benchmark)
