@@ -60,8 +60,9 @@ Scene:
 Output (at least one; FILE - is standard output, for one of them; the files are written
 atomically and together: all are replaced at the end or, if one fails, none; a symbolic link
 is written through, a device or a FIFO in place):
-  --out-png FILE          the solved scene seen from the camera (or, without cameras, a
-                          framing of the scene), as PNG
+  --out-png FILE          the solved scene seen from the camera as PNG (without cameras:
+                          from inside when the scene's centre is enclosed, a room, else a
+                          framing of the scene from outside)
   --out-gltf FILE         the meshed scene with baked per-vertex radiosity, unlit materials:
                           COLOR_0 is radiosity x exposure clamped to 0..1 (linear float RGB),
                           _RADIOSITY the unclamped radiosity (.glb for the binary container)
