@@ -95,26 +95,6 @@ double enclosure(const Scene& scene, glm::dvec3 point) {
   return static_cast<double>(inside) / kEnclosureRays;
 }
 
-Camera interior_camera(const Scene& scene) {
-  const Bounds bounds = scene.bounds();
-  const glm::dvec3 extent = bounds.max - bounds.min;
-  Camera camera;
-  camera.name = "inside";
-  // Wider than the outside framing's: the room is all around, and the eye is close to it.
-  camera.yfov = 1.0;
-  // glTF's cameras look down -Z; along the longest horizontal axis, that way.
-  camera.forward = extent.x > extent.z ? glm::dvec3(-1.0, 0.0, 0.0) : glm::dvec3(0.0, 0.0, -1.0);
-  camera.up = glm::dvec3(0.0, 1.0, 0.0);
-  // Step back from the centre three quarters of the way to whatever is behind it (the wall, or
-  // the bounds where that side is open), which keeps a clearance from the wall behind.
-  const glm::dvec3 center = bounds.center();
-  const double behind = first_hits(scene, center, {-camera.forward}).front().t;
-  const double open_side = 0.5 * glm::dot(extent, glm::abs(camera.forward));
-  camera.position = center - 0.75 * std::min(behind, open_side) * camera.forward;
-  camera.znear = std::max(1e-6, 1e-4 * bounds.diagonal());
-  return camera;
-}
-
 View camera_view(const Scene& scene, const Camera& camera) {
   const Bounds bounds = scene.bounds();
   View view;
@@ -132,13 +112,50 @@ View camera_view(const Scene& scene, const Camera& camera) {
   return view;
 }
 
+namespace {
+
+// glTF's cameras look down -Z; along the longest horizontal axis, that way.
+glm::dvec3 along_longest_horizontal(const Bounds& bounds) {
+  const glm::dvec3 extent = bounds.max - bounds.min;
+  return extent.x > extent.z ? glm::dvec3(-1.0, 0.0, 0.0) : glm::dvec3(0.0, 0.0, -1.0);
+}
+
+}  // namespace
+
+std::optional<glm::dvec3> enclosed_point(const Scene& scene) {
+  const Bounds bounds = scene.bounds();
+  const glm::dvec3 quarter =
+      0.25 * glm::dot(bounds.max - bounds.min, glm::abs(along_longest_horizontal(bounds))) *
+      glm::abs(along_longest_horizontal(bounds));
+  for (const glm::dvec3 point :
+       {bounds.center(), bounds.center() + quarter, bounds.center() - quarter}) {
+    if (enclosure(scene, point) >= kEnclosedFraction) return point;
+  }
+  return std::nullopt;
+}
+
+Camera interior_camera(const Scene& scene, glm::dvec3 inside) {
+  const Bounds bounds = scene.bounds();
+  Camera camera;
+  camera.name = "inside";
+  // Wider than the outside framing's: the room is all around, and the eye is close to it.
+  camera.yfov = 1.0;
+  camera.forward = along_longest_horizontal(bounds);
+  camera.up = glm::dvec3(0.0, 1.0, 0.0);
+  // Stepping back three quarters of the way keeps a clearance from what is behind.
+  const double behind = first_hits(scene, inside, {-camera.forward}).front().t;
+  const double to_bounds = glm::dot(bounds.max - inside, glm::abs(camera.forward));
+  camera.position = inside - 0.75 * std::min(behind, to_bounds) * camera.forward;
+  camera.znear = std::max(1e-6, 1e-4 * bounds.diagonal());
+  return camera;
+}
+
 View initial_view(const Scene& scene, double aspect, std::size_t camera) {
   if (scene.cameras.empty()) {
-    const Bounds bounds = scene.bounds();
-    if (enclosure(scene, bounds.center()) >= kEnclosedFraction) {
-      return camera_view(scene, interior_camera(scene));
+    if (const std::optional<glm::dvec3> inside = enclosed_point(scene)) {
+      return camera_view(scene, interior_camera(scene, *inside));
     }
-    return camera_view(scene, frame_scene(bounds, aspect));
+    return camera_view(scene, frame_scene(scene.bounds(), aspect));
   }
   return camera_view(scene, scene.cameras.at(camera));
 }

@@ -4,6 +4,7 @@
 // precision.
 
 #include <cstddef>
+#include <optional>
 
 #include <glm/glm.hpp>
 
@@ -27,7 +28,8 @@ struct View {
 // scene's size.
 View camera_view(const Scene& scene, const Camera& camera);
 // The view a scene opens with: through scene.cameras[camera]; when it has no cameras, from inside
-// if its centre is enclosed (a room: interior_camera), else a framing of its bounds from outside.
+// if a point near its centre is enclosed (a room: interior_camera), else a framing of its bounds
+// from outside.
 View initial_view(const Scene& scene, double aspect, std::size_t camera = 0);
 
 // The fraction of rays from `point`, in directions spread evenly over the sphere, whose first hit
@@ -38,10 +40,15 @@ double enclosure(const Scene& scene, glm::dvec3 point);
 // What counts as enclosed: a room may have a doorway or a window, not a missing wall.
 inline constexpr double kEnclosedFraction = 0.9;
 
-// A camera inside the room around the bounds' centre: level, looking along the longest horizontal
-// extent (glTF's up is +Y), from most of the way back towards the wall behind, so that the far
-// wall and the walls beside it fill the picture.
-Camera interior_camera(const Scene& scene);
+// The first enclosed one of a few points: the bounds' centre, then a quarter of the way from it
+// towards either end of the longest horizontal extent (for a room whose centre lies inside a
+// pillar or a piece of furniture). None in a scene that is not a room.
+std::optional<glm::dvec3> enclosed_point(const Scene& scene);
+
+// A camera in the room around `inside`: level, looking along the longest horizontal extent
+// (glTF's up is +Y), from three quarters of the way back towards what is behind `inside` (the
+// wall, or the bounds), so that the far wall and the walls beside it fill the picture.
+Camera interior_camera(const Scene& scene, glm::dvec3 inside);
 
 // World-to-clip for positions relative to `origin`, with the image's aspect ratio.
 glm::mat4 view_projection(const View& view, double aspect, glm::dvec3 origin);

@@ -55,16 +55,40 @@ TEST(Framing, LongestExtentAlongZLooksDownMinusZ) {
   Scene scene;
   const auto wall = test::add_material(scene, "wall", glm::dvec3(0.8));
   test::add_box_inside(scene, glm::dvec3(-1.0, 0.0, -3.0), glm::dvec3(1.0, 2.0, 3.0), {wall});
-  const Camera camera = interior_camera(scene);
+  const Camera camera = interior_camera(scene, scene.bounds().center());
   EXPECT_EQ(camera.forward, glm::dvec3(0.0, 0.0, -1.0));
   EXPECT_NEAR(camera.position.z, 2.25, 1e-12);
   EXPECT_NEAR(camera.position.y, 1.0, 1e-12);
+}
+
+TEST(Framing, ARoomWhoseCentreIsInsideABlockIsSeenFromBesideIt) {
+  // A one-sided block (facing outwards) round the room's centre: from the centre every ray
+  // meets its back, a quarter of the way along x the room is closed round the point.
+  Scene scene = room();
+  const auto block_material = test::add_material(scene, "block", glm::dvec3(0.5));
+  Scene block_scene;
+  test::add_material(block_scene, "block", glm::dvec3(0.5));
+  test::add_box_inside(block_scene, glm::dvec3(-0.5), glm::dvec3(0.5), {0});
+  for (std::size_t t = 0; t < block_scene.triangle_count(); ++t) {
+    scene.corner_position.push_back(block_scene.corner_position[3 * t]);
+    scene.corner_position.push_back(block_scene.corner_position[3 * t + 2]);  // outwards
+    scene.corner_position.push_back(block_scene.corner_position[3 * t + 1]);
+    scene.triangle_material.push_back(block_material);
+  }
+  EXPECT_EQ(enclosure(scene, glm::dvec3(0.0)), 0.0);
+  ASSERT_TRUE(enclosed_point(scene).has_value());
+  EXPECT_EQ(*enclosed_point(scene), glm::dvec3(1.0, 0.0, 0.0));
+  // Three quarters of the way from there to the +x wall, looking at the block.
+  const View view = initial_view(scene, 1.0);
+  EXPECT_NEAR(view.position.x, 1.75, 1e-12);
+  EXPECT_NEAR(view.forward.x, -1.0, 1e-12);
 }
 
 TEST(Framing, SolidBlockIsFramedFromOutside) {
   // From its centre every ray meets the back of a one-sided face: a solid, not a room.
   const Scene scene = block();
   EXPECT_EQ(enclosure(scene, glm::dvec3(0.0)), 0.0);
+  EXPECT_FALSE(enclosed_point(scene).has_value());
   const View view = initial_view(scene, 1.0);
   EXPECT_FALSE(inside_bounds(view.position));
   const View framed = camera_view(scene, frame_scene(scene.bounds(), 1.0));
