@@ -133,6 +133,9 @@ TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
         // --stop-unshot 0 alone would never end.
         missing + " --out-png x.png --stop-unshot 0", missing + " --out-png x.png --exposure 1e39",
         missing + " --out-png x.png --exposure 1e-50",
+        missing + " --out-png x.png --exposure automatic",
+        missing + " --out-png x.png --exposure-compensation 21",
+        missing + " --out-png x.png --exposure 2 --exposure-compensation 1",
         missing + " --out-png x.png --max-shots 99999999999999999999",
         missing + " --out-png x.png --width 99999999999",
         missing + " --out-png x.png --time-limit -1", missing + " --out-png - --log -",

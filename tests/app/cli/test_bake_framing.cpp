@@ -2,6 +2,7 @@
 // by an emissive plane of emission 1), baked with no flags, with or without a camera, gives a
 // picture of its lit inside with a mean between 0.2 and 0.8 (sRGB-encoded values, 0..1).
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -22,7 +23,8 @@ struct Bake {
 
 Bake bake(const fs::path& scene, const std::string& flags = "") {
   const fs::path out =
-      scene.parent_path() / (scene.stem().string() + std::to_string(flags.size()) + ".png");
+      scene.parent_path() /
+      (scene.stem().string() + std::to_string(std::hash<std::string>()(flags)) + ".png");
   Bake bake;
   bake.result = rad::test::run_command(std::string(RADIOSITY_BAKE_EXECUTABLE) + " " +
                                        scene.string() + " --out-png " + out.string() + flags);
@@ -91,6 +93,19 @@ TEST_F(BlenderRoom, FixedExposureOneIsTheOldDarkPicture) {
   ASSERT_EQ(fixed.result.exit_code, 0) << fixed.result.err;
   EXPECT_NE(fixed.result.err.find("exposure 1 (as given)"), std::string::npos) << fixed.result.err;
   EXPECT_LT(mean(fixed.image), 0.2);
+}
+
+TEST_F(BlenderRoom, ExposureAutoIsTheDefaultAndAFixedOneExcludesCompensation) {
+  const Bake automatic = bake(no_camera_, " --width 64 --exposure auto --quiet");
+  const Bake by_default = bake(no_camera_, " --width 64 --quiet --exposure-compensation 0");
+  ASSERT_EQ(automatic.result.exit_code, 0) << automatic.result.err;
+  ASSERT_EQ(by_default.result.exit_code, 0) << by_default.result.err;
+  EXPECT_EQ(automatic.image.rgba, by_default.image.rgba);
+  const Bake both = bake(no_camera_, " --exposure 2 --exposure-compensation 1");
+  EXPECT_EQ(both.result.exit_code, 2);
+  EXPECT_NE(both.result.err.find("--exposure-compensation adjusts --exposure auto"),
+            std::string::npos)
+      << both.result.err;
 }
 
 TEST_F(BlenderRoom, CompensationBrightensTheAutomaticExposure) {
