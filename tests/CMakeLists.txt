@@ -33,7 +33,8 @@ endfunction()
 radiosity_test(test_atomic_file LABEL unit
   SOURCES radiosity/common/test_atomic_file.cpp LIBS radiosity_common)
 radiosity_test(test_gltf_loader LABEL unit
-  SOURCES radiosity/scene/gltf/test_gltf_loader.cpp LIBS radiosity_gltf radiosity_mesh)
+  SOURCES radiosity/scene/gltf/test_gltf_loader.cpp
+  LIBS radiosity_gltf radiosity_mesh nlohmann_json::nlohmann_json)
 radiosity_test(test_gltf_external_files LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_external_files.cpp LIBS radiosity_gltf)
 radiosity_test(test_gltf_coverage LABEL unit

@@ -12,6 +12,7 @@
 
 #include "radiosity/common/errors.h"
 #include "radiosity/scene/scene.h"
+#include "tests/support/blender_room.h"
 #include "tests/support/run_command.h"
 #include "tests/support/vector_match.h"
 
@@ -137,6 +138,17 @@ TEST(GltfMaterials, BaseColourEmissiveFactorAndStrength) {
   EXPECT_TRUE(scene.corner_base_color_uv.empty());
   EXPECT_TRUE(scene.corner_emissive_uv.empty());
   EXPECT_TRUE(scene.has_emission());
+}
+
+TEST(GltfMaterials, DoubleSidedAsTheFileSays) {
+  // Blender's exporter marks every material doubleSided; glTF's default is one-sided.
+  const std::filesystem::path folder = test::scratch_directory("gltf-double-sided");
+  const Scene blender = load_gltf(test::write_blender_room(folder, "room"));
+  ASSERT_EQ(blender.materials.size(), 5u);
+  for (const Material& material : blender.materials) EXPECT_TRUE(material.double_sided);
+  EXPECT_TRUE(Near(blender.materials[4].emission, {1, 1, 1}));
+  const Scene ours = load_gltf(kData / "materials.gltf");
+  for (const Material& material : ours.materials) EXPECT_FALSE(material.double_sided);
 }
 
 TEST(GltfMaterials, ASceneWithoutEmittersStillLoads) {
