@@ -33,7 +33,8 @@ endfunction()
 radiosity_test(test_atomic_file LABEL unit
   SOURCES radiosity/common/test_atomic_file.cpp LIBS radiosity_common)
 radiosity_test(test_gltf_loader LABEL unit
-  SOURCES radiosity/scene/gltf/test_gltf_loader.cpp LIBS radiosity_gltf radiosity_mesh)
+  SOURCES radiosity/scene/gltf/test_gltf_loader.cpp
+  LIBS radiosity_gltf radiosity_mesh nlohmann_json::nlohmann_json)
 radiosity_test(test_gltf_external_files LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_external_files.cpp LIBS radiosity_gltf)
 radiosity_test(test_gltf_coverage LABEL unit
@@ -59,6 +60,9 @@ radiosity_test(test_form_factor_decorators LABEL unit
 radiosity_test(test_solver LABEL unit SOURCES radiosity/solve/test_solver.cpp LIBS radiosity_solve)
 radiosity_test(test_light_rays LABEL unit
   SOURCES radiosity/solve/test_light_rays.cpp LIBS radiosity_solve)
+radiosity_test(test_view LABEL unit SOURCES radiosity/scene/test_view.cpp LIBS radiosity_scene)
+radiosity_test(test_exposure LABEL unit
+  SOURCES radiosity/output/test_exposure.cpp LIBS radiosity_output)
 
 # renderer/
 radiosity_test(test_shader_log LABEL gl SOURCES renderer/gl/test_shader_log.cpp LIBS radiosity_gl)
@@ -91,6 +95,9 @@ radiosity_test(test_bake_lighting LABEL cli SOURCES app/cli/test_bake_lighting.c
   NEEDS radiosity-bake)
 radiosity_test(test_solver_worker LABEL gl SOURCES app/worker/test_solver_worker.cpp
   LIBS radiosity_worker)
+radiosity_test(test_cameras LABEL unit SOURCES app/viewer/test_cameras.cpp LIBS radiosity_cameras)
+radiosity_test(test_bake_framing LABEL cli SOURCES app/cli/test_bake_framing.cpp
+  LIBS radiosity_output nlohmann_json::nlohmann_json NEEDS radiosity-bake)
 radiosity_test(test_viewer_screenshot LABEL cli SOURCES app/viewer/test_viewer_screenshot.cpp
   LIBS radiosity_output NEEDS radiosity-viewer radiosity-bake)
 

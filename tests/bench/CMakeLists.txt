@@ -24,3 +24,7 @@ target_link_libraries(bench_lights PRIVATE radiosity_light_buffers radiosity_glt
 # "The furnace per element").
 radiosity_add_executable(bench_furnace bench_furnace.cpp)
 target_link_libraries(bench_furnace PRIVATE radiosity_hemicube radiosity_solve)
+# The framing and the automatic exposure on a 250,000-triangle room (BENCHMARKS.md, "Choosing
+# the view").
+radiosity_add_executable(bench_view bench_view.cpp)
+target_link_libraries(bench_view PRIVATE radiosity_output benchmark::benchmark)

@@ -332,6 +332,7 @@ MaterialTable::MaterialTable(GltfFile& file, Scene& scene)
     material.emission =
         unit_factor(file, source.emissiveFactor, glm::dvec3(0.0), what + " emissiveFactor") *
         emissive_strength(file, source, what);
+    material.double_sided = source.doubleSided;
     MaterialReading reading;
     if (pbr.baseColorTexture.index >= 0) {
       reading.base_color =
