@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <type_traits>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -10,18 +11,10 @@
 #include "app/worker/driver_lock.h"
 #include "radiosity/common/errors.h"
 #include "radiosity/output/vertex_colors.h"
-#include "renderer/hemicube/hemicube_form_factors.h"
-#include "renderer/lights/light_buffers.h"
-#include "renderer/lights/sky.h"
 
 namespace rad::app {
 namespace {
 constexpr int kNiceness = 5;
-
-bool any_nonzero(const std::vector<glm::dvec3>& values) {
-  return std::any_of(values.begin(), values.end(),
-                     [](const glm::dvec3& v) { return v != glm::dvec3(0.0); });
-}
 }  // namespace
 
 const char* to_string(WorkerState state) {
@@ -34,34 +27,22 @@ const char* to_string(WorkerState state) {
       return "paused";
     case WorkerState::Converged:
       return "converged";
+    case WorkerState::Unlit:
+      return "unlit";
     case WorkerState::Failed:
       return "failed";
   }
   return "?";
 }
 
-// What the worker solves. The mesh's geometry never changes once built (the UI reads it from
-// snapshots); material edits change only its reflectance and emission, which only the worker
-// reads.
-struct SolverWorker::Solve {
-  std::shared_ptr<const Scene> scene;
-  std::shared_ptr<ElementMesh> mesh;
-  std::unique_ptr<gl::HemicubeFormFactors> form_factors;
-  std::unique_ptr<DriverLockedRows> locked_rows;  // what the solver and the sky ask for rows
-  std::vector<glm::dvec3> light_irradiance;       // from the scene's punctual lights, per element
-  // The part of each element's hemisphere that sees the sky (gl::sky_fractions), on a mesh of
-  // many patches: computed once per mesh at the first sky, so a sky edit renders nothing.
-  std::vector<double> sky_fractions;
-  std::unique_ptr<ProgressiveSolver> solver;
-};
-
 SolverWorker::SolverWorker(std::unique_ptr<gl::Context> context, SolverSettings settings)
-    : context_(std::move(context)), settings_(settings) {
+    : context_(std::move(context)), state_(NoScene{false}), settings_(settings) {
   snapshot_ = std::make_shared<const SolverSnapshot>();
   thread_ = std::thread([this] { loop(); });
 }
 
 SolverWorker::~SolverWorker() {
+  quitting_ = true;  // a build under way stops at its next phase
   {
     std::lock_guard lock(mutex_);
     quit_ = true;
@@ -79,87 +60,63 @@ void SolverWorker::post(std::function<void()> action) {
 }
 
 void SolverWorker::open(std::filesystem::path scene, LoadOptions options) {
-  post([this, scene = std::move(scene), options] { load(scene, options); });
+  const std::uint64_t ticket = ++opens_posted_;  // cancels any build before it
+  post([this, scene = std::move(scene), options, ticket] { load(scene, options, ticket); });
 }
 
 void SolverWorker::run() {
   post([this] {
-    if (state_ == WorkerState::Paused) state_ = WorkerState::Running;
+    if (auto* lit = std::get_if<Lit>(&state_)) {
+      if (lit->motion == Motion::Paused) lit->motion = Motion::Running;
+    } else if (std::holds_alternative<Unlit>(state_)) {
+      refuse("nothing lights the scene: turn on the sky or give a material an emission");
+    } else {
+      refuse("no scene to solve: open a .gltf or .glb");
+    }
   });
 }
 
 void SolverWorker::pause() {
   post([this] {
-    if (state_ == WorkerState::Running) state_ = WorkerState::Paused;
-    steps_left_ = 0;
+    if (auto* lit = std::get_if<Lit>(&state_)) {
+      if (lit->motion == Motion::Running) lit->motion = Motion::Paused;
+      lit->steps_left = 0;
+    }
   });
 }
 
 void SolverWorker::step(std::uint64_t shots) {
   post([this, shots] {
-    if (state_ == WorkerState::Running) state_ = WorkerState::Paused;
-    if (state_ == WorkerState::Paused) steps_left_ += shots;
+    auto* lit = std::get_if<Lit>(&state_);
+    if (!lit) return refuse("nothing to step: no lit scene");
+    if (lit->motion == Motion::Running) lit->motion = Motion::Paused;
+    if (lit->motion == Motion::Paused) lit->steps_left += shots;
   });
 }
 
 void SolverWorker::reset() {
   post([this] {
-    if (!solve_ || !solve_->solver) return;
-    restart();
+    auto* lit = std::get_if<Lit>(&state_);
+    if (!lit) return refuse("nothing to reset: no lit scene");
+    lit->solve->restart();
+    lit->motion = Motion::Running;
+    lit->steps_left = 0;
   });
 }
 
 void SolverWorker::apply(const SolverSettings& settings) {
-  post([this, settings] {
-    const bool remesh = settings.max_edge != settings_.max_edge ||
-                        settings.patch_max_edge != settings_.patch_max_edge ||
-                        settings.gather_patches != settings_.gather_patches;
-    const bool new_form_factors = settings.hemicube != settings_.hemicube ||
-                                  settings.overshoot != settings_.overshoot ||
-                                  settings.rotate_hemicube != settings_.rotate_hemicube;
-    const bool new_stop =
-        settings.stop_unshot != settings_.stop_unshot || settings.max_shots != settings_.max_shots;
-    settings_ = settings;
-    if (!solve_ || !solve_->scene) return;
-    if (remesh || new_form_factors) {
-      rebuild(remesh);
-    } else if (new_stop && state_ == WorkerState::Converged) {
-      state_ = WorkerState::Running;  // a stricter threshold: carry on from here
-    }
-  });
+  post([this, settings] { change_settings(settings); });
 }
 
 void SolverWorker::set_material(std::uint32_t material, glm::dvec3 reflectance,
                                 glm::dvec3 emission) {
   post([this, material, reflectance, emission] {
-    if (!solve_ || !solve_->mesh) return;
-    ElementMesh& mesh = *solve_->mesh;
-    const glm::dvec3 rho = glm::clamp(reflectance, glm::dvec3(0.0), glm::dvec3(0.99));
-    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-      if (mesh.element_material[e] == material) {
-        mesh.reflectance[e] = rho;
-        mesh.emission[e] = glm::max(emission, glm::dvec3(0.0));
-      }
-    }
-    if (!any_nonzero(mesh.emission) && !any_nonzero(solve_->solver->direct_irradiance())) {
-      message_ = "nothing emits light now; give a material an emission or turn on the sky";
-      state_ = WorkerState::Paused;
-      return;
-    }
-    // Form factors depend on geometry alone: the cached rows stay, so the new solution
-    // needs hemicubes only for shooters never seen before.
-    restart();
-    message_.clear();
+    edit_material(material, SurfaceEdit{reflectance, emission});
   });
 }
 
 void SolverWorker::set_sky(std::optional<glm::dvec3> sky) {
-  post([this, sky] {
-    sky_ = sky ? std::optional(glm::max(*sky, glm::dvec3(0.0))) : std::nullopt;
-    if (!solve_ || !solve_->solver) return;
-    relight();
-    if (state_ == WorkerState::Running) message_.clear();
-  });
+  post([this, sky] { change_sky(sky); });
 }
 
 std::shared_ptr<const SolverSnapshot> SolverWorker::latest() const {
@@ -167,141 +124,197 @@ std::shared_ptr<const SolverSnapshot> SolverWorker::latest() const {
   return snapshot_;
 }
 
-void SolverWorker::load(const std::filesystem::path& path, const LoadOptions& options) {
+Solve* SolverWorker::solve() {
+  if (auto* lit = std::get_if<Lit>(&state_)) return lit->solve.get();
+  if (auto* unlit = std::get_if<Unlit>(&state_)) return unlit->solve.get();
+  return nullptr;
+}
+
+bool SolverWorker::busy() const {
+  const auto* lit = std::get_if<Lit>(&state_);
+  return lit && (lit->motion == Motion::Running || lit->steps_left > 0);
+}
+
+void SolverWorker::hold(std::unique_ptr<Solve> solve) {
+  if (!solve->notice.empty()) message_ = solve->notice;
+  state_ = Lit{std::move(solve)};  // the one it replaces goes, GL objects under the driver lock
+}
+
+void SolverWorker::light_up() {
+  if (auto* unlit = std::get_if<Unlit>(&state_)) {
+    state_ = Lit{std::move(unlit->solve)};
+  } else if (auto* lit = std::get_if<Lit>(&state_)) {
+    lit->motion = Motion::Running;  // a new solver starts from its emission
+    lit->steps_left = 0;
+  }
+}
+
+void SolverWorker::go_dark() {
+  if (auto* lit = std::get_if<Lit>(&state_)) state_ = Unlit{std::move(lit->solve)};
+}
+
+BuildProgress SolverWorker::progress(std::uint64_t ticket) {
+  BuildProgress progress;
+  progress.report = [this](const char* phase, double fraction) {
+    phase_ = phase;
+    phase_fraction_ = fraction;
+    publish();
+  };
+  progress.cancelled = [this, ticket] { return quitting_ || opens_posted_ != ticket; };
+  return progress;
+}
+
+void SolverWorker::load(const std::filesystem::path& path, const LoadOptions& options,
+                        std::uint64_t ticket) {
+  const BuildProgress progress = this->progress(ticket);
   try {
+    progress.begin("reading", 0.0);
     auto scene = std::make_shared<const Scene>(load_gltf(path, options));
-    const std::optional<glm::dvec3> previous_sky = sky_;
     // A scene brings its own lights; one with none is shown under a white sky, which the
     // Lighting panel can change.
     const bool unlit = !scene->has_emission() && scene->lights.empty();
-    sky_ = unlit ? std::optional(glm::dvec3(1.0)) : std::nullopt;
-    const WorkerState previous = state_;
-    state_ = WorkerState::Loading;
-    publish();
-    auto solve = std::make_unique<Solve>();
-    solve->scene = std::move(scene);
-    std::swap(solve_, solve);
+    const std::optional<glm::dvec3> sky = unlit ? std::optional(glm::dvec3(1.0)) : std::nullopt;
+    auto solve = Solve::build(std::move(scene), nullptr, settings_, {}, sky, progress);
+    // Only now, with the new solve complete, does the old one go.
+    sky_ = sky;
+    edits_.clear();
     message_ =
         unlit ? "no light in this scene: lit by a uniform sky of radiosity 1 (see Lighting)" : "";
-    // Whichever solve is left over holds GL objects: they go under the driver lock.
-    auto discard = [](std::unique_ptr<Solve>& unused) {
-      const auto lock = DriverLock::hold();
-      unused.reset();
-    };
-    try {
-      rebuild(true);
-    } catch (...) {
-      std::swap(solve_, solve);  // keep the scene that was there
-      discard(solve);
-      state_ = previous;
-      sky_ = previous_sky;
-      throw;
-    }
-    discard(solve);
+    hold(std::move(solve));
+  } catch (const BuildCancelled&) {
+    // A newer open, or the worker closing: nothing to report, the current solve stays.
   } catch (const std::exception& error) {
     message_ = error.what();
-    if (!solve_) state_ = WorkerState::Failed;
+    if (auto* none = std::get_if<NoScene>(&state_)) none->failed = true;
+  }
+  phase_.clear();
+}
+
+void SolverWorker::rebuild() {
+  Solve& current = *solve();
+  const bool new_mesh = needs_new_mesh(current.settings(), settings_);
+  try {
+    auto solve = Solve::build(current.scene(), new_mesh ? nullptr : current.geometry(), settings_,
+                              edits_, sky_, progress(opens_posted_));
+    hold(std::move(solve));
+  } catch (const BuildCancelled&) {
+  } catch (const std::exception& error) {
+    message_ = std::string("kept the solve as it was: ") + error.what();
+  }
+  phase_.clear();
+}
+
+void SolverWorker::change_settings(const SolverSettings& settings) {
+  const bool new_stop =
+      settings.stop_unshot != settings_.stop_unshot || settings.max_shots != settings_.max_shots;
+  settings_ = settings;
+  Solve* current = solve();
+  if (!current) return;  // the next file opened is solved with them
+  if (needs_new_mesh(current->settings(), settings_) ||
+      needs_new_form_factors(current->settings(), settings_)) {
+    rebuild();
+  } else if (auto* lit = std::get_if<Lit>(&state_); lit && new_stop) {
+    if (lit->motion == Motion::Converged) lit->motion = Motion::Running;  // carry on from here
   }
 }
 
-void SolverWorker::rebuild(bool remesh) {
-  Solve& solve = *solve_;
-  solve.solver.reset();
-  solve.locked_rows.reset();
-  {
-    const auto lock = DriverLock::hold();
-    solve.form_factors.reset();
+void SolverWorker::edit_material(std::uint32_t material, SurfaceEdit edit) {
+  Solve* current = solve();
+  if (!current) return refuse("no scene open: no material to edit");
+  const std::size_t materials = current->scene()->materials.size();
+  if (material >= materials) {
+    return refuse("no material " + std::to_string(material) + " in this scene (it has " +
+                  std::to_string(materials) + ")");
   }
-  if (remesh || !solve.mesh) {
-    const MeshingOptions meshing = meshing_options(settings_);
-    auto mesh = std::make_shared<ElementMesh>(mesh_scene(*solve.scene, meshing));
-    const auto warnings = clamp_reflectance(*mesh, solve.scene->materials);
-    if (!warnings.empty()) message_ = warnings.front();
-    solve.mesh = std::move(mesh);
-    solve.sky_fractions.clear();
+  if (edits_.size() < materials) edits_.resize(materials);
+  edits_[material] = edit;
+  try {
+    current->resurface(edits_);
+    light_up();
+    message_.clear();
+  } catch (const InputError& error) {
+    message_ = error.what();
+    go_dark();
   }
-  gl::HemicubeOptions hemicube;
-  hemicube.resolution = settings_.hemicube;
-  hemicube.random_rotation = settings_.rotate_hemicube;
-  {
-    const auto lock = DriverLock::hold();
-    solve.form_factors = std::make_unique<gl::HemicubeFormFactors>(*solve.mesh, hemicube);
-    solve.light_irradiance =
-        gl::direct_irradiance(*solve.mesh, solve.scene->lights, std::nullopt, *solve.form_factors);
-  }
-  solve.locked_rows = std::make_unique<DriverLockedRows>(*solve.form_factors);
-  relight();
 }
 
-void SolverWorker::relight() {
-  Solve& solve = *solve_;
-  const std::uint64_t hemicubes_before = solve.form_factors->hemicubes_rendered();
-  std::vector<glm::dvec3> irradiance = solve.light_irradiance;
-  if (sky_ && gl::sky_from_rows(*solve.mesh)) {
-    add_sky_irradiance(*solve.mesh, *sky_, *solve.locked_rows, irradiance);
-  } else if (sky_) {
-    if (solve.sky_fractions.empty()) {
-      // The passes are GL work outside the rows: the whole sky under one hold of the lock, as
-      // the lights' passes are.
-      const auto lock = DriverLock::hold();
-      solve.sky_fractions = gl::sky_fractions(*solve.mesh);
-    }
-    gl::add_sky_fractions(*sky_, solve.sky_fractions, irradiance);
+void SolverWorker::change_sky(std::optional<glm::dvec3> sky) {
+  sky_ = sky ? std::optional(glm::max(*sky, glm::dvec3(0.0))) : std::nullopt;
+  Solve* current = solve();
+  if (!current) return;  // each file opened chooses its own sky
+  if (needs_new_mesh(current->settings(), settings_) ||
+      needs_new_form_factors(current->settings(), settings_)) {
+    // A rebuild asked for earlier failed (nothing lit the scene then): now it may not.
+    return rebuild();
   }
-  if (!any_nonzero(solve.mesh->emission) && !any_nonzero(irradiance)) {
-    message_ = "nothing lights the scene now; turn on the sky or give a material an emission";
-    state_ = WorkerState::Paused;
-    if (solve.solver) return;  // keep showing the last solution
+  try {
+    current->relight(sky_, progress(opens_posted_));
+    light_up();
+    message_.clear();
+  } catch (const BuildCancelled&) {
+  } catch (const InputError& error) {
+    message_ = error.what();
+    go_dark();
   }
-  // A sky from rows leaves them in the cache: the solve renders hemicubes only for the rest.
-  solve.solver = std::make_unique<ProgressiveSolver>(*solve.mesh, *solve.locked_rows,
-                                                     settings_.overshoot, std::move(irradiance));
-  hemicubes_at_reset_ = hemicubes_before;
-  history_.clear();
-  history_seconds_.clear();
-  state_ = WorkerState::Running;
-}
-
-void SolverWorker::restart() {
-  solve_->solver->reset();
-  hemicubes_at_reset_ = solve_->form_factors->hemicubes_rendered();
-  history_.clear();
-  history_seconds_.clear();
-  state_ = WorkerState::Running;
+  phase_.clear();
 }
 
 void SolverWorker::shoot_for(double seconds) {
-  ProgressiveSolver& solver = *solve_->solver;
+  Lit& lit = std::get<Lit>(state_);
+  ProgressiveSolver& solver = lit.solve->solver();
   SolverOptions options;
   options.stop_unshot = settings_.stop_unshot;
   options.max_shots = settings_.max_shots;
-  if (steps_left_ > 0) {
-    const std::uint64_t target = solver.shots() + steps_left_;
+  if (lit.steps_left > 0) {
+    const std::uint64_t target = solver.shots() + lit.steps_left;
     options.max_shots = options.max_shots ? std::min(options.max_shots, target) : target;
   }
   options.time_limit_seconds = solver.elapsed_seconds() + seconds;
   const std::uint64_t before = solver.shots();
   const StopReason reason = solver.run(options);
   const std::uint64_t made = solver.shots() - before;
-  steps_left_ -= std::min(steps_left_, made);
+  lit.steps_left -= std::min(lit.steps_left, made);
   const bool settings_limit = settings_.max_shots > 0 && solver.shots() >= settings_.max_shots;
   if (reason == StopReason::Converged || reason == StopReason::NothingToShoot || settings_limit) {
-    state_ = WorkerState::Converged;
-    steps_left_ = 0;
+    lit.motion = Motion::Converged;
+    lit.steps_left = 0;
   }
 }
 
 void SolverWorker::publish() {
   auto snapshot = std::make_shared<SolverSnapshot>();
   snapshot->generation = ++generation_;
-  snapshot->state = state_;
   snapshot->settings = settings_;
   snapshot->message = message_;
-  if (solve_ && solve_->solver) {
-    const ProgressiveSolver& solver = *solve_->solver;
-    const ElementMesh& mesh = *solve_->mesh;
-    snapshot->scene = solve_->scene;
-    snapshot->mesh = solve_->mesh;
+  snapshot->phase = phase_;
+  snapshot->phase_fraction = phase_fraction_;
+  snapshot->sky = sky_;
+  snapshot->state = std::visit(
+      [](const auto& state) {
+        using S = std::decay_t<decltype(state)>;
+        if constexpr (std::is_same_v<S, NoScene>) {
+          return state.failed ? WorkerState::Failed : WorkerState::Loading;
+        } else if constexpr (std::is_same_v<S, Unlit>) {
+          return WorkerState::Unlit;
+        } else {
+          switch (state.motion) {
+            case Motion::Running:
+              return WorkerState::Running;
+            case Motion::Paused:
+              return state.steps_left > 0 ? WorkerState::Running : WorkerState::Paused;
+            case Motion::Converged:
+              return WorkerState::Converged;
+          }
+          return WorkerState::Paused;
+        }
+      },
+      state_);
+  if (!phase_.empty()) snapshot->state = WorkerState::Loading;
+  if (Solve* solve = this->solve()) {
+    const ProgressiveSolver& solver = solve->solver();
+    const ElementMesh& mesh = solve->surfaced();
+    snapshot->scene = solve->scene();
+    snapshot->mesh = solve->geometry();
     snapshot->radiosity_with_ambient =
         element_to_vertex_colors(mesh, solver.radiosity_with_ambient());
     snapshot->radiosity = element_to_vertex_colors(mesh, solver.radiosity());
@@ -313,21 +326,20 @@ void SolverWorker::publish() {
     }
     snapshot->unshot_scale = largest > 0.0f ? largest : 1.0f;
     snapshot->shots = solver.shots();
-    snapshot->hemicubes = solve_->form_factors->hemicubes_rendered();
+    snapshot->hemicubes = solve->hemicubes();
     snapshot->unshot_fraction = solver.unshot_fraction();
     snapshot->seconds = solver.elapsed_seconds();
-    snapshot->new_hemicubes = snapshot->hemicubes - hemicubes_at_reset_;
+    snapshot->new_hemicubes = snapshot->hemicubes - solve->hemicubes_at_restart();
     snapshot->hemicubes_per_second =
         snapshot->seconds > 0 ? snapshot->new_hemicubes / snapshot->seconds : 0.0;
     snapshot->emitted_power = solver.ledger().emitted;
-    snapshot->sky = sky_;
     snapshot->last_shooter = solver.last_shooter() ? std::int64_t(*solver.last_shooter()) : -1;
-    if (history_.empty() || history_.back().first != solver.shots()) {
-      history_.emplace_back(solver.shots(), solver.unshot_fraction());
-      history_seconds_.push_back(solver.elapsed_seconds());
+    if (solve->history.empty() || solve->history.back().first != solver.shots()) {
+      solve->history.emplace_back(solver.shots(), solver.unshot_fraction());
+      solve->history_seconds.push_back(solver.elapsed_seconds());
     }
-    snapshot->history = history_;
-    snapshot->history_seconds = history_seconds_;
+    snapshot->history = solve->history;
+    snapshot->history_seconds = solve->history_seconds;
   }
   std::lock_guard lock(mutex_);
   snapshot_ = std::move(snapshot);
@@ -345,9 +357,7 @@ void SolverWorker::loop() {
     std::deque<std::function<void()>> commands;
     {
       std::unique_lock lock(mutex_);
-      const bool busy =
-          solve_ && solve_->solver && (state_ == WorkerState::Running || steps_left_ > 0);
-      if (!busy && commands_.empty() && !quit_) {
+      if (!busy() && commands_.empty() && !quit_) {
         wake_.wait_for(lock, std::chrono::milliseconds(200));
       }
       if (quit_) break;
@@ -357,25 +367,26 @@ void SolverWorker::loop() {
       try {
         command();
       } catch (const std::exception& error) {
-        message_ = error.what();
+        message_ = error.what();  // a command failed: the state it left is a valid one
       }
     }
-    const bool busy =
-        solve_ && solve_->solver && (state_ == WorkerState::Running || steps_left_ > 0);
-    if (busy) {
+    const bool shooting = busy();
+    if (shooting) {
       try {
         // A few dozen milliseconds of shots, then a snapshot: the picture moves smoothly and
         // commands are answered quickly.
         shoot_for(0.04);
       } catch (const std::exception& error) {
         message_ = error.what();
-        state_ = WorkerState::Failed;
+        auto& lit = std::get<Lit>(state_);
+        lit.motion = Motion::Paused;
+        lit.steps_left = 0;
       }
     }
-    if (busy || !commands.empty()) publish();
+    if (shooting || !commands.empty()) publish();
   }
   const auto lock = DriverLock::hold();
-  solve_.reset();  // its GL objects go while the worker's context is current
+  state_ = NoScene{false};  // the solve's GL objects go while the worker's context is current
   context_->release_current();
 }
 

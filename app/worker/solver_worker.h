@@ -11,6 +11,7 @@
 //   (driver_lock.h): the window holds it for each frame, the worker for each batch of hemicubes
 //   and each other piece of GL work. Nothing else is shared.
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -21,27 +22,33 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "app/cli/cli_parsing.h"
+#include "app/worker/worker_solve.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "radiosity/scene/gltf/gltf_loader.h"
 #include "radiosity/scene/scene.h"
-#include "radiosity/solve/progressive_solver.h"
 #include "renderer/gl/gl_context.h"
 
 namespace rad::app {
 
-enum class WorkerState { Loading, Running, Paused, Converged, Failed };
+// Loading: a file is being read, meshed and lit (the solve before it, if any, still shown).
+// Unlit: nothing lights the scene now; its last solution is shown and nothing shoots.
+// Failed: no scene, since the only file opened could not be loaded.
+enum class WorkerState { Loading, Running, Paused, Converged, Unlit, Failed };
 const char* to_string(WorkerState state);
 
 // Everything the UI shows, as of one moment of the solve. Never changed once published.
 struct SolverSnapshot {
   std::uint64_t generation = 0;
-  std::shared_ptr<const Scene> scene;       // changes when a scene is opened
-  std::shared_ptr<const ElementMesh> mesh;  // changes when the scene is re-meshed
+  std::shared_ptr<const Scene> scene;  // changes when a scene is opened
+  // The mesh's geometry: changes when the scene is re-meshed, never written once published. Its
+  // reflectance and emission are the file's as of the build; `surface` has the solve's.
+  std::shared_ptr<const ElementMesh> mesh;
   // Per welded vertex, linear radiosity units.
   std::vector<glm::vec3> radiosity_with_ambient;
   std::vector<glm::vec3> radiosity;
@@ -62,6 +69,10 @@ struct SolverSnapshot {
   std::vector<std::pair<std::uint64_t, double>> history;  // (shots, unshot fraction)
   std::vector<double> history_seconds;
   std::string message;  // the last error or notice, for the UI
+  // While loading or rebuilding: the piece of work under way ("reading", "meshing", "form
+  // factors", "lights", "sky", "solving") and the fraction of the whole build done before it.
+  std::string phase;
+  double phase_fraction = 0.0;
 };
 
 class SolverWorker {
@@ -72,7 +83,9 @@ class SolverWorker {
   SolverWorker(const SolverWorker&) = delete;
   SolverWorker& operator=(const SolverWorker&) = delete;
 
-  // Commands: queued, carried out by the worker in order.
+  // Commands: queued, carried out by the worker in order. Each is valid in every state, or is
+  // refused with a line in the snapshot's message; none leaves the worker without a solve it
+  // had. Opening a file cancels a load or rebuild under way, as does destroying the worker.
   void open(std::filesystem::path scene, LoadOptions options = {});
   void run();
   void pause();
@@ -89,27 +102,58 @@ class SolverWorker {
  private:
   void post(std::function<void()> action);
   void loop();
-  void load(const std::filesystem::path& path, const LoadOptions& options);
-  void rebuild(bool remesh);
+
+  // The worker's states. Every solve held is complete (worker_solve.h), so no command has a
+  // half-built one to guard against.
+  struct NoScene {
+    bool failed;  // the only file opened could not be loaded
+  };
+  struct Unlit {  // nothing lights the scene: its last solution shown, nothing to shoot
+    std::unique_ptr<Solve> solve;
+  };
+  enum class Motion { Running, Paused, Converged };
+  struct Lit {
+    std::unique_ptr<Solve> solve;
+    Motion motion = Motion::Running;
+    std::uint64_t steps_left = 0;  // shots asked for while paused
+  };
+  using State = std::variant<NoScene, Unlit, Lit>;
+
+  // The commands' work, on the worker thread.
+  void load(const std::filesystem::path& path, const LoadOptions& options, std::uint64_t ticket);
+  void change_settings(const SolverSettings& settings);
+  void edit_material(std::uint32_t material, SurfaceEdit edit);
+  void change_sky(std::optional<glm::dvec3> sky);
+  // Builds a solve of the current solve's scene with the settings, edits and sky as they are
+  // now; on success it replaces the current one, else that one stays and message_ says why.
+  void rebuild();
+  void hold(std::unique_ptr<Solve> solve);  // the new current solve, lit and running
+  void light_up();                          // the current solve has a new solver: running
+  void go_dark();                           // nothing lights the current solve
+  Solve* solve();                           // the current one, or null
+  bool busy() const;                        // lit and running, or steps asked for
+  void refuse(std::string why) { message_ = std::move(why); }
+  // Reports phases (publishing a Loading snapshot each time); cancelled once a later open is
+  // posted than `ticket`, or the worker is closing.
+  BuildProgress progress(std::uint64_t ticket);
+
   void publish();
   void shoot_for(double seconds);
-  void restart();  // the solver back to its emission, the history cleared
-  // A new solver for the lights and the sky as they are now (the lights' part is kept).
-  void relight();
 
   std::unique_ptr<gl::Context> context_;
   // Worker-thread state: touched only by loop() and the commands it runs.
-  struct Solve;
-  std::unique_ptr<Solve> solve_;
-  SolverSettings settings_;
-  std::optional<glm::dvec3> sky_;
-  WorkerState state_ = WorkerState::Loading;
-  std::uint64_t steps_left_ = 0;
+  State state_;
+  SolverSettings settings_;        // as last asked for; the solve's own may lag after a failure
+  std::optional<glm::dvec3> sky_;  // likewise
+  SurfaceEdits edits_;             // per material of the current scene
   std::string message_;
-  std::vector<std::pair<std::uint64_t, double>> history_;
-  std::vector<double> history_seconds_;
+  std::string phase_;  // non-empty while a build is under way
+  double phase_fraction_ = 0.0;
   std::uint64_t generation_ = 0;
-  std::uint64_t hemicubes_at_reset_ = 0;  // hemicubes rendered before this solve started
+
+  // Read by builds to cancel themselves; written by the UI thread.
+  std::atomic<std::uint64_t> opens_posted_{0};
+  std::atomic<bool> quitting_{false};
 
   mutable std::mutex mutex_;  // guards commands_, quit_ and snapshot_
   std::condition_variable wake_;

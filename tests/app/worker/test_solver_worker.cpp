@@ -25,6 +25,19 @@ std::shared_ptr<const rad::app::SolverSnapshot> wait_for(const rad::app::SolverW
   }
 }
 
+// The first snapshot for which `done` holds, or the last one at the timeout.
+template <typename Predicate>
+std::shared_ptr<const rad::app::SolverSnapshot> wait_until(const rad::app::SolverWorker& worker,
+                                                           Predicate done,
+                                                           std::chrono::seconds timeout = 60s) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    auto snapshot = worker.latest();
+    if (done(*snapshot) || std::chrono::steady_clock::now() > deadline) return snapshot;
+    std::this_thread::sleep_for(2ms);
+  }
+}
+
 rad::app::SolverSettings coarse() {
   rad::app::SolverSettings settings;
   settings.max_edge = 150.0;
@@ -183,7 +196,8 @@ void check_sky_on_a_lone_floor(const rad::app::SolverSettings& settings) {
   } while (third->message.find("nothing lights") == std::string::npos &&
            std::chrono::steady_clock::now() < until);
   EXPECT_NE(third->message.find("nothing lights"), std::string::npos) << third->message;
-  EXPECT_EQ(third->state, rad::app::WorkerState::Paused);
+  EXPECT_EQ(third->state, rad::app::WorkerState::Unlit);
+  EXPECT_EQ(third->radiosity, second->radiosity);
 }
 
 TEST(SolverWorker, ASceneWithoutLightOpensUnderASkyThatTheUserCanChange) {
@@ -197,6 +211,39 @@ TEST(SolverWorker, ASkyOverManyPatchesComesFromParallelPassesAndChangesWithoutTh
   settings.max_edge = 0.03;
   settings.patch_max_edge = 0.0;
   check_sky_on_a_lone_floor(settings);
+}
+
+// Issue 13's crash: a scene with no light comes up under the sky; the sky goes off; a hemicube
+// change rebuilds (and used to drop the solver, since nothing lit the new one); the sky back on
+// was then ignored and a material edit dereferenced the missing solver.
+TEST(SolverWorker, ARebuildWhileNothingLightsKeepsTheSolveAndTheSkyComesBack) {
+  rad::app::SolverWorker worker(worker_context(), coarse());
+  worker.open(RADIOSITY_TEST_DATA_DIR "/no_emitter.gltf");
+  const auto lit = wait_for(worker, rad::app::WorkerState::Converged);
+  ASSERT_EQ(lit->state, rad::app::WorkerState::Converged) << lit->message;
+  worker.set_sky(std::nullopt);
+  const auto dark = wait_until(worker, [](const rad::app::SolverSnapshot& s) { return !s.sky; });
+  EXPECT_EQ(dark->radiosity.size(), lit->radiosity.size()) << "the last picture stays";
+  rad::app::SolverSettings settings = coarse();
+  settings.hemicube = 16;
+  worker.apply(settings);
+  worker.set_sky(glm::dvec3(1.0));
+  const auto relit = wait_until(worker, [](const rad::app::SolverSnapshot& s) {
+    return s.state == rad::app::WorkerState::Converged && s.sky && s.settings.hemicube == 16;
+  });
+  ASSERT_EQ(relit->state, rad::app::WorkerState::Converged) << relit->message;
+  ASSERT_TRUE(relit->sky.has_value()) << relit->message;
+  ASSERT_EQ(relit->radiosity.size(), relit->mesh->vertex_count());
+  for (const glm::vec3& b : relit->radiosity) EXPECT_NEAR(b.x, 0.5f, 1e-6f);  // B = rho S
+  EXPECT_EQ(relit->settings.hemicube, 16) << "the size asked for while dark, applied once lit";
+
+  worker.set_material(0, glm::dvec3(0.25), glm::dvec3(0.0));  // crashed here
+  const auto edited = wait_until(worker, [](const rad::app::SolverSnapshot& s) {
+    return s.state == rad::app::WorkerState::Converged && !s.radiosity.empty() &&
+           std::abs(s.radiosity.front().x - 0.25f) < 1e-4f;
+  });
+  ASSERT_EQ(edited->state, rad::app::WorkerState::Converged) << edited->message;
+  for (const glm::vec3& b : edited->radiosity) EXPECT_NEAR(b.x, 0.25f, 1e-6f);
 }
 
 }  // namespace

@@ -1,0 +1,157 @@
+#include "app/worker/worker_solve.h"
+
+#include <algorithm>
+
+#include "radiosity/common/errors.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
+#include "renderer/lights/light_buffers.h"
+#include "renderer/lights/sky.h"
+
+namespace rad::app {
+namespace {
+
+bool any_nonzero(const std::vector<glm::dvec3>& values) {
+  return std::any_of(values.begin(), values.end(),
+                     [](const glm::dvec3& v) { return v != glm::dvec3(0.0); });
+}
+
+}  // namespace
+
+void apply_surface_edits(ElementMesh& mesh, const SurfaceEdits& edits) {
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const std::uint32_t material = mesh.element_material[e];
+    if (material >= edits.size() || !edits[material]) continue;
+    mesh.reflectance[e] =
+        glm::clamp(edits[material]->reflectance, glm::dvec3(0.0), glm::dvec3(0.99));
+    mesh.emission[e] = glm::max(edits[material]->emission, glm::dvec3(0.0));
+  }
+}
+
+void BuildProgress::begin(const char* phase, double fraction) const {
+  if (cancelled && cancelled()) throw BuildCancelled{};
+  if (report) report(phase, fraction);
+}
+
+bool needs_new_mesh(const SolverSettings& built, const SolverSettings& wanted) {
+  return built.max_edge != wanted.max_edge || built.patch_max_edge != wanted.patch_max_edge ||
+         built.gather_patches != wanted.gather_patches;
+}
+
+bool needs_new_form_factors(const SolverSettings& built, const SolverSettings& wanted) {
+  return built.hemicube != wanted.hemicube || built.overshoot != wanted.overshoot ||
+         built.rotate_hemicube != wanted.rotate_hemicube;
+}
+
+std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
+                                    std::shared_ptr<const ElementMesh> geometry,
+                                    const SolverSettings& settings, const SurfaceEdits& edits,
+                                    std::optional<glm::dvec3> sky, const BuildProgress& progress) {
+  std::unique_ptr<Solve> solve(new Solve());
+  solve->scene_ = std::move(scene);
+  solve->settings_ = settings;
+  if (geometry) {
+    solve->geometry_ = std::move(geometry);
+    if (!edits.empty()) {
+      // The geometry is published: the edits go on a copy of its own.
+      solve->surfaced_ = std::make_unique<ElementMesh>(*solve->geometry_);
+      apply_surface_edits(*solve->surfaced_, edits);
+    }
+  } else {
+    progress.begin("meshing", 0.1);
+    auto mesh =
+        std::make_shared<ElementMesh>(mesh_scene(*solve->scene_, meshing_options(settings)));
+    const auto warnings = clamp_reflectance(*mesh, solve->scene_->materials);
+    if (!warnings.empty()) solve->notice = warnings.front();
+    apply_surface_edits(*mesh, edits);  // not yet published: written here, then never again
+    solve->geometry_ = std::move(mesh);
+  }
+  progress.begin("form factors", 0.4);
+  gl::HemicubeOptions hemicube;
+  hemicube.resolution = settings.hemicube;
+  hemicube.random_rotation = settings.rotate_hemicube;
+  {
+    const auto lock = DriverLock::hold();
+    solve->form_factors_ = std::make_unique<gl::HemicubeFormFactors>(*solve->geometry_, hemicube);
+  }
+  solve->locked_rows_ = std::make_unique<DriverLockedRows>(*solve->form_factors_);
+  progress.begin("lights", 0.5);
+  {
+    const auto lock = DriverLock::hold();
+    solve->light_irradiance_ = gl::direct_irradiance(*solve->geometry_, solve->scene_->lights,
+                                                     std::nullopt, *solve->form_factors_);
+  }
+  solve->relight(sky, progress);
+  return solve;
+}
+
+Solve::~Solve() {
+  solver_.reset();
+  locked_rows_.reset();
+  const auto lock = DriverLock::hold();
+  form_factors_.reset();
+}
+
+std::uint64_t Solve::hemicubes() const { return form_factors_->hemicubes_rendered(); }
+
+std::vector<glm::dvec3> Solve::irradiance_under(std::optional<glm::dvec3> sky,
+                                                const BuildProgress& progress) {
+  std::vector<glm::dvec3> irradiance = light_irradiance_;
+  if (!sky) return irradiance;
+  progress.begin("sky", 0.7);
+  if (gl::sky_from_rows(*geometry_)) {
+    // Rows left in the cache: the solve renders hemicubes only for the rest.
+    add_sky_irradiance(*geometry_, *sky, *locked_rows_, irradiance);
+  } else {
+    if (sky_fractions_.empty()) {
+      // The passes are GL work outside the rows: the whole sky under one hold of the lock, as
+      // the lights' passes are.
+      const auto lock = DriverLock::hold();
+      sky_fractions_ = gl::sky_fractions(*geometry_);
+    }
+    gl::add_sky_fractions(*sky, sky_fractions_, irradiance);
+  }
+  return irradiance;
+}
+
+void Solve::relight(std::optional<glm::dvec3> sky, const BuildProgress& progress) {
+  if (sky) sky = glm::max(*sky, glm::dvec3(0.0));
+  std::vector<glm::dvec3> irradiance = irradiance_under(sky, progress);
+  if (!any_nonzero(surfaced().emission) && !any_nonzero(irradiance)) {
+    throw InputError(
+        "nothing lights the scene now; turn on the sky or give a material an emission");
+  }
+  progress.begin("solving", 0.9);
+  make_solver(std::move(irradiance));
+  sky_ = sky;
+}
+
+void Solve::resurface(const SurfaceEdits& edits) {
+  if (!surfaced_) surfaced_ = std::make_unique<ElementMesh>(*geometry_);
+  apply_surface_edits(*surfaced_, edits);
+  if (!any_nonzero(surfaced_->emission) && !any_nonzero(irradiance_)) {
+    // The last solution stays shown; the worker shoots no more until something lights it.
+    throw InputError("nothing emits light now; give a material an emission or turn on the sky");
+  }
+  // Form factors depend on geometry alone: the cached rows stay, so the new solution needs
+  // hemicubes only for shooters never seen before.
+  make_solver(irradiance_);
+}
+
+void Solve::make_solver(std::vector<glm::dvec3> irradiance) {
+  auto solver = std::make_unique<ProgressiveSolver>(surfaced(), *locked_rows_, settings_.overshoot,
+                                                    irradiance);
+  solver_ = std::move(solver);
+  irradiance_ = std::move(irradiance);
+  hemicubes_at_restart_ = hemicubes();
+  history.clear();
+  history_seconds.clear();
+}
+
+void Solve::restart() {
+  solver_->reset();
+  hemicubes_at_restart_ = hemicubes();
+  history.clear();
+  history_seconds.clear();
+}
+
+}  // namespace rad::app
