@@ -83,6 +83,8 @@ radiosity_test(test_bake_lighting LABEL cli SOURCES app/cli/test_bake_lighting.c
   NEEDS radiosity-bake)
 radiosity_test(test_solver_worker LABEL gl SOURCES app/worker/test_solver_worker.cpp
   LIBS radiosity_worker)
+radiosity_test(test_worker_command_sequence LABEL gl
+  SOURCES app/worker/test_worker_command_sequence.cpp LIBS radiosity_worker)
 radiosity_test(test_viewer_screenshot LABEL cli SOURCES app/viewer/test_viewer_screenshot.cpp
   LIBS radiosity_output NEEDS radiosity-viewer radiosity-bake)
 
@@ -101,18 +103,23 @@ endif()
 option(RADIOSITY_TSAN_TEST "Build and run the worker test under ThreadSanitizer" ON)
 if(RADIOSITY_TSAN_TEST AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   set(tsan_flags "-fsanitize=thread -fno-omit-frame-pointer")
-  add_test(NAME ThreadSanitizer.SolverWorker
-           COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${PROJECT_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/tsan --build-generator ${CMAKE_GENERATOR}
-                   --build-target test_solver_worker --build-noclean
-                   --build-options -DCMAKE_BUILD_TYPE=RelWithDebInfo
-                                   "-DCMAKE_CXX_FLAGS=${tsan_flags}" "-DCMAKE_C_FLAGS=${tsan_flags}"
-                                   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread"
-                                   -DRADIOSITY_BUILD_BENCH=OFF -DRADIOSITY_TSAN_TEST=OFF
-                   --test-command ${CMAKE_BINARY_DIR}/tsan/bin/test_solver_worker)
-  set_tests_properties(ThreadSanitizer.SolverWorker PROPERTIES
-    LABELS tsan TIMEOUT 1500
-    ENVIRONMENT "CMAKE_BUILD_PARALLEL_LEVEL=2;TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp")
+  # name, target, environment; both build in one tree, so never at once (RESOURCE_LOCK).
+  function(radiosity_tsan_test name target extra_environment)
+    add_test(NAME ThreadSanitizer.${name}
+             COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_BINARY_DIR}/tsan --build-generator ${CMAKE_GENERATOR}
+                     --build-target ${target} --build-noclean
+                     --build-options -DCMAKE_BUILD_TYPE=RelWithDebInfo
+                                     "-DCMAKE_CXX_FLAGS=${tsan_flags}" "-DCMAKE_C_FLAGS=${tsan_flags}"
+                                     "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread"
+                                     -DRADIOSITY_BUILD_BENCH=OFF -DRADIOSITY_TSAN_TEST=OFF
+                     --test-command ${CMAKE_BINARY_DIR}/tsan/bin/${target})
+    set_tests_properties(ThreadSanitizer.${name} PROPERTIES
+      LABELS tsan TIMEOUT 1500 RESOURCE_LOCK tsan_tree
+      ENVIRONMENT "CMAKE_BUILD_PARALLEL_LEVEL=2;TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp${extra_environment}")
+  endfunction()
+  radiosity_tsan_test(SolverWorker test_solver_worker "")
+  radiosity_tsan_test(WorkerCommandSequence test_worker_command_sequence ";RADIOSITY_COMMANDS=2000")
 endif()
 
 # cmake --install: the programs and the bundled scenes under a prefix, and both run from there.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <future>
 #include <type_traits>
 
 #include <sys/resource.h>
@@ -105,7 +106,8 @@ void SolverWorker::reset() {
 }
 
 void SolverWorker::apply(const SolverSettings& settings) {
-  post([this, settings] { change_settings(settings); });
+  const std::uint64_t ticket = ++settings_posted_;  // cancels any rebuild before it
+  post([this, settings, ticket] { change_settings(settings, ticket); });
 }
 
 void SolverWorker::set_material(std::uint32_t material, glm::dvec3 reflectance,
@@ -117,6 +119,16 @@ void SolverWorker::set_material(std::uint32_t material, glm::dvec3 reflectance,
 
 void SolverWorker::set_sky(std::optional<glm::dvec3> sky) {
   post([this, sky] { change_sky(sky); });
+}
+
+void SolverWorker::flush() {
+  std::promise<void> done;
+  std::future<void> carried_out = done.get_future();
+  post([this, &done] {
+    publish();
+    done.set_value();
+  });
+  carried_out.wait();
 }
 
 std::shared_ptr<const SolverSnapshot> SolverWorker::latest() const {
@@ -153,20 +165,24 @@ void SolverWorker::go_dark() {
   if (auto* lit = std::get_if<Lit>(&state_)) state_ = Unlit{std::move(lit->solve)};
 }
 
-BuildProgress SolverWorker::progress(std::uint64_t ticket) {
+BuildProgress SolverWorker::progress(std::uint64_t open_ticket,
+                                     std::optional<std::uint64_t> settings_ticket) {
   BuildProgress progress;
   progress.report = [this](const char* phase, double fraction) {
     phase_ = phase;
     phase_fraction_ = fraction;
     publish();
   };
-  progress.cancelled = [this, ticket] { return quitting_ || opens_posted_ != ticket; };
+  progress.cancelled = [this, open_ticket, settings_ticket] {
+    return quitting_ || opens_posted_ != open_ticket ||
+           (settings_ticket && settings_posted_ != *settings_ticket);
+  };
   return progress;
 }
 
 void SolverWorker::load(const std::filesystem::path& path, const LoadOptions& options,
                         std::uint64_t ticket) {
-  const BuildProgress progress = this->progress(ticket);
+  const BuildProgress progress = this->progress(ticket, std::nullopt);
   try {
     progress.begin("reading", 0.0);
     auto scene = std::make_shared<const Scene>(load_gltf(path, options));
@@ -190,12 +206,12 @@ void SolverWorker::load(const std::filesystem::path& path, const LoadOptions& op
   phase_.clear();
 }
 
-void SolverWorker::rebuild() {
+void SolverWorker::rebuild(std::uint64_t settings_ticket) {
   Solve& current = *solve();
   const bool new_mesh = needs_new_mesh(current.settings(), settings_);
   try {
     auto solve = Solve::build(current.scene(), new_mesh ? nullptr : current.geometry(), settings_,
-                              edits_, sky_, progress(opens_posted_));
+                              edits_, sky_, progress(opens_posted_, settings_ticket));
     hold(std::move(solve));
   } catch (const BuildCancelled&) {
   } catch (const std::exception& error) {
@@ -204,7 +220,7 @@ void SolverWorker::rebuild() {
   phase_.clear();
 }
 
-void SolverWorker::change_settings(const SolverSettings& settings) {
+void SolverWorker::change_settings(const SolverSettings& settings, std::uint64_t ticket) {
   const bool new_stop =
       settings.stop_unshot != settings_.stop_unshot || settings.max_shots != settings_.max_shots;
   settings_ = settings;
@@ -212,7 +228,7 @@ void SolverWorker::change_settings(const SolverSettings& settings) {
   if (!current) return;  // the next file opened is solved with them
   if (needs_new_mesh(current->settings(), settings_) ||
       needs_new_form_factors(current->settings(), settings_)) {
-    rebuild();
+    rebuild(ticket);
   } else if (auto* lit = std::get_if<Lit>(&state_); lit && new_stop) {
     if (lit->motion == Motion::Converged) lit->motion = Motion::Running;  // carry on from here
   }
@@ -245,10 +261,10 @@ void SolverWorker::change_sky(std::optional<glm::dvec3> sky) {
   if (needs_new_mesh(current->settings(), settings_) ||
       needs_new_form_factors(current->settings(), settings_)) {
     // A rebuild asked for earlier failed (nothing lit the scene then): now it may not.
-    return rebuild();
+    return rebuild(settings_posted_);
   }
   try {
-    current->relight(sky_, progress(opens_posted_));
+    current->relight(sky_, progress(opens_posted_, std::nullopt));
     light_up();
     message_.clear();
   } catch (const BuildCancelled&) {

@@ -96,6 +96,10 @@ class SolverWorker {
   // A uniform sky of this radiosity around the scene, or none; re-solves from cached rows.
   void set_sky(std::optional<glm::dvec3> sky);
 
+  // Blocks until every command posted before it has been carried out and a snapshot of the
+  // result published (for tests and scripted runs; the UI never waits).
+  void flush();
+
   // The newest snapshot (never null after construction). Cheap: a pointer copy under a lock.
   std::shared_ptr<const SolverSnapshot> latest() const;
 
@@ -121,21 +125,22 @@ class SolverWorker {
 
   // The commands' work, on the worker thread.
   void load(const std::filesystem::path& path, const LoadOptions& options, std::uint64_t ticket);
-  void change_settings(const SolverSettings& settings);
+  void change_settings(const SolverSettings& settings, std::uint64_t ticket);
   void edit_material(std::uint32_t material, SurfaceEdit edit);
   void change_sky(std::optional<glm::dvec3> sky);
   // Builds a solve of the current solve's scene with the settings, edits and sky as they are
   // now; on success it replaces the current one, else that one stays and message_ says why.
-  void rebuild();
+  // A later open, or settings posted after `settings_ticket`, cancel it: they rebuild anyway.
+  void rebuild(std::uint64_t settings_ticket);
   void hold(std::unique_ptr<Solve> solve);  // the new current solve, lit and running
   void light_up();                          // the current solve has a new solver: running
   void go_dark();                           // nothing lights the current solve
   Solve* solve();                           // the current one, or null
   bool busy() const;                        // lit and running, or steps asked for
   void refuse(std::string why) { message_ = std::move(why); }
-  // Reports phases (publishing a Loading snapshot each time); cancelled once a later open is
-  // posted than `ticket`, or the worker is closing.
-  BuildProgress progress(std::uint64_t ticket);
+  // Reports phases (publishing a Loading snapshot each time); cancelled once an open is posted
+  // after `open_ticket` (or settings after `settings_ticket`), or the worker is closing.
+  BuildProgress progress(std::uint64_t open_ticket, std::optional<std::uint64_t> settings_ticket);
 
   void publish();
   void shoot_for(double seconds);
@@ -153,6 +158,7 @@ class SolverWorker {
 
   // Read by builds to cancel themselves; written by the UI thread.
   std::atomic<std::uint64_t> opens_posted_{0};
+  std::atomic<std::uint64_t> settings_posted_{0};
   std::atomic<bool> quitting_{false};
 
   mutable std::mutex mutex_;  // guards commands_, quit_ and snapshot_

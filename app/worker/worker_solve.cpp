@@ -91,7 +91,9 @@ Solve::~Solve() {
   form_factors_.reset();
 }
 
-std::uint64_t Solve::hemicubes() const { return form_factors_->hemicubes_rendered(); }
+std::uint64_t Solve::hemicubes() const {
+  return form_factors_->hemicubes_rendered();
+}
 
 std::vector<glm::dvec3> Solve::irradiance_under(std::optional<glm::dvec3> sky,
                                                 const BuildProgress& progress) {
