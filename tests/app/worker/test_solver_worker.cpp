@@ -2,7 +2,9 @@
 // (pause, run, step, reset, settings, material edits), with the worker's GL context an OSMesa
 // one so no display is needed. CTest runs it twice: as is (label gl), and built with
 // -fsanitize=thread in a tree of its own (ThreadSanitizer.SolverWorker, label tsan).
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -244,6 +246,47 @@ TEST(SolverWorker, ARebuildWhileNothingLightsKeepsTheSolveAndTheSkyComesBack) {
   });
   ASSERT_EQ(edited->state, rad::app::WorkerState::Converged) << edited->message;
   for (const glm::vec3& b : edited->radiosity) EXPECT_NEAR(b.x, 0.25f, 1e-6f);
+}
+
+double mean_red(const rad::app::SolverSnapshot& snapshot) {
+  double sum = 0.0;
+  for (const glm::vec3& b : snapshot.radiosity) sum += b.x;
+  return sum / std::max<std::size_t>(snapshot.radiosity.size(), 1);
+}
+
+// Issue 13: after an edit, a re-mesh rebuilt from the file's materials while the panel still
+// showed the edited values (mean red radiosity 1.224, 0.895 after the edit, 1.127 after the
+// re-mesh). The worker now applies its edits to every mesh it builds.
+TEST(SolverWorker, AMaterialEditSurvivesARemesh) {
+  rad::app::SolverWorker worker(worker_context(), coarse());
+  worker.open(RADIOSITY_ASSETS_DIR "/cornell_box.gltf");
+  const auto original = wait_for(worker, rad::app::WorkerState::Converged);
+  ASSERT_EQ(original->state, rad::app::WorkerState::Converged) << original->message;
+  const double before = mean_red(*original);
+
+  worker.set_material(0, glm::dvec3(0.3), glm::dvec3(0.0));  // the white walls, grey
+  const auto edited = wait_until(worker, [&](const rad::app::SolverSnapshot& s) {
+    return s.state == rad::app::WorkerState::Converged && mean_red(s) < 0.9 * before;
+  });
+  ASSERT_EQ(edited->state, rad::app::WorkerState::Converged) << edited->message;
+  const double after_edit = mean_red(*edited);
+
+  rad::app::SolverSettings finer = coarse();
+  finer.max_edge = 100.0;
+  worker.apply(finer);
+  const auto remeshed = wait_until(worker, [&](const rad::app::SolverSnapshot& s) {
+    return s.state == rad::app::WorkerState::Converged && s.mesh && s.mesh != edited->mesh;
+  });
+  ASSERT_EQ(remeshed->state, rad::app::WorkerState::Converged) << remeshed->message;
+  ASSERT_NE(remeshed->mesh, edited->mesh);
+  EXPECT_GT(remeshed->mesh->element_count(), edited->mesh->element_count());
+  const double after_remesh = mean_red(*remeshed);
+  std::printf("mean red radiosity per vertex: %.3f, %.3f after the edit, %.3f after the re-mesh\n",
+              before, after_edit, after_remesh);
+  EXPECT_NEAR(after_remesh, after_edit, 0.05 * after_edit) << "the edit is still in";
+  EXPECT_LT(after_remesh, 0.9 * before);
+  // Each welded vertex belongs to one material: none shows the file's white (red 0.725) now.
+  for (const glm::vec3& surface : remeshed->surface) EXPECT_GT(std::abs(surface.x - 0.725f), 1e-4f);
 }
 
 }  // namespace
