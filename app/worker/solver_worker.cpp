@@ -169,9 +169,15 @@ BuildProgress SolverWorker::progress(std::uint64_t open_ticket,
                                      std::optional<std::uint64_t> settings_ticket) {
   BuildProgress progress;
   progress.report = [this](const char* phase, double fraction) {
+    // A snapshot at each new phase, and within one at most 20 a second.
+    const auto now = std::chrono::steady_clock::now();
+    const bool new_phase = phase_ != phase;
     phase_ = phase;
     phase_fraction_ = fraction;
-    publish();
+    if (new_phase || now - last_progress_ > std::chrono::milliseconds(50)) {
+      last_progress_ = now;
+      publish();
+    }
   };
   progress.cancelled = [this, open_ticket, settings_ticket] {
     return quitting_ || opens_posted_ != open_ticket ||

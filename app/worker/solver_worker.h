@@ -12,6 +12,7 @@
 //   and each other piece of GL work. Nothing else is shared.
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -154,6 +155,7 @@ class SolverWorker {
   std::string message_;
   std::string phase_;  // non-empty while a build is under way
   double phase_fraction_ = 0.0;
+  std::chrono::steady_clock::time_point last_progress_;  // the last progress snapshot
   std::uint64_t generation_ = 0;
 
   // Read by builds to cancel themselves; written by the UI thread.

@@ -99,10 +99,21 @@ std::vector<glm::dvec3> Solve::irradiance_under(std::optional<glm::dvec3> sky,
                                                 const BuildProgress& progress) {
   std::vector<glm::dvec3> irradiance = light_irradiance_;
   if (!sky) return irradiance;
-  progress.begin("sky", 0.7);
+  progress.begin("sky", 0.6);
   if (gl::sky_from_rows(*geometry_)) {
-    // Rows left in the cache: the solve renders hemicubes only for the rest.
-    add_sky_irradiance(*geometry_, *sky, *locked_rows_, irradiance);
+    // A row for every patch: on a large mesh the longest phase of a load, so it reports its
+    // progress and can be cancelled between batches. Rows left in the cache: the solve
+    // renders hemicubes only for the rest.
+    const double patches = static_cast<double>(std::max<std::size_t>(geometry_->patch_count(), 1));
+    locked_rows_->set_between_batches(
+        [&](std::size_t done) { progress.begin("sky", 0.6 + 0.3 * double(done) / patches); });
+    try {
+      add_sky_irradiance(*geometry_, *sky, *locked_rows_, irradiance);
+    } catch (...) {
+      locked_rows_->set_between_batches({});
+      throw;
+    }
+    locked_rows_->set_between_batches({});
   } else {
     if (sky_fractions_.empty()) {
       // The passes are GL work outside the rows: the whole sky under one hold of the lock, as

@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -287,6 +291,118 @@ TEST(SolverWorker, AMaterialEditSurvivesARemesh) {
   EXPECT_LT(after_remesh, 0.9 * before);
   // Each welded vertex belongs to one material: none shows the file's white (red 0.725) now.
   for (const glm::vec3& surface : remeshed->surface) EXPECT_GT(std::abs(surface.x - 0.725f), 1e-4f);
+}
+
+// A bumpy floor of cells x cells grey quads (2 cells^2 triangles, facing +y) with no light,
+// written as a .gltf and its .bin under the test's temporary folder: a scene slow to load and
+// light. Bumpy, since a flat one of coplanar triangles spends seconds in one piece of work the
+// worker cannot interrupt (the near field's search for coincident faces; see the report).
+std::filesystem::path write_dense_floor(const std::string& name, int cells) {
+  const std::filesystem::path folder = std::filesystem::path(::testing::TempDir()) / "dense";
+  std::filesystem::create_directories(folder);
+  std::vector<float> positions;
+  for (int i = 0; i <= cells; ++i) {
+    for (int j = 0; j <= cells; ++j) {
+      const float height = 0.01f * float((i * 7 + j * 13) % 5);
+      positions.insert(positions.end(), {float(i) / cells, height, float(j) / cells});
+    }
+  }
+  std::vector<std::uint32_t> indices;
+  auto at = [&](int i, int j) { return std::uint32_t(i * (cells + 1) + j); };
+  for (int i = 0; i < cells; ++i) {
+    for (int j = 0; j < cells; ++j) {
+      indices.insert(indices.end(), {at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+      indices.insert(indices.end(), {at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+    }
+  }
+  const std::size_t position_bytes = positions.size() * sizeof(float);
+  const std::size_t index_bytes = indices.size() * sizeof(std::uint32_t);
+  {
+    std::ofstream bin(folder / (name + ".bin"), std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(positions.data()), std::streamsize(position_bytes));
+    bin.write(reinterpret_cast<const char*>(indices.data()), std::streamsize(index_bytes));
+  }
+  std::ofstream gltf(folder / (name + ".gltf"));
+  gltf << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+    "nodes": [{"mesh": 0}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
+    "materials": [{"pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.5, 0.5, 1]}}],
+    "buffers": [{"uri": ")"
+       << name << R"(.bin", "byteLength": )" << position_bytes + index_bytes << R"(}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": )"
+       << position_bytes << R"(, "target": 34962},
+                    {"buffer": 0, "byteOffset": )"
+       << position_bytes << R"(, "byteLength": )" << index_bytes << R"(, "target": 34963}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": )"
+       << positions.size() / 3 << R"(, "type": "VEC3", "min": [0, 0, 0], "max": [1, 0.04, 1]},
+                  {"bufferView": 1, "componentType": 5125, "count": )"
+       << indices.size() << R"(, "type": "SCALAR"}]})";
+  return folder / (name + ".gltf");
+}
+
+// 45,000 triangles: reading and meshing take about 0.05 s, the form factors' set-up 0.15 s and
+// the sky (a hemicube for each of its patches) some 20 s on llvmpipe.
+constexpr int kDenseCells = 150;
+
+bool under_the_sky(const rad::app::SolverSnapshot& s) {
+  return s.phase == "sky";
+}
+
+// Issue 13 item 6: loading shows its phases, and closing the viewer does not wait for it.
+TEST(SolverWorker, ClosingDuringALoadReturnsWithinHalfASecond) {
+  const auto dense = write_dense_floor("dense_close", kDenseCells);
+  double seconds = 0.0;
+  std::string phase;
+  {
+    auto worker = std::make_unique<rad::app::SolverWorker>(worker_context(), coarse());
+    worker->open(dense);
+    const auto loading = wait_until(*worker, under_the_sky, 10s);
+    phase = loading->phase;
+    EXPECT_EQ(loading->state, rad::app::WorkerState::Loading);
+    // Some hemicubes in, the fraction moves on within the phase.
+    const auto later = wait_until(*worker, [&](const rad::app::SolverSnapshot& s) {
+      return s.phase_fraction > loading->phase_fraction;
+    });
+    EXPECT_GT(later->phase_fraction, loading->phase_fraction);
+    EXPECT_LT(later->phase_fraction, 0.9);
+    EXPECT_EQ(later->phase, "sky");
+    const auto start = std::chrono::steady_clock::now();
+    worker.reset();
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  EXPECT_EQ(phase, "sky");
+  EXPECT_LT(seconds, 0.5);
+  std::printf("closed during %s in %.3f s\n", phase.c_str(), seconds);
+}
+
+TEST(SolverWorker, OpeningAnotherFileCancelsALoadWithinHalfASecond) {
+  const auto dense = write_dense_floor("dense_open", kDenseCells);
+  rad::app::SolverWorker worker(worker_context(), coarse());
+  worker.open(dense);
+  std::vector<std::string> phases;
+  const auto loading = wait_until(
+      worker,
+      [&](const rad::app::SolverSnapshot& s) {
+        if (!s.phase.empty() && (phases.empty() || phases.back() != s.phase)) {
+          phases.push_back(s.phase);
+        }
+        return under_the_sky(s);
+      },
+      10s);
+  ASSERT_EQ(loading->phase, "sky");
+  EXPECT_EQ(phases.front(), "reading");
+  EXPECT_EQ(loading->mesh, nullptr) << "nothing shown before the first scene is up";
+  const auto start = std::chrono::steady_clock::now();
+  worker.open(RADIOSITY_TEST_DATA_DIR "/no_emitter.gltf");
+  const auto small = wait_until(worker, [](const rad::app::SolverSnapshot& s) {
+    return s.mesh && s.phase.empty() && s.state != rad::app::WorkerState::Loading;
+  });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_NE(small->mesh, nullptr) << small->message;
+  EXPECT_LT(small->mesh->element_count(), 1000u) << "the small scene, not the dense one";
+  EXPECT_LT(seconds, 0.5);
+  std::printf("the second file was up %.3f s after it was opened\n", seconds);
 }
 
 }  // namespace
