@@ -103,8 +103,9 @@ endif()
 option(RADIOSITY_TSAN_TEST "Build and run the worker test under ThreadSanitizer" ON)
 if(RADIOSITY_TSAN_TEST AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   set(tsan_flags "-fsanitize=thread -fno-omit-frame-pointer")
-  # name, target, environment; both build in one tree, so never at once (RESOURCE_LOCK).
-  function(radiosity_tsan_test name target extra_environment)
+  # name, target, extra TSAN_OPTIONS, extra environment; all build in one tree, so never at once
+  # (RESOURCE_LOCK).
+  function(radiosity_tsan_test name target extra_options extra_environment)
     add_test(NAME ThreadSanitizer.${name}
              COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${PROJECT_SOURCE_DIR}
                      ${CMAKE_BINARY_DIR}/tsan --build-generator ${CMAKE_GENERATOR}
@@ -116,10 +117,14 @@ if(RADIOSITY_TSAN_TEST AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
                      --test-command ${CMAKE_BINARY_DIR}/tsan/bin/${target})
     set_tests_properties(ThreadSanitizer.${name} PROPERTIES
       LABELS tsan TIMEOUT 1500 RESOURCE_LOCK tsan_tree
-      ENVIRONMENT "CMAKE_BUILD_PARALLEL_LEVEL=2;TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp${extra_environment}")
+      ENVIRONMENT "CMAKE_BUILD_PARALLEL_LEVEL=2;TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp${extra_options}${extra_environment}")
   endfunction()
-  radiosity_tsan_test(SolverWorker test_solver_worker "")
-  radiosity_tsan_test(WorkerCommandSequence test_worker_command_sequence ";RADIOSITY_COMMANDS=2000")
+  radiosity_tsan_test(SolverWorker test_solver_worker "" "")
+  # Thousands of solves built and dropped: TSan's deadlock detector then overflowed its table of
+  # 64 locks held by one thread (a CHECK failure in sanitizer_deadlock_detector.h, not a
+  # report), so that detector is off here; races are still reported.
+  radiosity_tsan_test(WorkerCommandSequence test_worker_command_sequence ":detect_deadlocks=0"
+                      ";RADIOSITY_COMMANDS=2000")
 endif()
 
 # cmake --install: the programs and the bundled scenes under a prefix, and both run from there.

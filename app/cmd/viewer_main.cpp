@@ -51,14 +51,29 @@ double median_ms(std::vector<double> seconds) {
   return 1e3 * seconds[seconds.size() / 2];
 }
 
-void print_frame_stats(const std::vector<double>& solving, const std::vector<double>& idle,
-                       const rad::app::SolverSnapshot& shown) {
-  std::fprintf(stderr,
-               "radiosity-viewer: UI time per frame: median %.2f ms while solving (%zu frames), "
-               "%.2f ms idle (%zu frames); solver: %s after %.2f s\n",
-               median_ms(solving), solving.size(), median_ms(idle), idle.size(),
-               rad::app::to_string(shown.state), shown.seconds);
-}
+// The UI's time per frame, solving and idle apart, for --frame-stats. Only then does each frame
+// end in glFinish, so that the time counts the frame's rendering and not only its submission:
+// otherwise the driver is left to overlap it with the next frame.
+class FrameStats {
+ public:
+  explicit FrameStats(bool enabled) : enabled_(enabled) {}
+  bool enabled() const { return enabled_; }
+  void add(bool solving, double seconds) {
+    if (enabled_) (solving ? solving_ : idle_).push_back(seconds);
+  }
+  void print(const rad::app::SolverSnapshot& shown) const {
+    if (!enabled_) return;
+    std::fprintf(stderr,
+                 "radiosity-viewer: UI time per frame: median %.2f ms while solving (%zu frames), "
+                 "%.2f ms idle (%zu frames); solver: %s after %.2f s\n",
+                 median_ms(solving_), solving_.size(), median_ms(idle_), idle_.size(),
+                 rad::app::to_string(shown.state), shown.seconds);
+  }
+
+ private:
+  bool enabled_;
+  std::vector<double> solving_, idle_;  // seconds of UI work per frame
+};
 
 void on_key(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
   auto* viewer = static_cast<rad::app::Viewer*>(glfwGetWindowUserPointer(window));
@@ -70,113 +85,190 @@ void on_drop(GLFWwindow* window, int count, const char** paths) {
   if (viewer && count > 0) viewer->open(paths[0]);
 }
 
-int run_viewer(const rad::app::ViewerOptions& options) {
-  if (!options.screenshot.empty()) rad::check_writable(options.screenshot);
-  glfwSetErrorCallback([](int, const char*) {});
-  if (!glfwInit()) {
-    const char* reason = nullptr;
-    glfwGetError(&reason);
-    throw rad::InputError(std::string("no display to open a window on (") +
-                          (reason ? reason : "GLFW could not start") +
-                          "); without a display, use radiosity-bake to render to a PNG");
-  }
-  {
-    rad::gl::GlfwContext window("radiosity", options.width, options.height, /*visible=*/true);
-    glfwSwapInterval(1);
-    rad::app::DriverLock::configure_for(rad::gl::Context::describe_current());
-    // The worker's own context. EGL without a surface keeps the worker away from the X
-    // connection the window uses (two threads on one Xlib display crash llvmpipe's GLX); with
-    // glvnd both hand out the same dispatching entry points, so one glad table serves both.
-    // Where EGL is missing, a hidden GLFW window does the job.
-    std::unique_ptr<rad::gl::Context> worker_context;
-    try {
-      worker_context = rad::gl::create_egl_context();
-    } catch (const rad::gl::GlError&) {
-      worker_context = std::make_unique<rad::gl::GlfwContext>("radiosity worker", 16, 16,
-                                                              /*visible=*/false);
-    }
-    worker_context->release_current();
-    window.make_current();
+// Set-up and teardown as guards, each undoing one step of the set-up, so that however
+// run_viewer leaves (an exception from inside the frame loop included) they run in the reverse
+// order: the viewer's callbacks unhooked, the worker joined, ImGui's OpenGL backend, its GLFW
+// backend, its context, the window, GLFW.
 
+class GlfwLibrary {
+ public:
+  GlfwLibrary() {
+    glfwSetErrorCallback([](int, const char*) {});
+    if (!glfwInit()) {
+      const char* reason = nullptr;
+      glfwGetError(&reason);
+      throw rad::InputError(std::string("no display to open a window on (") +
+                            (reason ? reason : "GLFW could not start") +
+                            "); without a display, use radiosity-bake to render to a PNG");
+    }
+  }
+  ~GlfwLibrary() { glfwTerminate(); }
+  GlfwLibrary(const GlfwLibrary&) = delete;
+  GlfwLibrary& operator=(const GlfwLibrary&) = delete;
+};
+
+class ImGuiSession {
+ public:
+  explicit ImGuiSession(GLFWwindow* window) {
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
     ImGui::StyleColorsDark();
     float scale = 1.0f;
-    glfwGetWindowContentScale(window.window(), &scale, nullptr);
+    glfwGetWindowContentScale(window, &scale, nullptr);
     ImGui::GetStyle().ScaleAllSizes(scale);
     ImGui::GetIO().FontGlobalScale = scale;
-    // Installed before ImGui's, which calls it after its own.
-    glfwSetKeyCallback(window.window(), on_key);
-    ImGui_ImplGlfw_InitForOpenGL(window.window(), true);
-    ImGui_ImplOpenGL3_Init("#version 450");
-
-    {
-      rad::app::SolverWorker worker(std::move(worker_context), options.solver);
-      rad::app::Viewer viewer(window.window(), worker, options.solver, options.view,
-                              options.wireframe);
-      glfwSetWindowUserPointer(window.window(), &viewer);
-      glfwSetDropCallback(window.window(), on_drop);
-      const std::filesystem::path scene =
-          options.scene.empty() ? rad::app::bundled_asset("cornell_box.gltf") : options.scene;
-      viewer.open(scene, rad::app::loading_options(options.selection), options.selection.camera);
-
-      std::uint64_t frames = 0;
-      double last = glfwGetTime();
-      std::vector<double> solving_frames, idle_frames;  // seconds of UI work per frame
-      while (!glfwWindowShouldClose(window.window())) {
-        // At most about 60 frames a second even where vsync does nothing (Xvfb, llvmpipe), 30
-        // while the solver runs: every frame the UI draws is CPU the solver does not get, and
-        // the picture changes only 25 times a second then anyway.
-        const bool was_solving = viewer.shown().state == rad::app::WorkerState::Running;
-        const double period = was_solving ? 1.0 / 30.0 : 1.0 / 60.0;
-        glfwWaitEventsTimeout(std::max(1e-3, period - (glfwGetTime() - last)));
-        const double now = glfwGetTime();
-        const bool solving = viewer.shown().state == rad::app::WorkerState::Running;
-        int width = 0, height = 0;
-        glfwGetFramebufferSize(window.window(), &width, &height);
-
-        // This frame's GL work, all of it, under the driver lock (a no-op on GPU drivers).
-        auto driver = rad::app::DriverLock::hold();
-        ImGui_ImplOpenGL3_NewFrame();
-        ImGui_ImplGlfw_NewFrame();
-        ImGui::NewFrame();
-        viewer.frame(width, height, now - last);
-        ImGui::Render();
-        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-        last = now;
-        ++frames;
-
-        // Scripted runs end once the solver has stopped (or after the frames asked for).
-        const rad::app::SolverSnapshot& shown = viewer.shown();
-        const bool stopped = shown.state == rad::app::WorkerState::Converged;
-        const bool failed = shown.state == rad::app::WorkerState::Failed;
-        if (!options.screenshot.empty() &&
-            (options.frames > 0 ? frames >= options.frames : stopped || failed)) {
-          if (failed) throw rad::InputError(shown.message);
-          rad::write_png(options.screenshot, read_window(width, height));
-          glfwSetWindowShouldClose(window.window(), GLFW_TRUE);
-        } else if (viewer.screenshot_requested()) {
-          try {
-            rad::write_png(viewer.screenshot_path(), read_window(width, height));
-            viewer.report("saved " + viewer.screenshot_path());
-          } catch (const rad::InputError& error) {
-            viewer.report(error.what());
-          }
-        }
-        glfwSwapBuffers(window.window());
-        glFinish();  // count the frame's rendering, not only its submission
-        driver = {};
-        (solving ? solving_frames : idle_frames).push_back(glfwGetTime() - now);
-      }
-      if (options.frame_stats) print_frame_stats(solving_frames, idle_frames, viewer.shown());
-      glfwSetWindowUserPointer(window.window(), nullptr);
-    }
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui_ImplGlfw_Shutdown();
-    ImGui::DestroyContext();
   }
-  glfwTerminate();
+  ~ImGuiSession() { ImGui::DestroyContext(); }
+  ImGuiSession(const ImGuiSession&) = delete;
+  ImGuiSession& operator=(const ImGuiSession&) = delete;
+};
+
+class ImGuiGlfwBackend {
+ public:
+  explicit ImGuiGlfwBackend(GLFWwindow* window) {
+    // Installed before ImGui's, which calls it after its own.
+    glfwSetKeyCallback(window, on_key);
+    if (!ImGui_ImplGlfw_InitForOpenGL(window, true)) {
+      throw rad::gl::GlError("ImGui could not start on the GLFW window");
+    }
+  }
+  ~ImGuiGlfwBackend() { ImGui_ImplGlfw_Shutdown(); }
+  ImGuiGlfwBackend(const ImGuiGlfwBackend&) = delete;
+  ImGuiGlfwBackend& operator=(const ImGuiGlfwBackend&) = delete;
+};
+
+class ImGuiOpenGlBackend {
+ public:
+  ImGuiOpenGlBackend() {
+    if (!ImGui_ImplOpenGL3_Init("#version 450")) {
+      throw rad::gl::GlError("ImGui could not start on OpenGL 4.5");
+    }
+  }
+  ~ImGuiOpenGlBackend() { ImGui_ImplOpenGL3_Shutdown(); }
+  ImGuiOpenGlBackend(const ImGuiOpenGlBackend&) = delete;
+  ImGuiOpenGlBackend& operator=(const ImGuiOpenGlBackend&) = delete;
+};
+
+// The window's callbacks reach the viewer through the user pointer for as long as this lives.
+class ViewerCallbacks {
+ public:
+  ViewerCallbacks(GLFWwindow* window, rad::app::Viewer& viewer) : window_(window) {
+    glfwSetWindowUserPointer(window_, &viewer);
+    glfwSetDropCallback(window_, on_drop);
+  }
+  ~ViewerCallbacks() {
+    glfwSetDropCallback(window_, nullptr);
+    glfwSetWindowUserPointer(window_, nullptr);
+  }
+  ViewerCallbacks(const ViewerCallbacks&) = delete;
+  ViewerCallbacks& operator=(const ViewerCallbacks&) = delete;
+
+ private:
+  GLFWwindow* window_;
+};
+
+// The worker's own context. EGL without a surface keeps the worker away from the X connection
+// the window uses (two threads on one Xlib display crash llvmpipe's GLX); with glvnd both hand
+// out the same dispatching entry points, so one glad table serves both. Where EGL is missing, a
+// hidden GLFW window does the job. Leaves no context current.
+std::unique_ptr<rad::gl::Context> make_worker_context() {
+  std::unique_ptr<rad::gl::Context> context;
+  try {
+    context = rad::gl::create_egl_context();
+  } catch (const rad::gl::GlError&) {
+    context = std::make_unique<rad::gl::GlfwContext>("radiosity worker", 16, 16, /*visible=*/false);
+  }
+  context->release_current();
+  return context;
+}
+
+// One frame's GL work, all of it under the driver lock (a no-op on GPU drivers), up to but not
+// including the swap.
+void draw_frame(rad::app::Viewer& viewer, int width, int height, double seconds) {
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  viewer.frame(width, height, seconds);
+  ImGui::Render();
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+// Scripted runs (--screenshot) end once the solver has stopped, or after the frames asked for;
+// F12 and the panel's button save the window at any time. Returns true when the run is over.
+bool save_pictures(const rad::app::ViewerOptions& options, rad::app::Viewer& viewer,
+                   std::uint64_t frames, int width, int height) {
+  const rad::app::SolverSnapshot& shown = viewer.shown();
+  const bool stopped = shown.state == rad::app::WorkerState::Converged;
+  const bool failed = shown.state == rad::app::WorkerState::Failed;
+  if (!options.screenshot.empty() &&
+      (options.frames > 0 ? frames >= options.frames : stopped || failed)) {
+    if (failed) throw rad::InputError(shown.message);
+    rad::write_png(options.screenshot, read_window(width, height));
+    return true;
+  }
+  if (viewer.screenshot_requested()) {
+    try {
+      rad::write_png(viewer.screenshot_path(), read_window(width, height));
+      viewer.report("saved " + viewer.screenshot_path());
+    } catch (const rad::InputError& error) {
+      viewer.report(error.what());
+    }
+  }
+  return false;
+}
+
+void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
+                rad::app::Viewer& viewer) {
+  FrameStats stats(options.frame_stats);
+  std::uint64_t frames = 0;
+  double last = glfwGetTime();
+  while (!glfwWindowShouldClose(window)) {
+    // At most about 60 frames a second even where vsync does nothing (Xvfb, llvmpipe), 30
+    // while the solver runs: every frame the UI draws is CPU the solver does not get, and the
+    // picture changes only 25 times a second then anyway.
+    const bool was_solving = viewer.shown().state == rad::app::WorkerState::Running;
+    const double period = was_solving ? 1.0 / 30.0 : 1.0 / 60.0;
+    glfwWaitEventsTimeout(std::max(1e-3, period - (glfwGetTime() - last)));
+    const double now = glfwGetTime();
+    const bool solving = viewer.shown().state == rad::app::WorkerState::Running;
+    int width = 0, height = 0;
+    glfwGetFramebufferSize(window, &width, &height);
+    {
+      const auto driver = rad::app::DriverLock::hold();
+      draw_frame(viewer, width, height, now - last);
+      last = now;
+      ++frames;
+      if (save_pictures(options, viewer, frames, width, height)) {
+        glfwSetWindowShouldClose(window, GLFW_TRUE);
+      }
+      glfwSwapBuffers(window);
+      if (stats.enabled()) glFinish();
+    }
+    stats.add(solving, glfwGetTime() - now);
+  }
+  stats.print(viewer.shown());
+}
+
+int run_viewer(const rad::app::ViewerOptions& options) {
+  if (!options.screenshot.empty()) rad::check_writable(options.screenshot);
+  const GlfwLibrary glfw;
+  rad::gl::GlfwContext window("radiosity", options.width, options.height, /*visible=*/true);
+  glfwSwapInterval(1);
+  rad::app::DriverLock::configure_for(rad::gl::Context::describe_current());
+  std::unique_ptr<rad::gl::Context> worker_context = make_worker_context();
+  window.make_current();
+  const ImGuiSession imgui(window.window());
+  const ImGuiGlfwBackend imgui_glfw(window.window());
+  const ImGuiOpenGlBackend imgui_opengl;
+
+  rad::app::SolverWorker worker(std::move(worker_context), options.solver);
+  rad::app::Viewer viewer(window.window(), worker, options.solver, options.view, options.wireframe);
+  const ViewerCallbacks callbacks(window.window(), viewer);
+  const std::filesystem::path scene =
+      options.scene.empty() ? rad::app::bundled_asset("cornell_box.gltf") : options.scene;
+  viewer.open(scene, rad::app::loading_options(options.selection), options.selection.camera);
+  frame_loop(options, window.window(), viewer);
   return 0;
 }
 

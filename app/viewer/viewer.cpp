@@ -250,7 +250,11 @@ void Viewer::draw_panels() {
 void Viewer::draw_stats_panel() {
   const SolverSnapshot& s = *snapshot_;
   ImGui::Text("%s", to_string(s.state));
-  if (s.mesh) {
+  if (!s.phase.empty()) {
+    // A load or rebuild under way: which piece of it, and how far the whole has got.
+    ImGui::SameLine();
+    ImGui::ProgressBar(static_cast<float>(s.phase_fraction), ImVec2(-1.0f, 0.0f), s.phase.c_str());
+  } else if (s.mesh) {
     ImGui::SameLine();
     ImGui::Text("  %zu elements in %zu patches, %zu vertices", s.mesh->element_count(),
                 s.mesh->patch_count(), s.mesh->vertex_count());

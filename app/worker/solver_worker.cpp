@@ -407,8 +407,10 @@ void SolverWorker::loop() {
     }
     if (shooting || !commands.empty()) publish();
   }
+  // The solve's GL objects go while the worker's context is current (~Solve takes the driver
+  // lock itself: it must not be held here).
+  state_ = NoScene{false};
   const auto lock = DriverLock::hold();
-  state_ = NoScene{false};  // the solve's GL objects go while the worker's context is current
   context_->release_current();
 }
 

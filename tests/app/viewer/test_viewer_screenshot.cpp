@@ -89,6 +89,35 @@ TEST(ViewerScreenshot, StartsFromTheChosenOrthographicCamera) {
   EXPECT_GT(floor[0], background[0] + 5) << "the floor is lit, the background is not";
 }
 
+TEST(ViewerScreenshot, AFailureInsideTheFrameLoopStillShutsDownAndSaysWhy) {
+  // The file fails to load once the window and ImGui are up; the scripted run then throws from
+  // inside the frame loop, and the guards shut down the worker, ImGui and GLFW on the way out.
+  const fs::path dir = rad::test::scratch_directory("viewer-failure-test");
+  const auto result = rad::test::run_command(
+      std::string(RADIOSITY_XVFB_RUN) + " -a " + RADIOSITY_VIEWER_EXECUTABLE + " " +
+      RADIOSITY_TEST_DATA_DIR "/bad/malformed_json.gltf --screenshot " +
+      (dir / "never.png").string());
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_EQ(rad::test::count_lines(result.err), 1) << result.err;
+  EXPECT_NE(result.err.find("malformed_json.gltf"), std::string::npos) << result.err;
+  EXPECT_FALSE(fs::exists(dir / "never.png"));
+}
+
+TEST(ViewerScreenshot, FrameStatsAreReportedWhenAskedFor) {
+  const fs::path dir = rad::test::scratch_directory("viewer-stats-test");
+  auto run = [&](const std::string& flags) {
+    return rad::test::run_command(std::string(RADIOSITY_XVFB_RUN) + " -a " +
+                                  RADIOSITY_VIEWER_EXECUTABLE + kSettings + " --frames 5" + flags +
+                                  " --screenshot " + (dir / "shot.png").string());
+  };
+  const auto with = run(" --frame-stats");
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_NE(with.err.find("UI time per frame"), std::string::npos) << with.err;
+  const auto without = run("");
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_EQ(without.err.find("UI time per frame"), std::string::npos) << without.err;
+}
+
 TEST(ViewerScreenshot, NoDisplayGivesOneClearLine) {
   const auto result = rad::test::run_command("env -u DISPLAY -u WAYLAND_DISPLAY " +
                                              std::string(RADIOSITY_VIEWER_EXECUTABLE) +

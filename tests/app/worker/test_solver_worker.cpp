@@ -348,6 +348,14 @@ bool under_the_sky(const rad::app::SolverSnapshot& s) {
   return s.phase == "sky";
 }
 
+// Under ThreadSanitizer the worker's own code runs 10 to 30 times slower (meshing this floor:
+// 0.08 s, 1.0 s with TSan); Mesa's, which draws the hemicubes, does not.
+#if defined(__SANITIZE_THREAD__)
+constexpr double kHalfASecond = 5.0;
+#else
+constexpr double kHalfASecond = 0.5;
+#endif
+
 // Issue 13 item 6: loading shows its phases, and closing the viewer does not wait for it.
 TEST(SolverWorker, ClosingDuringALoadReturnsWithinHalfASecond) {
   const auto dense = write_dense_floor("dense_close", kDenseCells);
@@ -371,7 +379,7 @@ TEST(SolverWorker, ClosingDuringALoadReturnsWithinHalfASecond) {
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   EXPECT_EQ(phase, "sky");
-  EXPECT_LT(seconds, 0.5);
+  EXPECT_LT(seconds, kHalfASecond);
   std::printf("closed during %s in %.3f s\n", phase.c_str(), seconds);
 }
 
@@ -401,7 +409,7 @@ TEST(SolverWorker, OpeningAnotherFileCancelsALoadWithinHalfASecond) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_NE(small->mesh, nullptr) << small->message;
   EXPECT_LT(small->mesh->element_count(), 1000u) << "the small scene, not the dense one";
-  EXPECT_LT(seconds, 0.5);
+  EXPECT_LT(seconds, kHalfASecond);
   std::printf("the second file was up %.3f s after it was opened\n", seconds);
 }
 

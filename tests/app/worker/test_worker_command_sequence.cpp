@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/worker/driver_lock.h"
 #include "app/worker/solver_worker.h"
 #include "renderer/gl/gl_context.h"
 
@@ -132,6 +133,9 @@ TEST(SolverWorkerSequence, TenThousandRandomCommandsLeaveAValidSnapshotAfterEach
   expected.settings.hemicube = 16;
   expected.settings.stop_unshot = 1e-2;
   expected.settings.max_shots = 6;  // a solve soon stops, so a flush seldom waits for shots
+  // The driver lock on, as the viewer has it on llvmpipe: a command that took it twice would
+  // hang here.
+  rad::app::DriverLock::configure_for("llvmpipe");
   rad::app::SolverWorker worker(worker_context(), expected.settings);
   std::mt19937 random(13);  // fixed: a failure replays
   auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(random); };
