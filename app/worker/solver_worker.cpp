@@ -218,6 +218,7 @@ void SolverWorker::rebuild(std::uint64_t settings_ticket) {
   try {
     auto solve = Solve::build(current.scene(), new_mesh ? nullptr : current.geometry(), settings_,
                               edits_, sky_, progress(opens_posted_, settings_ticket));
+    message_.clear();  // whatever a failed attempt before said
     hold(std::move(solve));
   } catch (const BuildCancelled&) {
   } catch (const std::exception& error) {

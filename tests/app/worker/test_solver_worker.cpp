@@ -413,4 +413,30 @@ TEST(SolverWorker, OpeningAnotherFileCancelsALoadWithinHalfASecond) {
   std::printf("the second file was up %.3f s after it was opened\n", seconds);
 }
 
+TEST(SolverWorker, ARebuildThatFailsKeepsThePreviousSolveAndSaysWhy) {
+  rad::app::SolverWorker worker(worker_context(), coarse());
+  worker.open(RADIOSITY_ASSETS_DIR "/cornell_box.gltf");
+  const auto before = wait_for(worker, rad::app::WorkerState::Converged);
+  ASSERT_EQ(before->state, rad::app::WorkerState::Converged) << before->message;
+  rad::app::SolverSettings settings = coarse();
+  settings.hemicube = 8;  // below the hemicube's 16: its constructor throws
+  worker.apply(settings);
+  worker.flush();
+  const auto after = worker.latest();
+  EXPECT_NE(after->message.find("kept the solve as it was"), std::string::npos) << after->message;
+  EXPECT_NE(after->message.find("16..1024"), std::string::npos) << after->message;
+  EXPECT_EQ(after->mesh, before->mesh);
+  EXPECT_EQ(after->radiosity, before->radiosity);
+  EXPECT_EQ(after->state, rad::app::WorkerState::Converged);
+  // And the next valid size rebuilds.
+  settings.hemicube = 16;
+  worker.apply(settings);
+  worker.flush();
+  const auto rebuilt = worker.latest();
+  EXPECT_EQ(rebuilt->settings.hemicube, 16);
+  EXPECT_EQ(rebuilt->message, "");
+  EXPECT_EQ(rebuilt->mesh, before->mesh) << "a new hemicube, the same geometry";
+  EXPECT_NE(rebuilt->state, rad::app::WorkerState::Unlit);
+}
+
 }  // namespace
