@@ -65,13 +65,17 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
     apply_surface_edits(*mesh, edits);  // not yet published: written here, then never again
     solve->geometry_ = std::move(mesh);
   }
-  progress.begin("form factors", 0.4);
+  progress.begin("form factors", 0.2);
   gl::HemicubeOptions hemicube;
   hemicube.resolution = settings.hemicube;
   hemicube.random_rotation = settings.rotate_hemicube;
   {
     const auto lock = DriverLock::hold();
-    solve->form_factors_ = std::make_unique<gl::HemicubeFormFactors>(*solve->geometry_, hemicube);
+    // Its long part, the near field's search for coincident faces, reports and can be
+    // cancelled; the Hemicube made before it is then dropped, still under the lock.
+    solve->form_factors_ = std::make_unique<gl::HemicubeFormFactors>(
+        *solve->geometry_, hemicube, FormFactorCache::kDefaultBudget,
+        [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); });
   }
   solve->locked_rows_ = std::make_unique<DriverLockedRows>(*solve->form_factors_);
   progress.begin("lights", 0.5);

@@ -127,13 +127,15 @@ bool inside_a_solid(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t eleme
 
 }  // namespace
 
-CoincidentFaces find_coincident_faces(const ElementMesh& mesh) {
+CoincidentFaces find_coincident_faces(const ElementMesh& mesh, const SetupProgress& progress) {
   CoincidentFaces faces;
   faces.sealed.assign(mesh.element_count(), false);
   faces.own_share.assign(mesh.element_count(), 1.0);
   if (mesh.element_count() == 0) return faces;
   const Bvh bvh(mesh);
+  constexpr std::uint32_t kProgressEvery = 4096;
   for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    if (progress && e % kProgressEvery == 0) progress(double(e) / mesh.element_count());
     const PlaneContacts contacts = contacts_in_plane(mesh, bvh, e);
     faces.sealed[e] = contacts.covered && inside_a_solid(mesh, bvh, e);
     faces.own_share[e] = 1.0 - 0.5 * contacts.overlapped;

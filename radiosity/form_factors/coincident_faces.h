@@ -16,6 +16,7 @@
 //   zero-thickness two-sided panel made of two faces back to back, which looks the same up
 //   close but whose faces both look out into the open.
 
+#include <functional>
 #include <vector>
 
 #include "radiosity/mesh/element_mesh.h"
@@ -33,6 +34,11 @@ struct CoincidentFaces {
   std::vector<double> own_share;
 };
 
-CoincidentFaces find_coincident_faces(const ElementMesh& mesh);
+// The search's progress, as the fraction of elements done, now and then (every few thousand
+// elements): it is the longest part of setting up form factors on a large mesh of coplanar
+// triangles (seconds for a 200,000-triangle floor). The callback may throw to stop the search.
+using SetupProgress = std::function<void(double done)>;
+
+CoincidentFaces find_coincident_faces(const ElementMesh& mesh, const SetupProgress& progress = {});
 
 }  // namespace rad

@@ -8,12 +8,12 @@
 namespace rad {
 
 NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner,
-                                         double reach)
+                                         double reach, const SetupProgress& progress)
     : mesh_(mesh),
       inner_(inner),
       traits_(inner.traits()),
       reach_(reach),
-      coincident_(find_coincident_faces(mesh)),
+      coincident_(find_coincident_faces(mesh, progress)),
       known_(mesh.patch_count()) {
   auto longest = [](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
     return std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});

@@ -21,7 +21,10 @@ class NearFieldCorrection final : public FormFactorSource {
  public:
   // Receivers whose centroid is nearer than `reach` times the sum of the shooting patch's and the
   // receiving element's longest edges count as near. The mesh and `inner` must outlive this.
-  NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner, double reach = 1.5);
+  // `progress` is told how far the search for coincident faces has got (coincident_faces.h).
+  static constexpr double kDefaultReach = 1.5;
+  NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner,
+                      double reach = kDefaultReach, const SetupProgress& progress = {});
 
   // The exact near field does not depend on the row's precision; the rest of the row is the
   // inner source's, and so are the traits.

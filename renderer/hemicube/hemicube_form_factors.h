@@ -14,10 +14,12 @@ namespace rad::gl {
 
 class HemicubeFormFactors final : public FormFactorSource {
  public:
+  // `progress` follows the near field's set-up, the long part (coincident_faces.h).
   HemicubeFormFactors(const ElementMesh& mesh, const HemicubeOptions& options,
-                      std::size_t cache_budget_bytes = FormFactorCache::kDefaultBudget)
+                      std::size_t cache_budget_bytes = FormFactorCache::kDefaultBudget,
+                      const SetupProgress& progress = {})
       : hemicube_(mesh, options),
-        near_field_(mesh, hemicube_),
+        near_field_(mesh, hemicube_, NearFieldCorrection::kDefaultReach, progress),
         cache_(near_field_, mesh.patch_count(), cache_budget_bytes) {}
 
   FormFactorTraits traits() const override { return cache_.traits(); }

@@ -293,17 +293,17 @@ TEST(SolverWorker, AMaterialEditSurvivesARemesh) {
   for (const glm::vec3& surface : remeshed->surface) EXPECT_GT(std::abs(surface.x - 0.725f), 1e-4f);
 }
 
-// A bumpy floor of cells x cells grey quads (2 cells^2 triangles, facing +y) with no light,
-// written as a .gltf and its .bin under the test's temporary folder: a scene slow to load and
-// light. Bumpy, since a flat one of coplanar triangles spends seconds in one piece of work the
-// worker cannot interrupt (the near field's search for coincident faces; see the report).
-std::filesystem::path write_dense_floor(const std::string& name, int cells) {
+// A floor of cells x cells grey quads (2 cells^2 triangles, facing +y) with no light, written
+// as a .gltf and its .bin under the test's temporary folder: a scene slow to load and light.
+// Bumpy, its sky takes longest (a hemicube per patch); flat, the form factors' set-up (the near
+// field's search for coincident faces among so many coplanar triangles).
+std::filesystem::path write_dense_floor(const std::string& name, int cells, bool flat = false) {
   const std::filesystem::path folder = std::filesystem::path(::testing::TempDir()) / "dense";
   std::filesystem::create_directories(folder);
   std::vector<float> positions;
   for (int i = 0; i <= cells; ++i) {
     for (int j = 0; j <= cells; ++j) {
-      const float height = 0.01f * float((i * 7 + j * 13) % 5);
+      const float height = flat ? 0.0f : 0.01f * float((i * 7 + j * 13) % 5);
       positions.insert(positions.end(), {float(i) / cells, height, float(j) / cells});
     }
   }
@@ -334,7 +334,8 @@ std::filesystem::path write_dense_floor(const std::string& name, int cells) {
                     {"buffer": 0, "byteOffset": )"
        << position_bytes << R"(, "byteLength": )" << index_bytes << R"(, "target": 34963}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": )"
-       << positions.size() / 3 << R"(, "type": "VEC3", "min": [0, 0, 0], "max": [1, 0.04, 1]},
+       << positions.size() / 3 << R"(, "type": "VEC3", "min": [0, 0, 0], "max": [1, )"
+       << (flat ? 0.0 : 0.04) << R"(, 1]},
                   {"bufferView": 1, "componentType": 5125, "count": )"
        << indices.size() << R"(, "type": "SCALAR"}]})";
   return folder / (name + ".gltf");
@@ -437,6 +438,32 @@ TEST(SolverWorker, ARebuildThatFailsKeepsThePreviousSolveAndSaysWhy) {
   EXPECT_EQ(rebuilt->message, "");
   EXPECT_EQ(rebuilt->mesh, before->mesh) << "a new hemicube, the same geometry";
   EXPECT_NE(rebuilt->state, rad::app::WorkerState::Unlit);
+}
+
+TEST(SolverWorker, ClosingDuringTheFormFactorsSetUpReturnsWithinHalfASecond) {
+  // 80,000 coplanar triangles: the near field's set-up takes about 2.5 s on its own.
+  const auto flat = write_dense_floor("flat_close", 200, /*flat=*/true);
+  double seconds = 0.0;
+  double fraction = 0.0;
+  {
+    auto worker = std::make_unique<rad::app::SolverWorker>(worker_context(), coarse());
+    worker->open(flat);
+    const auto setting_up = wait_until(
+        *worker,
+        [](const rad::app::SolverSnapshot& s) {
+          return s.phase == "form factors" && s.phase_fraction > 0.2;  // inside the search
+        },
+        20s);
+    ASSERT_EQ(setting_up->phase, "form factors");
+    fraction = setting_up->phase_fraction;
+    const auto start = std::chrono::steady_clock::now();
+    worker.reset();
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  EXPECT_GT(fraction, 0.2);
+  EXPECT_LT(fraction, 0.4);
+  EXPECT_LT(seconds, kHalfASecond);
+  std::printf("closed during the form factors' set-up (at %.2f) in %.3f s\n", fraction, seconds);
 }
 
 }  // namespace
