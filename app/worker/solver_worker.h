@@ -1,8 +1,12 @@
 #pragma once
 // The viewer's threading model, all of it:
 // - The worker thread (this class) owns the scene, the element mesh, the GPU hemicube and the
-//   progressive solver. Its GL context is its own (EGL surfaceless, else a hidden GLFW window)
-//   and shares no objects with the window's: what the window needs travels as data.
+//   progressive solver, together one Solve (worker_solve.h), built whole or not at all. Its GL
+//   context is its own (EGL surfaceless, else a hidden GLFW window) and shares no objects with
+//   the window's: what the window needs travels as data. The mesh geometry it shares is never
+//   written once published; the surface values the solver reads are the worker's own.
+// - It is in one of three states (NoScene, Unlit, Lit below), and every command is either
+//   valid in the state it finds or refused with a message.
 // - It publishes immutable snapshots (colours per vertex, statistics) by swapping a shared_ptr
 //   under a mutex; the UI thread takes the newest each frame and uploads it to its own buffers.
 // - Commands go the other way through a small queue, carried out in order between batches of
@@ -92,7 +96,8 @@ class SolverWorker {
   void pause();
   void step(std::uint64_t shots);
   void reset();
-  void apply(const SolverSettings& settings);  // re-meshes if the element size changed
+  // Re-meshes if the element or patch sizes changed, new form factors if the hemicube did.
+  void apply(const SolverSettings& settings);
   void set_material(std::uint32_t material, glm::dvec3 reflectance, glm::dvec3 emission);
   // A uniform sky of this radiosity around the scene, or none; re-solves from cached rows.
   void set_sky(std::optional<glm::dvec3> sky);
