@@ -98,6 +98,8 @@ radiosity_test(test_solver_worker LABEL gl SOURCES app/worker/test_solver_worker
 radiosity_test(test_cameras LABEL unit SOURCES app/viewer/test_cameras.cpp LIBS radiosity_cameras)
 radiosity_test(test_bake_framing LABEL cli SOURCES app/cli/test_bake_framing.cpp
   LIBS radiosity_output nlohmann_json::nlohmann_json NEEDS radiosity-bake)
+radiosity_test(test_worker_command_sequence LABEL gl
+  SOURCES app/worker/test_worker_command_sequence.cpp LIBS radiosity_worker)
 radiosity_test(test_viewer_screenshot LABEL cli SOURCES app/viewer/test_viewer_screenshot.cpp
   LIBS radiosity_output NEEDS radiosity-viewer radiosity-bake)
 
@@ -116,18 +118,28 @@ endif()
 option(RADIOSITY_TSAN_TEST "Build and run the worker test under ThreadSanitizer" ON)
 if(RADIOSITY_TSAN_TEST AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   set(tsan_flags "-fsanitize=thread -fno-omit-frame-pointer")
-  add_test(NAME ThreadSanitizer.SolverWorker
-           COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${PROJECT_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/tsan --build-generator ${CMAKE_GENERATOR}
-                   --build-target test_solver_worker --build-noclean
-                   --build-options -DCMAKE_BUILD_TYPE=RelWithDebInfo
-                                   "-DCMAKE_CXX_FLAGS=${tsan_flags}" "-DCMAKE_C_FLAGS=${tsan_flags}"
-                                   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread"
-                                   -DRADIOSITY_BUILD_BENCH=OFF -DRADIOSITY_TSAN_TEST=OFF
-                   --test-command ${CMAKE_BINARY_DIR}/tsan/bin/test_solver_worker)
-  set_tests_properties(ThreadSanitizer.SolverWorker PROPERTIES
-    LABELS tsan TIMEOUT 1500
-    ENVIRONMENT "CMAKE_BUILD_PARALLEL_LEVEL=2;TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp")
+  # name, target, extra TSAN_OPTIONS, extra environment; all build in one tree, so never at once
+  # (RESOURCE_LOCK).
+  function(radiosity_tsan_test name target extra_options extra_environment)
+    add_test(NAME ThreadSanitizer.${name}
+             COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_BINARY_DIR}/tsan --build-generator ${CMAKE_GENERATOR}
+                     --build-target ${target} --build-noclean
+                     --build-options -DCMAKE_BUILD_TYPE=RelWithDebInfo
+                                     "-DCMAKE_CXX_FLAGS=${tsan_flags}" "-DCMAKE_C_FLAGS=${tsan_flags}"
+                                     "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread"
+                                     -DRADIOSITY_BUILD_BENCH=OFF -DRADIOSITY_TSAN_TEST=OFF
+                     --test-command ${CMAKE_BINARY_DIR}/tsan/bin/${target})
+    set_tests_properties(ThreadSanitizer.${name} PROPERTIES
+      LABELS tsan TIMEOUT 1500 RESOURCE_LOCK tsan_tree
+      ENVIRONMENT "CMAKE_BUILD_PARALLEL_LEVEL=2;TSAN_OPTIONS=halt_on_error=1:exitcode=66:suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp${extra_options}${extra_environment}")
+  endfunction()
+  radiosity_tsan_test(SolverWorker test_solver_worker "" "")
+  # Thousands of solves built and dropped: TSan's deadlock detector then overflowed its table of
+  # 64 locks held by one thread (a CHECK failure in sanitizer_deadlock_detector.h, not a
+  # report), so that detector is off here; races are still reported.
+  radiosity_tsan_test(WorkerCommandSequence test_worker_command_sequence ":detect_deadlocks=0"
+                      ";RADIOSITY_COMMANDS=2000")
 endif()
 
 # cmake --install: the programs and the bundled scenes under a prefix, and both run from there.
