@@ -48,6 +48,8 @@ radiosity_test(test_form_factors LABEL unit
   SOURCES radiosity/form_factors/test_polygon_form_factor.cpp
           radiosity/form_factors/test_reference_form_factors.cpp
   LIBS radiosity_form_factors)
+radiosity_test(test_gathered_patch_tree LABEL unit
+  SOURCES radiosity/form_factors/test_gathered_patch_tree.cpp LIBS radiosity_form_factors)
 radiosity_test(test_hemicube_layout LABEL unit
   SOURCES radiosity/form_factors/test_hemicube_layout.cpp LIBS radiosity_form_factors)
 radiosity_test(test_form_factor_decorators LABEL unit

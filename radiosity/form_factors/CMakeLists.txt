@@ -4,6 +4,7 @@
 radiosity_add_library(radiosity_form_factors
   polygon_form_factor.cpp
   element_form_factor.cpp
+  gathered_patch_tree.cpp
   near_field.cpp
   coincident_faces.cpp
   form_factor_cache.cpp

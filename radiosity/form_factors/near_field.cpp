@@ -14,7 +14,8 @@ NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSour
       traits_(inner.traits()),
       reach_(reach),
       coincident_(find_coincident_faces(mesh)),
-      known_(mesh.patch_count()) {
+      known_(mesh.patch_count()),
+      trees_(mesh.patch_count()) {
   auto longest = [](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
     return std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
   };
@@ -37,6 +38,8 @@ NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSour
     patch_longest_edge_[p] = box.diagonal();
   }
 }
+
+NearFieldCorrection::~NearFieldCorrection() = default;
 
 void NearFieldCorrection::do_compute_rows(std::span<const std::uint32_t> shooters,
                                           std::span<FormFactorRow> rows,
@@ -74,6 +77,16 @@ void NearFieldCorrection::correct(std::uint32_t shooter, FormFactorRow& row) {
       near_.push_back(k);
     }
   }
+  if (!new_pairs_.empty()) {
+    std::vector<Known>& known = known_[shooter];
+    const std::size_t old_size = known.size();
+    known.insert(known.end(), new_pairs_.begin(), new_pairs_.end());
+    new_pairs_.clear();
+    auto by_receiver = [](const Known& a, const Known& b) { return a.receiver < b.receiver; };
+    std::sort(known.begin() + static_cast<std::ptrdiff_t>(old_size), known.end(), by_receiver);
+    std::inplace_merge(known.begin(), known.begin() + static_cast<std::ptrdiff_t>(old_size),
+                       known.end(), by_receiver);
+  }
   const double far_measured = total - near_measured;
   if (near_.empty() || far_measured <= 0.0) return;
   const double far_scale = std::max(0.0, total - near_exact) / far_measured;
@@ -94,7 +107,7 @@ double NearFieldCorrection::near_factor(std::uint32_t shooter, std::uint32_t rec
   // is the part of the receiver it saw: a receiver partly hidden, or sharing its pixels with a
   // coplanar face over it, gets that part of its exact factor. A receiver seen nearly whole gets
   // all of it, so that aliasing does not cost unoccluded pairs their reciprocity.
-  const Known& known = exact(shooter, receiver);
+  const Known known = exact(shooter, receiver);
   if (known.from_point > kResolvedPixels * traits_.pixel_factor) {
     const double seen = measured / known.from_point;
     return seen >= kSeenWhole ? known.exact : known.exact * seen;
@@ -120,7 +133,7 @@ double point_to_triangle_above(glm::dvec3 point, glm::dvec3 normal, const Triang
 }  // namespace
 
 double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& to,
-                                         std::uint32_t receiver) const {
+                                         std::uint32_t receiver) {
   if (!mesh_.gathered(shooter)) {
     const auto& patch = mesh_.patch_corners[shooter];
     return triangle_form_factor(Triangle{patch[0], patch[1], patch[2]}, mesh_.patch_normal[shooter],
@@ -128,32 +141,45 @@ double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& 
   }
   // A gathered patch is the union of its elements: A_P F(P -> j) = sum over them of A_e F(e -> j).
   // Its elements are small, so each one's factor is its centre's, point to area, except where
-  // the receiver is near enough for that to be off (the same reach as for a whole patch); a
-  // patch of many elements then costs few area-to-area integrals.
+  // the receiver is near enough for that to be off (the same reach as for a whole patch); far
+  // clusters of them count as one point each (gathered_patch_tree.h).
+  if (!trees_[shooter]) trees_[shooter] = std::make_unique<GatheredPatchTree>(mesh_, shooter);
+  const glm::dvec3 receiver_centroid = mesh_.centroid[receiver];
+  const glm::dvec3 receiver_normal = mesh_.normal[receiver];
+  auto from_point = [&](glm::dvec3 point, glm::dvec3 normal) {
+    // Only a receiver that faces the point gets light from it.
+    return glm::dot(receiver_normal, receiver_centroid - point) < 0.0
+               ? point_to_triangle_above(point, normal, to)
+               : 0.0;
+  };
   double weighted = 0.0;
-  for (std::uint32_t e = mesh_.patch_first_element[shooter];
-       e < mesh_.patch_first_element[shooter + 1]; ++e) {
-    if (e == receiver) continue;  // a flat element does not see itself
-    const glm::dvec3 offset = mesh_.centroid[receiver] - mesh_.centroid[e];
-    const double reach = reach_ * (longest_edge_[e] + longest_edge_[receiver]);
-    double factor = 0.0;
-    if (glm::dot(offset, offset) < reach * reach) {
-      const Triangle from{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
-      factor = triangle_form_factor(from, mesh_.normal[e], to, mesh_.normal[receiver]);
-    } else if (glm::dot(mesh_.normal[receiver], offset) < 0.0) {  // the receiver faces it
-      factor = point_to_triangle_above(mesh_.centroid[e], mesh_.normal[e], to);
-    }
-    weighted += mesh_.area[e] * factor;
-  }
+  trees_[shooter]->visit(
+      receiver_centroid, longest_edge_[receiver], kClusterReach * reach_,
+      [&](double area, glm::dvec3 centroid, glm::dvec3 normal) {
+        weighted += area * from_point(centroid, normal);
+      },
+      [&](std::uint32_t e) {
+        if (e == receiver) return;  // a flat element does not see itself
+        const glm::dvec3 offset = receiver_centroid - mesh_.centroid[e];
+        const double reach = reach_ * (longest_edge_[e] + longest_edge_[receiver]);
+        if (glm::dot(offset, offset) < reach * reach) {
+          const Triangle from{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
+          weighted +=
+              mesh_.area[e] * triangle_form_factor(from, mesh_.normal[e], to, receiver_normal);
+        } else {
+          weighted += mesh_.area[e] * from_point(mesh_.centroid[e], mesh_.normal[e]);
+        }
+      });
   return weighted / mesh_.patch_area[shooter];
 }
 
-const NearFieldCorrection::Known& NearFieldCorrection::exact(std::uint32_t shooter,
-                                                             std::uint32_t receiver) {
-  auto& known = known_[shooter];
-  for (const Known& pair : known) {
-    if (pair.receiver == receiver) return pair;
-  }
+NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter,
+                                                      std::uint32_t receiver) {
+  const std::vector<Known>& known = known_[shooter];
+  const auto found =
+      std::lower_bound(known.begin(), known.end(), receiver,
+                       [](const Known& pair, std::uint32_t id) { return pair.receiver < id; });
+  if (found != known.end() && found->receiver == receiver) return *found;
   const glm::dvec3 normal = mesh_.patch_normal[shooter];
   const Triangle to{mesh_.corner(receiver, 0), mesh_.corner(receiver, 1),
                     mesh_.corner(receiver, 2)};
@@ -163,12 +189,11 @@ const NearFieldCorrection::Known& NearFieldCorrection::exact(std::uint32_t shoot
   const glm::dvec3 eye = mesh_.patch_centroid[shooter];
   double from_point = 0.0;
   if (glm::dot(mesh_.normal[receiver], eye - mesh_.centroid[receiver]) > 0.0) {
-    const std::vector<glm::dvec3> above = clip_polygon_to_hemisphere(eye, normal, to);
-    if (above.size() >= 3) from_point = point_to_polygon_form_factor(eye, normal, above);
+    from_point = point_to_triangle_above(eye, normal, to);
   }
-  known.push_back({receiver, factor, from_point});
+  new_pairs_.push_back({receiver, factor, from_point});
   ++exact_pairs_;
-  return known.back();
+  return new_pairs_.back();
 }
 
 }  // namespace rad

@@ -7,12 +7,14 @@
 // (element_form_factor.h), computed once per pair and kept.
 
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "radiosity/form_factors/coincident_faces.h"
 #include "radiosity/form_factors/element_form_factor.h"
 #include "radiosity/form_factors/form_factors.h"
+#include "radiosity/form_factors/gathered_patch_tree.h"
 #include "radiosity/mesh/element_mesh.h"
 
 namespace rad {
@@ -22,6 +24,7 @@ class NearFieldCorrection final : public FormFactorSource {
   // Receivers whose centroid is nearer than `reach` times the sum of the shooting patch's and the
   // receiving element's longest edges count as near. The mesh and `inner` must outlive this.
   NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner, double reach = 1.5);
+  ~NearFieldCorrection() override;
 
   // The exact near field does not depend on the row's precision; the rest of the row is the
   // inner source's, and so are the traits.
@@ -41,14 +44,20 @@ class NearFieldCorrection final : public FormFactorSource {
   // part seen: the closed cube's unoccluded near pairs (N = 32, 64, 128) measured as little as
   // 0.48 of their point factor below it, never less than 0.88 at or above it.
   static constexpr double kResolvedPixels = 32.0;
+  // A cluster of a gathered patch's elements counts as one point this many times farther than
+  // an element would. A point for a whole cluster is coarser: test_gathered_patch_tree measures
+  // the near factors 2% off the element-by-element sum at 1x, 0.56% at 2x, but 2x costs a
+  // 250k-triangle atrium's hemicubes 2.2 times their time, and the row's sum is kept either way.
+  static constexpr double kClusterReach = 1.0;
 
   void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
                        std::span<const double> importance) override;
   void correct(std::uint32_t shooter, FormFactorRow& row);
   double near_factor(std::uint32_t shooter, std::uint32_t receiver, double measured);
-  const Known& exact(std::uint32_t shooter, std::uint32_t receiver);
+  // The pair's factors: known_[shooter]'s, or computed and added to new_pairs_.
+  Known exact(std::uint32_t shooter, std::uint32_t receiver);
   // F(shooter -> receiver), area to area, unoccluded; `to` is the receiver's triangle.
-  double exact_factor(std::uint32_t shooter, const Triangle& to, std::uint32_t receiver) const;
+  double exact_factor(std::uint32_t shooter, const Triangle& to, std::uint32_t receiver);
 
   const ElementMesh& mesh_;
   FormFactorSource& inner_;
@@ -57,8 +66,11 @@ class NearFieldCorrection final : public FormFactorSource {
   std::vector<double> longest_edge_;        // per element
   std::vector<double> patch_longest_edge_;  // per patch (the shooters)
   CoincidentFaces coincident_;              // sealed and overlapping elements (coincident_faces.h)
-  // Per shooter, the exact factors found so far (a few neighbours each).
+  // Per shooter, the exact factors found so far, by receiver (a gathered patch has thousands).
   std::vector<std::vector<Known>> known_;
+  std::vector<Known> new_pairs_;  // scratch: those of the row being corrected
+  // Per gathered patch, its elements' clusters, made at its first near receiver.
+  std::vector<std::unique_ptr<GatheredPatchTree>> trees_;
   std::uint64_t exact_pairs_ = 0;
   std::vector<std::size_t> near_;  // scratch: positions in the row of the near receivers
 };

@@ -82,6 +82,7 @@ void ProgressiveSolver::reset() {
   for (std::size_t e = 0; e < count; ++e) ledger_.emitted += mesh_.area[e] * radiosity_[e];
   const std::size_t patches = mesh_.patch_count();
   queue_ = ShooterQueue(patches);
+  patch_touched_.assign(patches, 0);
   patch_unshot_power_.resize(patches);
   patch_reflectance_.resize(patches);
   for (std::uint32_t p = 0; p < patches; ++p) {
@@ -161,9 +162,16 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     for (std::size_t k = 0; k < row.receivers.size(); ++k) {
       incoming += row.factors[k] * unshot_[row.receivers[k]];
     }
+    //
+    // The overshoot is at most what the channel shoots anyway: a channel left with a rounding
+    // residue (a patch whose other channel owes) would otherwise shoot the whole estimate,
+    // owe it back at its next shot, and then overshoot again: a two-shot cycle in which the
+    // patch's unshot power never falls (seen on a 250k-triangle atrium under a sky).
     const glm::dvec3 estimate = patch_reflectance_[shooter] * incoming;
     for (int c = 0; c < 3; ++c) {
-      if (shot_radiosity[c] > 0.0) shot_radiosity[c] += std::max(0.0, estimate[c]);
+      if (shot_radiosity[c] > 0.0) {
+        shot_radiosity[c] += std::clamp(estimate[c], 0.0, shot_radiosity[c]);
+      }
     }
   }
 
@@ -180,10 +188,20 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     unshot_[receiver] += added;
     const std::uint32_t patch = mesh_.element_patch[receiver];
     patch_unshot_power_[patch] += reflected_power;
-    queue_.set(patch, unshot_power(patch));
+    if (!patch_touched_[patch]) {
+      patch_touched_[patch] = 1;
+      touched_patches_.push_back(patch);
+    }
     ledger_.received += arriving_power;
     ledger_.reflected += reflected_power;
   }
+  // The queue once per patch reached, not once per receiver: a row of a dense scene reaches
+  // a hundred thousand elements in a few hundred patches.
+  for (std::uint32_t patch : touched_patches_) {
+    queue_.set(patch, unshot_power(patch));
+    patch_touched_[patch] = 0;
+  }
+  touched_patches_.clear();
   ledger_.shot += shot_power;
   ledger_.escaped += shot_power * (1.0 - row_sum);
 

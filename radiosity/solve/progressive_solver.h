@@ -101,6 +101,9 @@ class ProgressiveSolver {
   std::vector<glm::dvec3> radiosity_;
   std::vector<glm::dvec3> unshot_;
   std::vector<glm::dvec3> patch_unshot_power_;  // per patch: sum of dB x area of its elements
+  // Scratch of apply(): the patches a row reached, each once (patch_touched_ is 1 for those).
+  std::vector<std::uint32_t> touched_patches_;
+  std::vector<std::uint8_t> patch_touched_;
   // Per patch, the area-weighted mean of its elements' reflectance, as reset() found it (a
   // material edit changes the mesh's reflectance and then resets).
   std::vector<glm::dvec3> patch_reflectance_;

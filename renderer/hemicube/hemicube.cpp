@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -140,6 +141,20 @@ std::vector<HemicubeLayout> make_layouts(const HemicubeOptions& options) {
 
 }  // namespace
 
+struct Hemicube::PhaseClock {
+  using Clock = std::chrono::steady_clock;
+  explicit PhaseClock(bool measuring) : on(measuring), last(Clock::now()) {}
+  // Adds the time since the last lap to `phase`.
+  void lap(double& phase) {
+    if (!on) return;
+    const Clock::time_point now = Clock::now();
+    phase += std::chrono::duration<double>(now - last).count();
+    last = now;
+  }
+  bool on;
+  Clock::time_point last;
+};
+
 Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options)
     : mesh_(mesh),
       options_(options),
@@ -240,10 +255,15 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
   program_.use();
   glBindVertexArray(geometry_->vertex_array());
 
+  PhaseClock clock(options_.measure_phases);
   for (int slot = 0; slot < slots; ++slot) {
-    render(shooters[slot], layouts_[slot_level_[slot]], slot);
+    render(shooters[slot], layouts_[slot_level_[slot]], slot, clock);
     // Start rasterising this hemicube while the next one is culled and submitted.
     glFlush();
+  }
+  if (clock.on) {
+    glFinish();
+    clock.lap(phases_.raster);
   }
 
   glBindVertexArray(0);
@@ -256,12 +276,14 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, items_.data());
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  clock.lap(phases_.read_back);
 
   for (int slot = 0; slot < slots; ++slot) {
     rows[slot].clear();
     accumulate(slot, slots, layouts_[slot_level_[slot]], rows[slot]);
     ++rows_computed_;
   }
+  clock.lap(phases_.accumulate);
 }
 
 void Hemicube::cull(const glm::dmat3& frame, glm::dvec3 eye, int slot) {
@@ -425,7 +447,8 @@ void Hemicube::merge_faces(int slot) {
   }
 }
 
-void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int slot) {
+void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int slot,
+                      PhaseClock& clock) {
   // The shooter is a patch (the elements' own in a single-level mesh).
   const glm::dvec3 normal = mesh_.patch_normal[shooter];
   const double angle = options_.random_rotation ? std::uniform_real_distribution<double>(
@@ -441,6 +464,14 @@ void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int s
 
   cull(frame, eye, slot);
   if (options_.single_draw) merge_faces(slot);
+  clock.lap(phases_.cull);
+  render_culled(layout, slot, frame, eye, near);
+  clock.lap(phases_.submit);
+}
+
+void Hemicube::render_culled(const HemicubeLayout& layout, int slot, const glm::dmat3& frame,
+                             glm::dvec3 eye, double near) {
+  const glm::dvec3 normal = frame[2];
   glNamedBufferData(geometry_->index_buffer(), drawn_indices_.size() * sizeof(std::uint32_t),
                     drawn_indices_.data(), GL_STREAM_DRAW);
 

@@ -54,7 +54,23 @@ struct HemicubeOptions {
   // per face. The rows are the same bit for bit. For GPUs, where draw calls and the idle time
   // between them cost; llvmpipe pays per triangle and pixel, and its geometry shaders are slow.
   bool single_draw = false;
+  // Time each phase of a batch (phase_seconds()), waiting for the rasteriser before the
+  // read-back to tell them apart: for the benchmarks, which compare a hemicube with the bare
+  // rasterising of its triangles. Off, nothing waits.
+  bool measure_phases = false;
   static constexpr int kSmallestAdaptiveResolution = 32;
+};
+
+// Where a hemicube's time goes (HemicubeOptions::measure_phases), wall-clock seconds summed over
+// the batches. `submit` is the draw calls (a software driver shades and bins the vertices
+// there), `raster` the wait for the pixels after them; the two are the bare rasterising.
+struct HemicubePhaseSeconds {
+  double cull = 0.0;        // choosing each face's triangles, and their index list
+  double submit = 0.0;      // uploading the indices and issuing the draws
+  double raster = 0.0;      // until every pixel is written
+  double read_back = 0.0;   // the item buffer to the processor
+  double accumulate = 0.0;  // the delta form factors summed into rows
+  double total() const { return cull + submit + raster + read_back + accumulate; }
 };
 
 // Clip from mesh-relative positions for a 90-degree square view from `eye` along `forward`
@@ -82,6 +98,8 @@ class Hemicube final : public FormFactorSource {
   std::size_t last_drawn_triangles() const { return drawn_triangles_; }
   // Processor time spent culling, summed over all shots.
   double cull_seconds() const { return cull_seconds_; }
+  // All zero unless options.measure_phases.
+  const HemicubePhaseSeconds& phase_seconds() const { return phases_; }
 
  private:
   void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
@@ -92,8 +110,12 @@ class Hemicube final : public FormFactorSource {
   void cull(const glm::dmat3& frame, glm::dvec3 eye, int slot);
   void cull_every_element(const glm::dmat3& frame, glm::dvec3 eye, int slot);
   void cull_hierarchy(const glm::dmat3& frame, glm::dvec3 eye, int slot);
-  // Draws the hemicube of `shooter` into atlas column `slot`.
-  void render(std::uint32_t shooter, const HemicubeLayout& layout, int slot);
+  // Laps of the phases into phases_, when measured.
+  struct PhaseClock;
+  // Draws the hemicube of `shooter` into atlas column `slot`: culls, then render_culled().
+  void render(std::uint32_t shooter, const HemicubeLayout& layout, int slot, PhaseClock& clock);
+  void render_culled(const HemicubeLayout& layout, int slot, const glm::dmat3& frame,
+                     glm::dvec3 eye, double near);
   // single_draw: the slot's per-face lists become one list in element order, each element with
   // the faces it goes to (face_masks_list_), and the draw's indices follow it.
   void merge_faces(int slot);
@@ -126,6 +148,7 @@ class Hemicube final : public FormFactorSource {
   // that it never drops a triangle the per-triangle test would draw.
   double box_margin_ = 0.0;
   double cull_seconds_ = 0.0;
+  HemicubePhaseSeconds phases_;
   // Per slot of the batch: the elements drawn into each face, the faces one after another
   // (an item-buffer value k + 1 is the k-th of these), and where each face's run ends.
   std::vector<std::vector<std::uint32_t>> drawn_elements_;

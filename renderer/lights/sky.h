@@ -39,13 +39,19 @@ struct SkyOptions {
   // Points per element: 1 (its centroid) or 3 (a degree-2 rule's, for the element's mean).
   int samples = 3;
   std::uint64_t seed = 1;  // turns the directions' pattern (the same seed, the same sky)
-  // Up to this many patches the sky comes from the patches' hemicube rows (sky_from_rows).
+  // Up to this many patches the sky comes from the patches' hemicube rows (sky_from_rows)...
   std::size_t row_patches = 2048;
+  // ...while they draw at most this many triangles in all (patches x elements): a hemicube costs
+  // what its triangles cost, and every row comes before the first shot, so on a dense scene the
+  // rows would hold back the first picture for minutes (a 250k-triangle atrium's 1,498 rows
+  // took 190 s, its K passes 15 s; BENCHMARKS.md, "Where a hemicube's time goes").
+  std::size_t row_triangles = std::size_t{1} << 25;
 };
 
 // Whether the sky on `mesh` comes from its patches' rows rather than from parallel passes.
 inline bool sky_from_rows(const ElementMesh& mesh, const SkyOptions& options = {}) {
-  return mesh.patch_count() <= options.row_patches;
+  return mesh.patch_count() <= options.row_patches &&
+         mesh.patch_count() * mesh.element_count() <= options.row_triangles;
 }
 
 // `count` unit directions, a spherical Fibonacci set turned by a random rotation from `seed`.

@@ -14,3 +14,9 @@ target_link_libraries(radiosity-bench PRIVATE radiosity_cli radiosity_hemicube r
 # by parallel passes").
 radiosity_add_executable(bench_sky bench_sky.cpp)
 target_link_libraries(bench_sky PRIVATE radiosity_light_buffers radiosity_gltf)
+
+# Where a hemicube's time goes on any scene, against the bare rasterising of its triangles
+# (BENCHMARKS.md, "Where a hemicube's time goes").
+radiosity_add_executable(bench_hemicube_phases bench_hemicube_phases.cpp)
+target_link_libraries(bench_hemicube_phases PRIVATE radiosity_hemicube radiosity_form_factors
+                                                    radiosity_gltf)

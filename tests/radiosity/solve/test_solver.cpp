@@ -214,6 +214,37 @@ TEST(Solver, OvershootingNeedsFewerShotsInAFurnace) {
   EXPECT_LT(shots[1], shots[0]);
 }
 
+// An overshot channel owes what it overshot, so a shot may never leave its shooter owing more
+// than it had: a channel holding only a rounding residue would otherwise shoot the whole
+// estimate, owe it back, and overshoot again, in a two-shot cycle that never converges (a
+// 250k-triangle atrium under a sky did this for 270,000 shots).
+TEST(Solver, AnOvershotShooterNeverOwesMoreThanItHad) {
+  // Grey walls, a red light and a green one: a patch near one light holds much of its colour
+  // and little of the other's, which its neighbours hold plenty of.
+  RandomScene scene = random_scene(40, 11, 0.0, true);
+  for (std::size_t e = 0; e < scene.mesh.element_count(); ++e) {
+    scene.mesh.reflectance[e] = dvec3(0.9);
+    scene.mesh.emission[e] = dvec3(0.0);
+  }
+  scene.mesh.emission[0] = dvec3(10.0, 0.0, 0.0);
+  scene.mesh.emission[20] = dvec3(0.0, 10.0, 0.0);
+  MatrixFormFactors form_factors(scene.f);
+  rad::ProgressiveSolver solver(scene.mesh, form_factors, true);
+  std::size_t overshot = 0;
+  for (int shot = 0; shot < 2000; ++shot) {
+    std::vector<dvec3> before = solver.unshot();
+    if (solver.shoot(1) == 0) break;
+    const std::uint32_t shooter = *solver.last_shooter();
+    const dvec3 after = solver.unshot()[shooter];
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_LE(std::abs(after[c]), std::max(before[shooter][c], 0.0) * (1.0 + 1e-12) + 1e-300)
+          << "shot " << shot << ", patch " << shooter << ", channel " << c;
+      if (after[c] < 0.0) ++overshot;
+    }
+  }
+  EXPECT_GT(overshot, 100u);  // the overshooting did happen
+}
+
 TEST(Solver, AmbientTermFillsInTheUnshotEnergy) {
   // Before any shot, the ambient term is the emitted power spread over the area and reflected
   // 1 / (1 - rho_avg) times.

@@ -62,6 +62,7 @@ rad::gl::SkyOptions sky_options(SkyMethod method,
   rad::gl::SkyOptions options;
   options.directions = directions;
   options.row_patches = method == SkyMethod::Rows ? SIZE_MAX : 0;
+  if (method == SkyMethod::Rows) options.row_triangles = SIZE_MAX;
   return options;
 }
 
