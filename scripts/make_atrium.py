@@ -8,7 +8,8 @@ by `--sky` alone, like most files people download.
     make_atrium.py --detail 2 atrium.gltf    # about four times as many
 
 It is a benchmark scene for issue #11 (BENCHMARKS.md): the cost of a solve should follow the
-light and the surface, not the triangle count. Units are metres, +Y up.
+light and the surface, not the triangle count. Units are metres, +Y up; one camera stands in
+a corner of the courtyard (`--no-camera` leaves it out, for the framing of camera-less files).
 """
 import argparse
 import math
@@ -159,6 +160,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("output", type=Path)
     parser.add_argument("--detail", type=int, default=1, help="mesh density (default 1)")
+    parser.add_argument("--no-camera", action="store_true", help="write no camera")
     args = parser.parse_args()
     stone, plaster, floor, cloth, wood = build(args.detail)
 
@@ -186,7 +188,13 @@ def main():
         total += geometry.triangle_count()
     document.json.pop("extensionsUsed")
     mesh = document.add_mesh("atrium", primitives)
-    document.set_scene([document.add_node(name="atrium", mesh=mesh)])
+    roots = [document.add_node(name="atrium", mesh=mesh)]
+    if not args.no_camera:
+        eye, target = [-10.0, 1.7, 10.0], [8.0, 4.5, -8.0]
+        camera = document.add_perspective_camera("courtyard", yfov=1.0, znear=0.05)
+        roots.append(document.add_node(name="courtyard camera", camera=camera, translation=eye,
+                                       rotation=gw.look_at_rotation(eye, target)))
+    document.set_scene(roots)
     document.write(args.output)
     print("%s: %d triangles" % (args.output, total))
 
