@@ -245,6 +245,7 @@ void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
       glfwSwapBuffers(window);
       if (stats.enabled()) glFinish();
     }
+    viewer.frame_finished(glfwGetTime() - now);
     stats.add(solving, glfwGetTime() - now);
   }
   stats.print(viewer.shown());

@@ -213,11 +213,20 @@ void Viewer::key(int key) {
 }
 
 void Viewer::frame(int framebuffer_width, int framebuffer_height, double seconds) {
-  take_snapshot();
+  // A frame that drew the scene again tells what a redraw costs (frame_finished()): with a
+  // dense file on a software rasteriser about a hundred milliseconds (a 259k-triangle atrium),
+  // while the solver streams a new snapshot for nearly every frame. New colours are then taken
+  // at most once every kRedrawSpacing redraws' worth of time, so that most frames only copy the
+  // last picture; a change of view or display is still drawn at once.
+  if (glfwGetTime() - last_redraw_start_ >= kRedrawSpacing * redraw_seconds_) take_snapshot();
   upload_colors();
   handle_input(seconds, framebuffer_height);
   draw_scene(framebuffer_width, framebuffer_height);
   draw_panels();
+}
+
+void Viewer::frame_finished(double seconds) {
+  if (rendered_last_frame_) redraw_seconds_ = seconds;
 }
 
 void Viewer::draw_scene(int width, int height) {
@@ -238,15 +247,17 @@ void Viewer::draw_scene(int width, int height) {
                      mode_,
                      wireframe_,
                      highlight_shooter_,
-                     view.position,
-                     view.forward,
-                     view.yfov,
+                     view,
                      display_settings_.exposure,
                      display_settings_.gamma,
                      display_settings_.tone_map,
                      width,
                      height};
-  if (!(key == shown_key_)) render_scene(key);
+  rendered_last_frame_ = !(key == shown_key_);
+  if (rendered_last_frame_) {
+    last_redraw_start_ = glfwGetTime();
+    render_scene(key);
+  }
   scene_picture_->blit_to_window();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, width, height);
@@ -426,18 +437,8 @@ void Viewer::update_exposure(const View& view, int width, int height) {
     return;
   }
   // What the automatic value depends on: the colours shown and where they are seen from.
-  const SceneKey key{snapshot_->generation,
-                     mode_,
-                     false,
-                     false,
-                     view.position,
-                     view.forward,
-                     view.yfov,
-                     0.0f,
-                     0.0f,
-                     gl::ToneMap::Clamp,
-                     width,
-                     height};
+  const SceneKey key{snapshot_->generation, mode_, false, false, view, 0.0f, 0.0f,
+                     gl::ToneMap::Clamp,    width, height};
   if (!(key == exposure_key_)) {
     const auto& colors =
         mode_ == DisplayMode::Radiosity ? snapshot_->radiosity : snapshot_->radiosity_with_ambient;

@@ -31,6 +31,8 @@ class Viewer {
 
   // One frame: input, snapshot, scene, panels (between ImGui::NewFrame and ImGui::Render).
   void frame(int framebuffer_width, int framebuffer_height, double seconds);
+  // What the last frame's work took, its buffer swap included.
+  void frame_finished(double seconds);
   // Also from drag and drop (with the file's default scene and first camera).
   void open(const std::filesystem::path& scene, const LoadOptions& options = {},
             std::string camera = {});
@@ -71,8 +73,7 @@ class Viewer {
     DisplayMode mode = DisplayMode::RadiosityAmbient;
     bool wireframe = false;
     bool highlight = false;
-    glm::dvec3 position{0.0}, forward{0.0};
-    double yfov = 0.0;
+    View view;  // all of it: an orthographic zoom (ymag) or a roll (up) shows something else
     float exposure = 0.0f, gamma = 0.0f;
     gl::ToneMap tone_map = gl::ToneMap::Clamp;
     int width = 0, height = 0;
@@ -104,6 +105,12 @@ class Viewer {
   std::unique_ptr<gl::GpuMesh> gpu_mesh_;
   std::unique_ptr<gl::Framebuffer> scene_picture_;
   SceneKey shown_key_;
+  // Redraw pacing (frame()): when the last redraw started, what its frame took, and whether
+  // the last frame drew the scene again.
+  static constexpr double kRedrawSpacing = 4.0;
+  double last_redraw_start_ = -1e9;
+  double redraw_seconds_ = 0.0;
+  bool rendered_last_frame_ = false;
   DisplayMode uploaded_mode_ = DisplayMode::RadiosityAmbient;
   std::uint64_t uploaded_generation_ = 0;
   std::vector<std::pair<glm::vec3, glm::vec3>> material_edits_;  // reflectance, emission

@@ -22,6 +22,7 @@ struct View {
   double ymag = 1.0;
   double znear = 0.01;
   double zfar = 100.0;
+  bool operator==(const View&) const = default;
 };
 
 // The view through `camera`. Near and far come from the camera where given, else from the
