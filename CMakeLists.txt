@@ -11,6 +11,9 @@ endif()
 
 option(RADIOSITY_BUILD_TESTS "Build the unit, snapshot and robustness tests" ON)
 option(RADIOSITY_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+# The libFuzzer harness (tests/fuzz) and its short CTest run; clang only, so off but in the `fuzz`
+# preset, and CI's gcc build never needs clang.
+option(RADIOSITY_FUZZ "Build the libFuzzer harness in tests/fuzz (clang only)" OFF)
 
 # Every dependency is a Debian 12 package (scripts/install-deps.sh installs them).
 find_package(PkgConfig REQUIRED)
@@ -59,4 +62,8 @@ add_subdirectory(assets)
 if(RADIOSITY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(RADIOSITY_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()

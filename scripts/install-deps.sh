@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages this project builds and tests with, and only those missing.
 # Idempotent: a second run installs nothing and does not touch the network.
 #   --bench   also gnuplot, which scripts/plot_bench.py draws the benchmark plots with
+#   --fuzz    also clang and its runtimes (libFuzzer, ASan, UBSan), for the `fuzz` preset
 set -euo pipefail
 
 packages=(
@@ -13,7 +14,8 @@ packages=(
 for argument in "$@"; do
   case "$argument" in
     --bench) packages+=(gnuplot-nox) ;;
-    *) echo "install-deps: unknown option $argument (only --bench)" >&2; exit 2 ;;
+    --fuzz) packages+=(clang libclang-rt-dev) ;;
+    *) echo "install-deps: unknown option $argument (--bench or --fuzz)" >&2; exit 2 ;;
   esac
 done
 

@@ -6,6 +6,7 @@
 #   snapshot    renders and compares with a golden image
 #   robustness  numerical stress: extreme scales, emissions, thin and coincident geometry
 #   tsan        the viewer's worker again, built with ThreadSanitizer
+#   fuzz        libFuzzer on the loader and mesher (tests/fuzz; the `fuzz` preset only)
 # `ctest --preset release -L unit` runs one kind.
 find_package(GTest REQUIRED)
 include(GoogleTest)
