@@ -42,6 +42,15 @@ rad::LoadOptions fuzz_load_options() {
 // so bounding the triangles bounds the mesh; larger scenes are loaded but not meshed.
 constexpr std::size_t kMaxMeshedTriangles = 512;
 
+// The programs' meshing (app/cli/cli_parsing.cpp's meshing_options without flags): two levels,
+// patches twice the element bound, small triangles gathered, so that patch gathering is fuzzed.
+rad::MeshingOptions fuzz_meshing_options() {
+  rad::MeshingOptions options;
+  options.patch_edge_ratio = 2.0;
+  options.gather_patches = true;
+  return options;
+}
+
 [[noreturn]] void finding(const char* what) {
   std::fprintf(stderr, "fuzz_load_gltf: %s\n", what);
   std::abort();
@@ -134,6 +143,14 @@ void check_mesh(const rad::ElementMesh& mesh) {
       mesh.patch_first_element.front() != 0 || mesh.patch_first_element.back() != elements) {
     finding("patches do not partition the elements");
   }
+  for (std::size_t p = 0; p < mesh.patch_count(); ++p) {
+    const std::uint32_t first = mesh.patch_first_element[p];
+    const std::uint32_t end = mesh.patch_first_element[p + 1];
+    if (first > end) finding("a patch's elements run backwards");
+    for (std::uint32_t e = first; e < end; ++e) {
+      if (mesh.element_patch[e] != p) finding("an element's patch is not the run it lies in");
+    }
+  }
 }
 
 }  // namespace
@@ -159,7 +176,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (scene.triangle_count() > kMaxMeshedTriangles) return 0;
 
   try {
-    check_mesh(rad::mesh_scene(scene));
+    check_mesh(rad::mesh_scene(scene, fuzz_meshing_options()));
   } catch (const rad::InputError&) {
     // Degenerate or precision-starved geometry is refused by name: the expected outcome.
   }
