@@ -106,7 +106,13 @@ class Hemicube final : public FormFactorSource {
                        std::span<const double> importance) override;
   // Which of layouts_ a shot of this importance uses.
   std::size_t level(double importance) const;
-  // Fill the slot's draw lists; `frame` has the shooter's t, b and n as its columns.
+  // Leaves of the culling hierarchy: a node costs some 20 box-plane tests, an element in a leaf
+  // that a face's edge crosses three vertex outcodes, one in a leaf wholly inside a face a bit
+  // set; the size that balances them was measured (BENCHMARKS.md, "Culling through the element
+  // hierarchy").
+  static constexpr std::uint32_t kCullingLeafSize = 32;
+  // Fill the slot's draw lists (hemicube_culling.cpp); `frame` has the shooter's t, b and n as
+  // its columns.
   void cull(const glm::dmat3& frame, glm::dvec3 eye, int slot);
   void cull_every_element(const glm::dmat3& frame, glm::dvec3 eye, int slot);
   void cull_hierarchy(const glm::dmat3& frame, glm::dvec3 eye, int slot);
