@@ -8,7 +8,7 @@ find_path(IMGUI_BACKENDS_INCLUDE_DIR imgui_impl_glfw.h
 # The cameras are plain maths on a View, apart so that their tests need no window.
 radiosity_add_library(radiosity_cameras orbit_camera.cpp fly_camera.cpp)
 target_link_libraries(radiosity_cameras PUBLIC radiosity_scene)
-radiosity_add_library(radiosity_viewer viewer.cpp viewer_options.cpp)
+radiosity_add_library(radiosity_viewer viewer.cpp viewer_panels.cpp viewer_options.cpp)
 target_include_directories(radiosity_viewer SYSTEM PUBLIC ${IMGUI_BACKENDS_INCLUDE_DIR})
 target_link_libraries(radiosity_viewer
   PUBLIC radiosity_cameras radiosity_worker radiosity_display radiosity_scene PkgConfig::IMGUI PkgConfig::GLFW
