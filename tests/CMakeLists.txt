@@ -41,6 +41,9 @@ radiosity_test(test_gltf_coverage LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_coverage.cpp LIBS radiosity_gltf radiosity_mesh)
 radiosity_test(test_gltf_texture_sources LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_texture_sources.cpp LIBS radiosity_gltf radiosity_mesh)
+radiosity_test(test_gltf_schema LABEL unit
+  SOURCES radiosity/scene/gltf/test_gltf_schema.cpp
+  LIBS radiosity_gltf nlohmann_json::nlohmann_json)
 radiosity_test(test_gltf_limits LABEL unit
   SOURCES radiosity/scene/gltf/test_gltf_limits.cpp LIBS radiosity_gltf)
 radiosity_test(test_meshing LABEL unit SOURCES radiosity/mesh/test_meshing.cpp LIBS radiosity_mesh)

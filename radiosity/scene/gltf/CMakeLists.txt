@@ -3,6 +3,7 @@
 radiosity_add_library(radiosity_gltf
   gltf_loader.cpp
   gltf_file.cpp
+  gltf_schema.cpp
   gltf_external_files.cpp
   gltf_extensions.cpp
   gltf_nodes.cpp

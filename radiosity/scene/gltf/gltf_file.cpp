@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <climits>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -120,6 +121,15 @@ GltfFile parse_gltf(const std::filesystem::path& path, const LoadOptions& option
                 std::to_string(options.max_json_depth) +
                 " (no exporter writes that; --max-json-depth raises the limit)");
   }
+  if (is_glb && bytes.size() >= 8) {
+    const std::uint32_t version = std::uint32_t{bytes[4]} | std::uint32_t{bytes[5]} << 8 |
+                                  std::uint32_t{bytes[6]} << 16 | std::uint32_t{bytes[7]} << 24;
+    if (version != 2) {
+      file.refuse("is a GLB file of version " + std::to_string(version) +
+                  ", but this loader reads GLB version 2 (glTF 2.0) only; re-export the file");
+    }
+  }
+  check_schema(file, json);
   // Image files wait until a material of the scene needs them (most files name none, and then
   // pay for no scan).
   if (json.find("\"images\"") != std::string_view::npos) {

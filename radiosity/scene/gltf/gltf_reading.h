@@ -56,6 +56,12 @@ struct GltfFile {
 // parsing.
 GltfFile parse_gltf(const std::filesystem::path& path, const LoadOptions& options = {});
 
+// For parse_gltf, before tinygltf reads `json`: refuses a field this loader reads whose JSON type
+// or range the glTF 2.0 schema forbids (an index that is a string or negative, a colour that is
+// not an array of numbers, an asset version other than 2.x), naming its path, as in
+// `nodes[3].mesh must be an index, got a string`. JSON that does not parse is left to tinygltf.
+void check_schema(const GltfFile& file, std::string_view json);
+
 // For parse_gltf: the paths tinygltf will ask for as the files of the images the JSON lists
 // (the scene's folder `base_dir` joined with each percent-decoded URI), less those a buffer also
 // names.

@@ -1,0 +1,232 @@
+// The types and ranges the glTF 2.0 schema gives the fields this loader reads, checked on the
+// raw JSON. tinygltf leaves a field of the wrong type at its default without a word (`"mesh":
+// "0"` reads as no mesh, `"baseColorFactor": "red"` as white) and takes a negative index for
+// "absent", so a broken file would load with parts silently missing.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "radiosity/scene/gltf/gltf_reading.h"
+
+namespace rad::gltf {
+
+namespace {
+
+using json = nlohmann::json;
+
+std::string type_of(const json& value) {
+  switch (value.type()) {
+    case json::value_t::string:
+      return "a string";
+    case json::value_t::object:
+      return "an object";
+    case json::value_t::array:
+      return "an array";
+    case json::value_t::boolean:
+      return "a boolean";
+    case json::value_t::null:
+      return "null";
+    case json::value_t::number_float:
+      return "the number " + value.dump();
+    default:
+      return "the number " + value.dump();
+  }
+}
+
+// The path of member `key` of the object at `path` ("" for the top-level object).
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+class SchemaCheck {
+ public:
+  explicit SchemaCheck(const GltfFile& file) : file_(file) {}
+
+  void refuse(const std::string& path, const std::string& problem) const {
+    file_.refuse(path + " " + problem + "; fix the file or re-export it");
+  }
+
+  // An index into another array: a whole number from 0 (the schema's minimum).
+  void index(const json& parent, const char* key, const std::string& path) const {
+    const auto found = parent.find(key);
+    if (found == parent.end()) return;
+    const std::string where = join(path, key);
+    if (!found->is_number_integer()) refuse(where, "must be an index, got " + type_of(*found));
+    if (found->get<std::int64_t>() < 0) {
+      refuse(where, "must be an index from 0, got " + found->dump());
+    }
+  }
+
+  void index_array(const json& parent, const char* key, const std::string& path) const {
+    const json* list = array(parent, key, path);
+    if (!list) return;
+    for (std::size_t k = 0; k < list->size(); ++k) {
+      const json& item = (*list)[k];
+      const std::string where = join(path, key) + "[" + std::to_string(k) + "]";
+      if (!item.is_number_integer()) refuse(where, "must be an index, got " + type_of(item));
+      if (item.get<std::int64_t>() < 0)
+        refuse(where, "must be an index from 0, got " + item.dump());
+    }
+  }
+
+  // An array of exactly `size` numbers (any size when 0).
+  void numbers(const json& parent, const char* key, const std::string& path,
+               std::size_t size) const {
+    const json* list = array(parent, key, path);
+    if (!list) return;
+    if (size != 0 && list->size() != size) {
+      refuse(join(path, key),
+             "must hold " + std::to_string(size) + " numbers, got " + std::to_string(list->size()));
+    }
+    for (std::size_t k = 0; k < list->size(); ++k) {
+      if (!(*list)[k].is_number()) {
+        refuse(join(path, key) + "[" + std::to_string(k) + "]",
+               "must be a number, got " + type_of((*list)[k]));
+      }
+    }
+  }
+
+  void number(const json& parent, const char* key, const std::string& path) const {
+    const auto found = parent.find(key);
+    if (found != parent.end() && !found->is_number()) {
+      refuse(join(path, key), "must be a number, got " + type_of(*found));
+    }
+  }
+
+  // The member `key` of `parent` when it is an object; nullptr when absent.
+  const json* object(const json& parent, const char* key, const std::string& path) const {
+    const auto found = parent.find(key);
+    if (found == parent.end()) return nullptr;
+    if (!found->is_object()) refuse(join(path, key), "must be an object, got " + type_of(*found));
+    return &*found;
+  }
+
+  const json* array(const json& parent, const char* key, const std::string& path) const {
+    const auto found = parent.find(key);
+    if (found == parent.end()) return nullptr;
+    if (!found->is_array()) refuse(join(path, key), "must be an array, got " + type_of(*found));
+    return &*found;
+  }
+
+  // Calls `check(element, "key[k]")` for each element of top-level array `key`, each an object.
+  template <typename Check>
+  void each(const json& root, const char* key, Check check) const {
+    const json* list = array(root, key, "");
+    if (!list) return;
+    for (std::size_t k = 0; k < list->size(); ++k) {
+      const std::string path = std::string(key) + "[" + std::to_string(k) + "]";
+      if (!(*list)[k].is_object()) refuse(path, "must be an object, got " + type_of((*list)[k]));
+      check((*list)[k], path);
+    }
+  }
+
+  void texture_reference(const json& parent, const char* key, const std::string& path) const {
+    const json* texture = object(parent, key, path);
+    if (!texture) return;
+    index(*texture, "index", join(path, key));
+    index(*texture, "texCoord", join(path, key));
+  }
+
+ private:
+  const GltfFile& file_;
+};
+
+void check_asset(const SchemaCheck& check, const json& root, const GltfFile& file) {
+  const json* asset = check.object(root, "asset", "");
+  if (!asset) file.refuse("has no asset object, which glTF 2.0 requires; re-export the file");
+  const auto version = asset->find("version");
+  if (version == asset->end() || !version->is_string()) {
+    check.refuse("asset.version", "must be a string such as \"2.0\"");
+  }
+  const std::string text = version->get<std::string>();
+  if (text.rfind("2.", 0) != 0) {
+    file.refuse("asset.version is \"" + text +
+                "\", but this loader reads glTF 2.0 only; convert the file to glTF 2.0 (e.g. "
+                "with Blender's importer and exporter)");
+  }
+}
+
+}  // namespace
+
+void check_schema(const GltfFile& file, std::string_view text) {
+  // Buffers' and images' URIs are the bulk of an embedded file and need no check: drop them as
+  // they are parsed, so that the tree holds the structure only.
+  bool in_uri = false;
+  const json::parser_callback_t drop_uris = [&in_uri](int, json::parse_event_t event, json& value) {
+    if (event == json::parse_event_t::key) {
+      in_uri = value == "uri";
+    } else if (event == json::parse_event_t::value && in_uri) {
+      in_uri = false;
+      return false;
+    }
+    return true;
+  };
+  const json root = json::parse(text.begin(), text.end(), drop_uris, false);
+  if (!root.is_object()) return;  // tinygltf names the syntax error
+  const SchemaCheck check(file);
+  check_asset(check, root, file);
+  check.index(root, "scene", "");
+  check.each(root, "scenes", [&](const json& scene, const std::string& path) {
+    check.index_array(scene, "nodes", path);
+  });
+  check.each(root, "nodes", [&](const json& node, const std::string& path) {
+    for (const char* key : {"mesh", "camera", "skin"}) check.index(node, key, path);
+    check.index_array(node, "children", path);
+    check.numbers(node, "matrix", path, 16);
+    check.numbers(node, "translation", path, 3);
+    check.numbers(node, "rotation", path, 4);
+    check.numbers(node, "scale", path, 3);
+    if (const json* extensions = check.object(node, "extensions", path)) {
+      if (const json* light =
+              check.object(*extensions, "KHR_lights_punctual", path + ".extensions")) {
+        check.index(*light, "light", path + ".extensions.KHR_lights_punctual");
+      }
+    }
+  });
+  check.each(root, "meshes", [&](const json& mesh, const std::string& path) {
+    const json* primitives = check.array(mesh, "primitives", path);
+    if (!primitives) return;
+    for (std::size_t k = 0; k < primitives->size(); ++k) {
+      const json& primitive = (*primitives)[k];
+      const std::string where = path + ".primitives[" + std::to_string(k) + "]";
+      if (!primitive.is_object()) check.refuse(where, "must be an object");
+      if (const json* attributes = check.object(primitive, "attributes", where)) {
+        for (const auto& [name, value] : attributes->items()) {
+          check.index(*attributes, name.c_str(), where + ".attributes");
+        }
+      }
+      check.index(primitive, "indices", where);
+      check.index(primitive, "material", where);
+      check.index(primitive, "mode", where);
+    }
+  });
+  check.each(root, "materials", [&](const json& material, const std::string& path) {
+    if (const json* pbr = check.object(material, "pbrMetallicRoughness", path)) {
+      const std::string where = path + ".pbrMetallicRoughness";
+      check.numbers(*pbr, "baseColorFactor", where, 4);
+      check.number(*pbr, "metallicFactor", where);
+      check.number(*pbr, "roughnessFactor", where);
+      check.texture_reference(*pbr, "baseColorTexture", where);
+      check.texture_reference(*pbr, "metallicRoughnessTexture", where);
+    }
+    check.numbers(material, "emissiveFactor", path, 3);
+    check.number(material, "alphaCutoff", path);
+    for (const char* key : {"emissiveTexture", "normalTexture", "occlusionTexture"}) {
+      check.texture_reference(material, key, path);
+    }
+  });
+  check.each(root, "textures", [&](const json& texture, const std::string& path) {
+    check.index(texture, "source", path);
+    check.index(texture, "sampler", path);
+  });
+  check.each(root, "accessors", [&](const json& accessor, const std::string& path) {
+    check.index(accessor, "bufferView", path);
+  });
+  check.each(root, "bufferViews",
+             [&](const json& view, const std::string& path) { check.index(view, "buffer", path); });
+}
+
+}  // namespace rad::gltf
