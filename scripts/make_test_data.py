@@ -208,7 +208,8 @@ def no_emitter():
 
 def mixed_degenerate():
     """Three usable triangles and three degenerate ones: a repeated index, three collinear
-    corners, and one far below the scene's size."""
+    corners, and one whose 1e-6 edges are some 17 float steps at its corners (the loader drops
+    triangles under 64)."""
     points = QUAD + [(2, 0, 0), (2, 0.5, 0), (0.5, 0.5, 0), (0.5 + 1e-6, 0.5, 0),
                      (0.5, 0.5 + 1e-6, 0)]
     indices = [0, 1, 2, 0, 2, 3, 0, 0, 1, 0, 1, 4, 1, 5, 2, 6, 7, 8]

@@ -44,14 +44,19 @@ std::vector<std::array<std::uint32_t, 3>> triangles_of(int mode,
   return triangles;
 }
 
-bool is_degenerate(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c,
-                   double smallest_twice_area) {
+// Judged by the triangle alone, never by the scene's size, so that a unit scene with one far
+// triangle keeps all of its own. A triangle whose longest edge is under 2^-17 of its largest
+// coordinate (64 steps of a float there, where its corners are drawn) has a shape that is mostly
+// rounding; one whose height is tiny beside its longest edge is a sliver whose normal is noise
+// even when the long edges give it some area; repeated corners fail both tests.
+bool is_degenerate(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
   const double twice_area = glm::length(glm::cross(b - a, c - a));
   const double longest_squared =
       std::max({glm::dot(b - a, b - a), glm::dot(c - b, c - b), glm::dot(a - c, a - c)});
-  // The second test catches slivers whose height is below what float coordinates resolve: their
-  // normal is rounding noise even when the long edges give them some area.
-  return twice_area <= smallest_twice_area || twice_area <= 1e-7 * longest_squared;
+  const glm::dvec3 far = glm::max(glm::max(glm::abs(a), glm::abs(b)), glm::abs(c));
+  const double shortest_longest_edge = std::max({far.x, far.y, far.z}) * 0x1p-17;
+  return !(twice_area > 1e-7 * longest_squared) ||
+         longest_squared <= shortest_longest_edge * shortest_longest_edge;
 }
 
 class SceneAssembler {
@@ -404,12 +409,10 @@ class SceneAssembler {
   }
 
   void drop_degenerate_triangles() {
-    const double diagonal = scene_.bounds().diagonal();
-    const double smallest_twice_area = 2e-12 * diagonal * diagonal;
     std::size_t kept = 0;
     for (std::size_t t = 0; t < scene_.triangle_count(); ++t) {
       const glm::dvec3* p = &scene_.corner_position[3 * t];
-      if (is_degenerate(p[0], p[1], p[2], smallest_twice_area)) continue;
+      if (is_degenerate(p[0], p[1], p[2])) continue;
       for (std::size_t k = 0; k < 3; ++k) {
         scene_.corner_position[3 * kept + k] = scene_.corner_position[3 * t + k];
         scene_.corner_base_color_uv[3 * kept + k] = scene_.corner_base_color_uv[3 * t + k];

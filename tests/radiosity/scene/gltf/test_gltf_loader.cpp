@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -119,6 +121,32 @@ TEST(GltfPrimitives, DegenerateTrianglesAreDroppedWithOneWarning) {
   expect_triangle(scene, 2, {1, 0, 0}, {2, 0.5, 0}, {1, 1, 0});
   ASSERT_EQ(scene.warnings.size(), 1u);
   EXPECT_NE(scene.warnings[0].find("dropped 3 degenerate"), std::string::npos) << scene.warnings[0];
+}
+
+// The room (4 triangles, 2 m across) with a second copy of its mesh 1e7 m away, scaled by
+// `scale`: degeneracy is judged per triangle, so the room's own triangles stay however far the
+// copy is, and the copy stays when its triangles are large beside the float steps at 1e7 m
+// (about 1.2 m: 2000 m triangles stay, 2 m ones are rounding and go).
+Scene room_with_far_copy(const std::string& name, double scale) {
+  nlohmann::json root = nlohmann::json::parse(test::read_text(kData / "small_room_embedded.gltf"));
+  root["nodes"].push_back(
+      {{"mesh", 0}, {"translation", {1e7, 0, 0}}, {"scale", {scale, scale, scale}}});
+  root["scenes"][0]["nodes"].push_back(root["nodes"].size() - 1);
+  const auto path = test::scratch_directory("gltf-far-copy") / (name + ".gltf");
+  std::ofstream(path) << root.dump();
+  return load_gltf(path);
+}
+
+TEST(GltfPrimitives, DegeneracyIsJudgedByEachTriangleNotTheSceneSize) {
+  const Scene large = room_with_far_copy("large", 1000);
+  EXPECT_EQ(large.triangle_count(), 8u);
+  EXPECT_TRUE(large.warnings.empty()) << large.warnings[0];
+
+  const Scene small = room_with_far_copy("small", 1);
+  ASSERT_EQ(small.triangle_count(), 4u);
+  for (std::size_t t = 0; t < 4; ++t) EXPECT_LT(std::abs(corner(small, t, 0).x), 2.0);
+  ASSERT_EQ(small.warnings.size(), 1u);
+  EXPECT_NE(small.warnings[0].find("dropped 4 degenerate"), std::string::npos) << small.warnings[0];
 }
 
 TEST(GltfMaterials, BaseColourEmissiveFactorAndStrength) {
