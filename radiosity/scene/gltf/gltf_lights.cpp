@@ -2,6 +2,7 @@
 // tinygltf parses the file's light list; this checks each light against the extension's rules
 // and resolves the node's reference to it.
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -85,13 +86,18 @@ void add_node_light(const GltfFile& file, int node, const glm::dmat4& world, Sce
 
   // Position from the translation, direction from the rotation: the extension ignores scale,
   // except as it turns the direction (a non-uniform scale can), so only the direction is
-  // normalised.
+  // normalised, after dividing by its largest component: the squared length of a direction
+  // scaled by 1e200 overflows, and of one scaled by 1e-200 underflows, where the direction itself
+  // is a fine one.
   light.position = glm::dvec3(world * glm::dvec4(0.0, 0.0, 0.0, 1.0));
-  const glm::dvec3 direction = glm::dmat3(world) * glm::dvec3(0.0, 0.0, -1.0);
-  if (!(glm::length(direction) > 1e-12) ||
+  glm::dvec3 direction = glm::dmat3(world) * glm::dvec3(0.0, 0.0, -1.0);
+  const double largest =
+      std::max({std::abs(direction.x), std::abs(direction.y), std::abs(direction.z)});
+  if (!(largest > 0.0) || !std::isfinite(largest) ||
       !std::isfinite(light.position.x + light.position.y + light.position.z)) {
     file.refuse(what + " has a degenerate (zero-scale) or non-finite transform; fix the node");
   }
+  direction /= largest;
   light.direction = glm::normalize(direction);
   scene.lights.push_back(light);
 }

@@ -149,6 +149,27 @@ TEST(GltfPrimitives, DegeneracyIsJudgedByEachTriangleNotTheSceneSize) {
   EXPECT_NE(small.warnings[0].find("dropped 4 degenerate"), std::string::npos) << small.warnings[0];
 }
 
+// tests/data/lights.gltf with the spot's node scaled by 1e-200 and the sun's by 1e200: a light's
+// direction follows its node's rotation alone (both point down, -y), where the squared length of
+// the scaled direction underflows or overflows.
+TEST(GltfLights, DirectionIgnoresHugeAndTinyNodeScales) {
+  nlohmann::json root = nlohmann::json::parse(test::read_text(kData / "lights.gltf"));
+  root["nodes"][3]["scale"] = {1e-200, 1e-200, 1e-200};
+  root["nodes"][4]["scale"] = {1e200, 1e200, 1e200};
+  const auto dir = test::scratch_directory("gltf-light-scale");
+  std::filesystem::copy_file(kData / "lights.bin", dir / "lights.bin");
+  std::ofstream(dir / "lights.gltf") << root.dump();
+  const Scene scene = load_gltf(dir / "lights.gltf");
+  ASSERT_EQ(scene.lights.size(), 3u);
+  for (const PunctualLight& light : scene.lights) {
+    if (light.type == PunctualLight::Type::Point) continue;
+    SCOPED_TRACE(light.name);
+    EXPECT_TRUE(Near(light.direction, {0, -1, 0}))
+        << light.direction.x << " " << light.direction.y << " " << light.direction.z;
+  }
+  EXPECT_TRUE(Near(scene.lights[2].position, {7, 7, 7}));
+}
+
 TEST(GltfMaterials, BaseColourEmissiveFactorAndStrength) {
   const Scene scene = load_gltf(kData / "materials.gltf");
   ASSERT_EQ(scene.materials.size(), 4u);
