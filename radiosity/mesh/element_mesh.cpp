@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+
+#include <unistd.h>
 #include <string>
 
 #include "radiosity/common/errors.h"
@@ -14,8 +16,9 @@ namespace rad {
 
 namespace {
 
-// Past this the mesh no longer fits the solver's memory and time budgets (and uint32 ids).
-constexpr std::size_t element_count_limit = 20'000'000;
+// Past this the mesh no longer fits the solver's time budget (nor, much further, uint32 ids),
+// however much memory the machine has.
+constexpr std::size_t fixed_element_limit = 20'000'000;
 
 // An edge must span many units in the last place of its coordinates, or its midpoint would round
 // onto an end point and bisection would never finish: 2^-36 of the largest coordinate leaves
@@ -153,11 +156,30 @@ double total_area(const Scene& scene) {
   return sum;
 }
 
+struct ElementLimit {
+  std::size_t count;
+  std::uint64_t memory_bytes;  // what the count was derived from
+};
+
+ElementLimit element_limit(const MeshingOptions& options) {
+  const std::uint64_t memory =
+      options.memory_bytes != 0 ? options.memory_bytes : physical_memory_bytes() / 4 * 3;
+  return {memory != 0 ? element_count_limit(memory) : fixed_element_limit, memory};
+}
+
+std::string gibibytes(std::uint64_t bytes) {
+  return to_text(static_cast<double>(bytes) / static_cast<double>(1ull << 30)) + " GiB";
+}
+
 [[noreturn]] void refuse_element_count(const Scene& scene, double max_edge,
-                                       const std::string& how_many) {
-  throw InputError("max edge " + to_text(max_edge) + " would make " + how_many +
-                   " elements (the limit is " + std::to_string(element_count_limit) +
-                   "); use a larger --max-edge (the default for this scene is " +
+                                       const std::string& how_many, const ElementLimit& limit) {
+  const std::string why = limit.count < fixed_element_limit
+                              ? " for " + gibibytes(limit.memory_bytes) + " of memory at about " +
+                                    std::to_string(kBytesPerElement) + " bytes an element"
+                              : "";
+  throw InputError("--max-edge " + to_text(max_edge) + " would make " + how_many +
+                   " elements, past the limit of " + std::to_string(limit.count) + why +
+                   "; use a larger --max-edge (the default for this scene is " +
                    to_text(default_max_edge(scene)) + ")");
 }
 
@@ -166,11 +188,13 @@ double total_area(const Scene& scene) {
 // more elements than its area suggests. Past the limit counting stops and extrapolates from the
 // share of the scene's area counted by then; an area so large that even equilateral elements
 // would pass the limit is refused without counting.
-std::size_t count_elements(const Scene& scene, double max_edge, std::vector<SubTriangle>& stack) {
+std::size_t count_elements(const Scene& scene, double max_edge, const ElementLimit& limit,
+                           std::vector<SubTriangle>& stack) {
   const double area_total = total_area(scene);
   const double largest_element_area = std::sqrt(3.0) / 4.0 * max_edge * max_edge;
-  if (area_total > largest_element_area * element_count_limit) {
-    refuse_element_count(scene, max_edge, "at least " + to_text(area_total / largest_element_area));
+  if (area_total > largest_element_area * static_cast<double>(limit.count)) {
+    refuse_element_count(scene, max_edge, "at least " + to_text(area_total / largest_element_area),
+                         limit);
   }
   std::size_t count = 0;
   double area_counted = 0.0;
@@ -181,11 +205,11 @@ std::size_t count_elements(const Scene& scene, double max_edge, std::vector<SubT
     const bool within_limit =
         bisect(triangle.whole, max_edge, stack, [&](const SubTriangle& piece) {
           area_counted += area * share_of_source(piece);
-          return ++count <= element_count_limit;
+          return ++count <= limit.count;
         });
     if (!within_limit) {
-      refuse_element_count(scene, max_edge,
-                           "about " + to_text(count * (area_total / area_counted)));
+      refuse_element_count(scene, max_edge, "about " + to_text(count * (area_total / area_counted)),
+                           limit);
     }
   }
   return count;
@@ -221,6 +245,18 @@ void use_elements_as_patches(ElementMesh& mesh) {
   mesh.patch_max_edge = mesh.max_edge;
 }
 
+std::uint64_t physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page_size = sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page_size <= 0) return 0;
+  return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page_size);
+}
+
+std::size_t element_count_limit(std::uint64_t memory_bytes) {
+  return static_cast<std::size_t>(
+      std::min<std::uint64_t>(memory_bytes / kBytesPerElement, fixed_element_limit));
+}
+
 double default_max_edge(const Scene& scene) {
   return scene.bounds().diagonal() / 16.0;
 }
@@ -238,7 +274,7 @@ ElementMesh mesh_scene(const Scene& scene, const MeshingOptions& options) {
 
   std::vector<SubTriangle> stack;
   ElementAppender appender(scene, mesh, options.crease_angle_degrees,
-                           count_elements(scene, mesh.max_edge, stack));
+                           count_elements(scene, mesh.max_edge, element_limit(options), stack));
   const double patch_bound = options.patch_max_edge > 0.0
                                  ? options.patch_max_edge
                                  : std::max(options.patch_edge_ratio, 0.0) * mesh.max_edge;

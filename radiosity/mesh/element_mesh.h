@@ -25,6 +25,9 @@ struct MeshingOptions {
   // Two-level meshes: gather neighbouring scene triangles smaller than a patch into one patch
   // (patch_gathering.h), so that a dense mesh does not cost one hemicube per triangle.
   bool gather_patches = true;
+  // The memory the elements may take, in bytes, against element_count_limit(); 0 for three
+  // quarters of this machine's physical memory.
+  std::uint64_t memory_bytes = 0;
 };
 
 struct ElementMesh {
@@ -79,6 +82,17 @@ struct ElementMesh {
     return !patch_gathered.empty() && patch_gathered[patch] != 0;
   }
 };
+
+// What one element costs through a bake (the mesh, the solver's arrays, the form factors'
+// buffers), as measured on dense bakes; the element cap follows from it.
+inline constexpr std::uint64_t kBytesPerElement = 1100;
+
+// Physical memory from sysconf, in bytes; 0 where the system does not say.
+std::uint64_t physical_memory_bytes();
+
+// The most elements mesh_scene makes: what `memory_bytes` holds at kBytesPerElement, and never
+// more than 20 million (the solver's time budget and its 32-bit ids).
+std::size_t element_count_limit(std::uint64_t memory_bytes);
 
 // 1/16 of the scene's bounding-box diagonal.
 double default_max_edge(const Scene& scene);

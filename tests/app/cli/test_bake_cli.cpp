@@ -152,6 +152,23 @@ TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
   }
 }
 
+// A --max-edge that would make more elements than the machine's memory holds (about 4.4e8 in
+// the Cornell box at 0.1) is refused before meshing in one line naming the flag and the count.
+TEST(BakeCli, ElementCountPastTheMemoryCapIsRefusedBeforeMeshing) {
+  const fs::path png = scratch_png("element-cap");
+  const auto result = run_command(kBake + " " + (kAssets / "cornell_box.gltf").string() +
+                                  " --max-edge 0.1 --out-png " + png.string());
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_EQ(count_lines(result.err), 1) << result.err;
+  EXPECT_NE(result.err.find("--max-edge 0.1 would make at least 4.4"), std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("e+08 elements, past the limit of "), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("use a larger --max-edge (the default for this scene is 60)"),
+            std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(png));
+}
+
 // A value out of range is refused with the range of the type it is stored in, in short form.
 TEST(BakeCli, OutOfRangeValuesNameTheRangeInShortForm) {
   const std::string bake =

@@ -140,6 +140,39 @@ std::size_t unique_positions(const ElementMesh& mesh) {
   return seen.size();
 }
 
+// The element cap follows the memory: kBytesPerElement bytes an element, and never past 20
+// million. A mesh of exactly the cap is made; one element more is refused before meshing, in
+// one line naming --max-edge, the count it would make and the memory.
+TEST(MeshingLimit, ElementCapFollowsTheMemory) {
+  EXPECT_EQ(element_count_limit(5 * kBytesPerElement + kBytesPerElement - 1), 5u);
+  EXPECT_EQ(element_count_limit(std::uint64_t{1} << 50), 20'000'000u);
+  EXPECT_GT(physical_memory_bytes(), std::uint64_t{1} << 28);
+
+  const Scene scene = cube();
+  MeshingOptions options;
+  options.max_edge = 0.1;
+  options.gather_patches = false;
+  const std::size_t count = mesh_scene(scene, options).element_count();
+  ASSERT_GT(count, 1000u);
+  options.memory_bytes = count * kBytesPerElement;
+  EXPECT_EQ(mesh_scene(scene, options).element_count(), count);
+
+  options.memory_bytes = (count - 1) * kBytesPerElement;
+  try {
+    mesh_scene(scene, options);
+    ADD_FAILURE() << "a mesh past the cap was made";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_NE(message.find("--max-edge 0.1 would make about "), std::string::npos) << message;
+    EXPECT_NE(message.find("elements, past the limit of " + std::to_string(count - 1) + " for "),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("GiB of memory at about 1100 bytes an element"), std::string::npos)
+        << message;
+  }
+}
+
 TEST(Meshing, DefaultMaxEdgeIsASixteenthOfTheBoundingBoxDiagonal) {
   Scene scene = scene_with_materials(1);
   add_triangle(scene, {1, 1, 1}, {3, 1, 1}, {3, 4, 7});  // a 2 x 3 x 6 box, diagonal 7
