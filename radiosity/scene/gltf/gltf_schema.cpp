@@ -149,23 +149,52 @@ void check_asset(const SchemaCheck& check, const json& root, const GltfFile& fil
   }
 }
 
+// Builds the tree as nlohmann's own DOM parser does, less the strings of "uri" members (a
+// buffer's or an image's, the bulk of a file with embedded data, and nothing to check), so that
+// the tree holds the structure only. nlohmann's parser callback could drop them too, but it
+// looks each dropped value up among all its siblings: quadratic in a file of many nodes.
+class StructureParser {
+ public:
+  explicit StructureParser(json& root) : dom_(root, false) {}
+
+  bool null() { return dom_.null(); }
+  bool boolean(bool value) { return dom_.boolean(value); }
+  bool number_integer(json::number_integer_t value) { return dom_.number_integer(value); }
+  bool number_unsigned(json::number_unsigned_t value) { return dom_.number_unsigned(value); }
+  bool number_float(json::number_float_t value, const json::string_t& text) {
+    return dom_.number_float(value, text);
+  }
+  bool string(json::string_t& value) {
+    if (in_uri_) json::string_t().swap(value);
+    in_uri_ = false;
+    return dom_.string(value);
+  }
+  bool binary(json::binary_t& value) { return dom_.binary(value); }
+  bool start_object(std::size_t size) { return in_uri_ = false, dom_.start_object(size); }
+  bool key(json::string_t& name) {
+    in_uri_ = name == "uri";
+    return dom_.key(name);
+  }
+  bool end_object() { return dom_.end_object(); }
+  bool start_array(std::size_t size) { return in_uri_ = false, dom_.start_array(size); }
+  bool end_array() { return dom_.end_array(); }
+  template <typename Exception>
+  bool parse_error(std::size_t position, const std::string& token, const Exception& error) {
+    return dom_.parse_error(position, token, error);
+  }
+
+ private:
+  nlohmann::detail::json_sax_dom_parser<json> dom_;
+  bool in_uri_ = false;
+};
+
 }  // namespace
 
 void check_schema(const GltfFile& file, std::string_view text) {
-  // Buffers' and images' URIs are the bulk of an embedded file and need no check: drop them as
-  // they are parsed, so that the tree holds the structure only.
-  bool in_uri = false;
-  const json::parser_callback_t drop_uris = [&in_uri](int, json::parse_event_t event, json& value) {
-    if (event == json::parse_event_t::key) {
-      in_uri = value == "uri";
-    } else if (event == json::parse_event_t::value && in_uri) {
-      in_uri = false;
-      return false;
-    }
-    return true;
-  };
-  const json root = json::parse(text.begin(), text.end(), drop_uris, false);
-  if (!root.is_object()) return;  // tinygltf names the syntax error
+  json root;
+  StructureParser parser(root);
+  if (!json::sax_parse(text.begin(), text.end(), &parser)) return;  // tinygltf names the error
+  if (!root.is_object()) return;
   const SchemaCheck check(file);
   check_asset(check, root, file);
   check.index(root, "scene", "");
