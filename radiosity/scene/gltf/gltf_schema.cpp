@@ -149,51 +149,39 @@ void check_asset(const SchemaCheck& check, const json& root, const GltfFile& fil
   }
 }
 
-// Builds the tree as nlohmann's own DOM parser does, less the strings of "uri" members (a
-// buffer's or an image's, the bulk of a file with embedded data, and nothing to check), so that
-// the tree holds the structure only. nlohmann's parser callback could drop them too, but it
-// looks each dropped value up among all its siblings: quadratic in a file of many nodes.
-class StructureParser {
- public:
-  explicit StructureParser(json& root) : dom_(root, false) {}
-
-  bool null() { return dom_.null(); }
-  bool boolean(bool value) { return dom_.boolean(value); }
-  bool number_integer(json::number_integer_t value) { return dom_.number_integer(value); }
-  bool number_unsigned(json::number_unsigned_t value) { return dom_.number_unsigned(value); }
-  bool number_float(json::number_float_t value, const json::string_t& text) {
-    return dom_.number_float(value, text);
+// The JSON with the contents of every string longer than 256 bytes left out (each becomes ""):
+// no field checked here is a long string, and the long ones (base64 buffers and images, the bulk
+// of a file with embedded data) would cost the parse far more than the structure does. Found
+// with memchr, as gltf_images.cpp finds image URIs; JSON that is not valid stays invalid.
+std::string without_long_strings(std::string_view text) {
+  constexpr std::size_t kLongest = 256;
+  std::string kept;
+  std::size_t from = 0;
+  for (std::size_t open = text.find('"'); open != std::string_view::npos;
+       open = text.find('"', from)) {
+    std::size_t close = open;
+    for (;;) {
+      close = text.find('"', close + 1);
+      if (close == std::string_view::npos) break;
+      std::size_t backslashes = 0;
+      while (text[close - 1 - backslashes] == '\\') ++backslashes;
+      if (backslashes % 2 == 0) break;
+    }
+    if (close == std::string_view::npos) break;
+    if (close - open - 1 > kLongest) {
+      kept.append(text.substr(from, open - from)).append("\"\"");
+    } else {
+      kept.append(text.substr(from, close + 1 - from));
+    }
+    from = close + 1;
   }
-  bool string(json::string_t& value) {
-    if (in_uri_) json::string_t().swap(value);
-    in_uri_ = false;
-    return dom_.string(value);
-  }
-  bool binary(json::binary_t& value) { return dom_.binary(value); }
-  bool start_object(std::size_t size) { return in_uri_ = false, dom_.start_object(size); }
-  bool key(json::string_t& name) {
-    in_uri_ = name == "uri";
-    return dom_.key(name);
-  }
-  bool end_object() { return dom_.end_object(); }
-  bool start_array(std::size_t size) { return in_uri_ = false, dom_.start_array(size); }
-  bool end_array() { return dom_.end_array(); }
-  template <typename Exception>
-  bool parse_error(std::size_t position, const std::string& token, const Exception& error) {
-    return dom_.parse_error(position, token, error);
-  }
-
- private:
-  nlohmann::detail::json_sax_dom_parser<json> dom_;
-  bool in_uri_ = false;
-};
+  return kept.append(text.substr(from));
+}
 
 }  // namespace
 
 void check_schema(const GltfFile& file, std::string_view text) {
-  json root;
-  StructureParser parser(root);
-  if (!json::sax_parse(text.begin(), text.end(), &parser)) return;  // tinygltf names the error
+  const json root = json::parse(without_long_strings(text), nullptr, false);
   if (!root.is_object()) return;
   const SchemaCheck check(file);
   check_asset(check, root, file);

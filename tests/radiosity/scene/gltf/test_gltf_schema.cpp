@@ -53,6 +53,26 @@ TEST(GltfSchema, TheUneditedRoomLoads) {
   EXPECT_EQ(load_gltf(edited_room("unedited", [](nlohmann::json&) {})).triangle_count(), 4u);
 }
 
+// Long strings (a 4 KB base64 buffer here) are left out of the check's parse; names with escaped
+// quotes and backslashes around them do not lose it its place.
+TEST(GltfSchema, LongStringsAndEscapesAroundThemKeepTheCheckInPlace) {
+  const auto add_long_buffer = [](nlohmann::json& root) {
+    root["buffers"].push_back(
+        {{"byteLength", 3072},
+         {"uri", "data:application/octet-stream;base64," + std::string(4096, 'A')},
+         {"name", "a \"quoted\\\" name\\"}});
+    root["nodes"][0]["name"] = std::string(300, '"');
+  };
+  EXPECT_EQ(load_gltf(edited_room("long-strings", add_long_buffer)).triangle_count(), 4u);
+  expect_refused(
+      "long-strings-then-mesh-string",
+      [&](nlohmann::json& root) {
+        add_long_buffer(root);
+        root["nodes"][1]["mesh"] = "0";
+      },
+      "nodes[1].mesh must be an index, got a string");
+}
+
 TEST(GltfSchema, MeshIndexGivenAsAStringIsRefused) {
   expect_refused(
       "mesh-string", [](nlohmann::json& root) { root["nodes"][1]["mesh"] = "0"; },
