@@ -152,6 +152,27 @@ TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
   }
 }
 
+// A field of the wrong JSON type, which tinygltf would read as absent (here the room's mesh, so
+// the bake would light only the lamp), ends the bake with exit 1 and one line naming its path.
+TEST(BakeCli, FieldOfTheWrongTypeIsRefusedByPath) {
+  const fs::path dir = rad::test::scratch_directory("bake-cli-schema");
+  std::string text = rad::test::read_text(kData / "small_room_embedded.gltf");
+  const std::size_t mesh = text.find("\"mesh\": 0");
+  ASSERT_NE(mesh, std::string::npos);
+  text.replace(mesh, 10, "\"mesh\": \"0\"");
+  std::ofstream(dir / "mesh_string.gltf") << text;
+  const fs::path png = scratch_png("mesh-string");
+  const auto result =
+      run_command(kBake + " " + (dir / "mesh_string.gltf").string() + " --out-png " + png.string());
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_EQ(count_lines(result.err), 1) << result.err;
+  EXPECT_NE(result.err.find("mesh_string.gltf: nodes[1].mesh must be an index, got a string; "
+                            "fix the file or re-export it"),
+            std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(png));
+}
+
 // A --max-edge that would make more elements than the machine's memory holds (about 4.4e8 in
 // the Cornell box at 0.1) is refused before meshing in one line naming the flag and the count.
 TEST(BakeCli, ElementCountPastTheMemoryCapIsRefusedBeforeMeshing) {
