@@ -152,6 +152,44 @@ TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
   }
 }
 
+// A field of the wrong JSON type, which tinygltf would read as absent (here the room's mesh, so
+// the bake would light only the lamp), ends the bake with exit 1 and one line naming its path.
+TEST(BakeCli, FieldOfTheWrongTypeIsRefusedByPath) {
+  const fs::path dir = rad::test::scratch_directory("bake-cli-schema");
+  std::string text = rad::test::read_text(kData / "small_room_embedded.gltf");
+  const std::size_t mesh = text.find("\"mesh\": 0");
+  ASSERT_NE(mesh, std::string::npos);
+  text.replace(mesh, 10, "\"mesh\": \"0\"");
+  std::ofstream(dir / "mesh_string.gltf") << text;
+  const fs::path png = scratch_png("mesh-string");
+  const auto result =
+      run_command(kBake + " " + (dir / "mesh_string.gltf").string() + " --out-png " + png.string());
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_EQ(count_lines(result.err), 1) << result.err;
+  EXPECT_NE(result.err.find("mesh_string.gltf: nodes[1].mesh must be an index, got a string; "
+                            "fix the file or re-export it"),
+            std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(png));
+}
+
+// A --max-edge that would make more elements than the machine's memory holds (about 4.4e8 in
+// the Cornell box at 0.1) is refused before meshing in one line naming the flag and the count.
+TEST(BakeCli, ElementCountPastTheMemoryCapIsRefusedBeforeMeshing) {
+  const fs::path png = scratch_png("element-cap");
+  const auto result = run_command(kBake + " " + (kAssets / "cornell_box.gltf").string() +
+                                  " --max-edge 0.1 --out-png " + png.string());
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_EQ(count_lines(result.err), 1) << result.err;
+  EXPECT_NE(result.err.find("--max-edge 0.1 would make at least 4.4"), std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("e+08 elements, past the limit of "), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("use a larger --max-edge (the default for this scene is 60)"),
+            std::string::npos)
+      << result.err;
+  EXPECT_FALSE(fs::exists(png));
+}
+
 // A value out of range is refused with the range of the type it is stored in, in short form.
 TEST(BakeCli, OutOfRangeValuesNameTheRangeInShortForm) {
   const std::string bake =
