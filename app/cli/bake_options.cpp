@@ -1,7 +1,12 @@
 #include "app/cli/bake_options.h"
 
+#include <filesystem>
+#include <iterator>
 #include <limits>
+#include <string>
 #include <string_view>
+#include <system_error>
+#include <utility>
 
 namespace rad::app {
 namespace {
@@ -28,10 +33,14 @@ glm::dvec3 parse_color(std::string_view flag, std::string_view text) {
 
 // At least one output, and at most one of them on standard output.
 void check_outputs(const BakeOptions& options) {
+  const std::pair<const char*, const std::filesystem::path*> outputs[] = {
+      {"--out-png", &options.out_png},
+      {"--out-gltf", &options.out_gltf},
+      {"--out-elements", &options.out_elements},
+      {"--log", &options.log}};
   int given = 0;
   int on_stdout = 0;
-  for (const auto* output :
-       {&options.out_png, &options.out_gltf, &options.out_elements, &options.log}) {
+  for (const auto& [flag, output] : outputs) {
     given += !output->empty();
     on_stdout += *output == "-";
   }
@@ -39,6 +48,21 @@ void check_outputs(const BakeOptions& options) {
     throw UsageError("nothing to write: give --out-png, --out-gltf, --out-elements or --log");
   }
   if (on_stdout > 1) throw UsageError("only one output can go to standard output (-)");
+  // Two outputs into one file would leave only the last one written (links and `..` included).
+  for (std::size_t i = 0; i < std::size(outputs); ++i) {
+    for (std::size_t j = i + 1; j < std::size(outputs); ++j) {
+      const std::filesystem::path& a = *outputs[i].second;
+      const std::filesystem::path& b = *outputs[j].second;
+      if (a.empty() || b.empty() || a == "-" || b == "-") continue;
+      std::error_code error_a, error_b;
+      if (std::filesystem::weakly_canonical(a, error_a) ==
+              std::filesystem::weakly_canonical(b, error_b) &&
+          !error_a && !error_b) {
+        throw UsageError(std::string(outputs[i].first) + " and " + outputs[j].first +
+                         " name the same file, " + a.string() + "; give each its own");
+      }
+    }
+  }
 }
 
 }  // namespace

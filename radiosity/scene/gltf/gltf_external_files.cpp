@@ -1,5 +1,6 @@
 #include "radiosity/scene/gltf/gltf_external_files.h"
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <system_error>
@@ -24,6 +25,7 @@ ExternalFiles::ExternalFiles(const std::filesystem::path& scene_file, bool anywh
   std::error_code error;
   const std::filesystem::path parent = scene_file.parent_path();
   folder_ = std::filesystem::weakly_canonical(parent.empty() ? "." : parent, error);
+  base_ = parent.string();
 }
 
 tinygltf::FsCallbacks ExternalFiles::callbacks() {
@@ -34,7 +36,30 @@ tinygltf::FsCallbacks ExternalFiles::callbacks() {
 std::optional<std::filesystem::path> ExternalFiles::allowed(const std::string& path) {
   // tinygltf tries the scene's folder joined with the (percent-decoded) URI, then the current
   // directory: only the first is the scene's.
-  const std::filesystem::path candidate(path);
+  std::filesystem::path candidate(path);
+  std::string_view uri = path;
+  if (!base_.empty() && uri.size() > base_.size() && uri.starts_with(base_) &&
+      uri[base_.size()] == '/') {
+    uri.remove_prefix(base_.size() + 1);
+  }
+  if (uri.starts_with("file:")) {
+    // file:///an/absolute/path (file:/path, file://localhost/path): a path anywhere, which
+    // glTF's relative URIs are not; read only when allowed.
+    if (!anywhere_) {
+      if (refusal_.empty()) {
+        refusal_ = "names the file URI " + std::string(uri) +
+                   ", which is not read (glTF's URIs are relative to the file; "
+                   "--allow-outside-files reads it anyway)";
+      }
+      return std::nullopt;
+    }
+    std::string_view local = uri.substr(5);
+    if (local.starts_with("//")) {
+      local.remove_prefix(2);
+      local.remove_prefix(std::min(local.find('/'), local.size()));  // the host, if any
+    }
+    candidate = std::filesystem::path(std::string(local));
+  }
   std::error_code error;
   const std::filesystem::path resolved = std::filesystem::weakly_canonical(candidate, error);
   if (error) return std::nullopt;

@@ -190,6 +190,24 @@ TEST(BakeCli, ElementCountPastTheMemoryCapIsRefusedBeforeMeshing) {
   EXPECT_FALSE(fs::exists(png));
 }
 
+// Two outputs into one file would keep only the last one written: refused before any work,
+// spelled the same or not, and nothing is written.
+TEST(BakeCli, TwoOutputsIntoOneFileAreRefused) {
+  const fs::path png = scratch_png("same");
+  fs::remove(png);
+  const std::string bake =
+      kBake + " " + (kAssets / "cornell_box.gltf").string() + " --out-png " + png.string();
+  for (const std::string& second :
+       {" --out-elements " + png.string(),
+        " --log " + (png.parent_path() / "." / png.filename()).string()}) {
+    const auto result = run_command(bake + second);
+    EXPECT_EQ(result.exit_code, 2) << second << ": " << result.err;
+    EXPECT_NE(result.err.find("name the same file"), std::string::npos) << result.err;
+    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+    EXPECT_FALSE(fs::exists(png));
+  }
+}
+
 // A value out of range is refused with the range of the type it is stored in, in short form.
 TEST(BakeCli, OutOfRangeValuesNameTheRangeInShortForm) {
   const std::string bake =

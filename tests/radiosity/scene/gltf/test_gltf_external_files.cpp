@@ -83,6 +83,18 @@ TEST_F(ExternalFiles, EscapesFromTheFolderAreRefusedNamingTheFlag) {
             std::string::npos);
 }
 
+TEST_F(ExternalFiles, FileUrisAreRefusedNamingTheFlagAndReadOnlyWithIt) {
+  const std::string outside = (root_ / "outside.bin").string();
+  for (const std::string& uri :
+       {"file://" + outside, "file:" + outside, "file://localhost" + outside}) {
+    const std::string message = refusal(room_with_buffer(scene_, uri));
+    EXPECT_NE(message.find("file URI"), std::string::npos) << uri << ": " << message;
+    EXPECT_NE(message.find("--allow-outside-files"), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line";
+    EXPECT_EQ(refusal(room_with_buffer(scene_, uri), /*anywhere=*/true), "") << uri;
+  }
+}
+
 TEST_F(ExternalFiles, AnAbsoluteUriIsRelativeToTheScene) {
   // tinygltf joins it to the scene's folder: /outside.bin is scene/outside.bin, which is absent.
   const std::string message = refusal(room_with_buffer(scene_, (root_ / "outside.bin").string()));
