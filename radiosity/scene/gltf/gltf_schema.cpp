@@ -4,6 +4,7 @@
 // "absent", so a broken file would load with parts silently missing.
 
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 
@@ -86,6 +87,51 @@ class SchemaCheck {
         refuse(join(path, key) + "[" + std::to_string(k) + "]",
                "must be a number, got " + type_of((*list)[k]));
       }
+    }
+  }
+
+  // A whole number of at least `least`.
+  void integer(const json& parent, const char* key, const std::string& path,
+               std::int64_t least) const {
+    const auto found = parent.find(key);
+    if (found == parent.end()) return;
+    if (!found->is_number_integer()) {
+      refuse(join(path, key), "must be a whole number, got " + type_of(*found));
+    }
+    if (found->get<std::int64_t>() < least) {
+      refuse(join(path, key),
+             "must be at least " + std::to_string(least) + ", got " + found->dump());
+    }
+  }
+
+  void string(const json& parent, const char* key, const std::string& path) const {
+    const auto found = parent.find(key);
+    if (found != parent.end() && !found->is_string()) {
+      refuse(join(path, key), "must be a string, got " + type_of(*found));
+    }
+  }
+
+  // A string that is one of `allowed`.
+  void one_of(const json& parent, const char* key, const std::string& path,
+              std::initializer_list<std::string_view> allowed) const {
+    const auto found = parent.find(key);
+    if (found == parent.end()) return;
+    string(parent, key, path);
+    const std::string value = found->get<std::string>();
+    for (std::string_view name : allowed) {
+      if (value == name) return;
+    }
+    std::string names;
+    for (std::string_view name : allowed) {
+      names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    refuse(join(path, key), "must be one of " + names + ", got \"" + value + "\"");
+  }
+
+  void boolean(const json& parent, const char* key, const std::string& path) const {
+    const auto found = parent.find(key);
+    if (found != parent.end() && !found->is_boolean()) {
+      refuse(join(path, key), "must be true or false, got " + type_of(*found));
     }
   }
 
@@ -231,6 +277,15 @@ void check_schema(const GltfFile& file, std::string_view text) {
     }
     check.numbers(material, "emissiveFactor", path, 3);
     check.number(material, "alphaCutoff", path);
+    check.one_of(material, "alphaMode", path, {"OPAQUE", "MASK", "BLEND"});
+    check.boolean(material, "doubleSided", path);
+    if (const json* extensions = check.object(material, "extensions", path)) {
+      if (const json* strength =
+              check.object(*extensions, "KHR_materials_emissive_strength", path + ".extensions")) {
+        check.number(*strength, "emissiveStrength",
+                     path + ".extensions.KHR_materials_emissive_strength");
+      }
+    }
     for (const char* key : {"emissiveTexture", "normalTexture", "occlusionTexture"}) {
       check.texture_reference(material, key, path);
     }
@@ -239,11 +294,65 @@ void check_schema(const GltfFile& file, std::string_view text) {
     check.index(texture, "source", path);
     check.index(texture, "sampler", path);
   });
+  check.each(root, "samplers", [&](const json& sampler, const std::string& path) {
+    for (const char* key : {"magFilter", "minFilter", "wrapS", "wrapT"}) {
+      check.integer(sampler, key, path, 0);
+    }
+  });
+  check.each(root, "images", [&](const json& image, const std::string& path) {
+    check.string(image, "uri", path);
+    check.string(image, "mimeType", path);
+    check.index(image, "bufferView", path);
+  });
   check.each(root, "accessors", [&](const json& accessor, const std::string& path) {
     check.index(accessor, "bufferView", path);
+    check.integer(accessor, "byteOffset", path, 0);
+    check.integer(accessor, "componentType", path, 0);
+    check.integer(accessor, "count", path, 1);
+    check.one_of(accessor, "type", path,
+                 {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"});
+    check.boolean(accessor, "normalized", path);
+    check.numbers(accessor, "min", path, 0);
+    check.numbers(accessor, "max", path, 0);
   });
-  check.each(root, "bufferViews",
-             [&](const json& view, const std::string& path) { check.index(view, "buffer", path); });
+  check.each(root, "bufferViews", [&](const json& view, const std::string& path) {
+    check.index(view, "buffer", path);
+    check.integer(view, "byteOffset", path, 0);
+    check.integer(view, "byteLength", path, 1);
+    check.integer(view, "byteStride", path, 4);
+  });
+  check.each(root, "buffers", [&](const json& buffer, const std::string& path) {
+    check.string(buffer, "uri", path);
+    check.integer(buffer, "byteLength", path, 1);
+  });
+  check.each(root, "cameras", [&](const json& camera, const std::string& path) {
+    check.one_of(camera, "type", path, {"perspective", "orthographic"});
+    if (const json* lens = check.object(camera, "perspective", path)) {
+      for (const char* key : {"yfov", "znear", "zfar", "aspectRatio"}) {
+        check.number(*lens, key, path + ".perspective");
+      }
+    }
+    if (const json* lens = check.object(camera, "orthographic", path)) {
+      for (const char* key : {"xmag", "ymag", "znear", "zfar"}) {
+        check.number(*lens, key, path + ".orthographic");
+      }
+    }
+  });
+  if (const json* extensions = check.object(root, "extensions", "")) {
+    if (const json* punctual = check.object(*extensions, "KHR_lights_punctual", "extensions")) {
+      check.each(*punctual, "lights", [&](const json& light, const std::string& path) {
+        const std::string where = "extensions.KHR_lights_punctual." + path;
+        check.one_of(light, "type", where, {"directional", "point", "spot"});
+        check.numbers(light, "color", where, 3);
+        check.number(light, "intensity", where);
+        check.number(light, "range", where);
+        if (const json* spot = check.object(light, "spot", where)) {
+          check.number(*spot, "innerConeAngle", where + ".spot");
+          check.number(*spot, "outerConeAngle", where + ".spot");
+        }
+      });
+    }
+  }
 }
 
 }  // namespace rad::gltf

@@ -8,6 +8,7 @@
 #include <functional>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -117,6 +118,48 @@ TEST(GltfSchema, NegativeIndicesAreRefused) {
   expect_refused(
       "scene-node-negative", [](nlohmann::json& root) { root["scenes"][0]["nodes"][0] = -3; },
       "scenes[0].nodes[0] must be an index from 0, got -3");
+}
+
+// The rest of what the loader reads: materials' modes and flags, accessors, buffer views,
+// samplers, cameras and lights, each of the type and least value the schema gives it.
+TEST(GltfSchema, EveryObjectTheLoaderReadsIsChecked) {
+  using json = nlohmann::json;
+  const std::vector<std::pair<std::function<void(json&)>, std::string>> cases = {
+      {[](json& root) { root["materials"][0]["alphaMode"] = "TRANSPARENT"; },
+       "materials[0].alphaMode must be one of OPAQUE, MASK, BLEND, got \"TRANSPARENT\""},
+      {[](json& root) { root["materials"][0]["doubleSided"] = "yes"; },
+       "materials[0].doubleSided must be true or false, got a string"},
+      {[](json& root) {
+         root["materials"][0]["extensions"]["KHR_materials_emissive_strength"]["emissiveStrength"] =
+             "5";
+       },
+       "materials[0].extensions.KHR_materials_emissive_strength.emissiveStrength must be a "
+       "number"},
+      {[](json& root) { root["accessors"][0]["count"] = 0; },
+       "accessors[0].count must be at least 1, got 0"},
+      {[](json& root) { root["accessors"][0]["type"] = "VEC5"; },
+       "accessors[0].type must be one of SCALAR"},
+      {[](json& root) { root["bufferViews"][0]["byteStride"] = 2; },
+       "bufferViews[0].byteStride must be at least 4, got 2"},
+      {[](json& root) { root["buffers"][0]["byteLength"] = "many"; },
+       "buffers[0].byteLength must be a whole number, got a string"},
+      {[](json& root) {
+         root["samplers"] = json::array({{{"wrapS", "repeat"}}});
+       },
+       "samplers[0].wrapS must be a whole number, got a string"},
+      {[](json& root) { root["cameras"][0]["type"] = "fisheye"; },
+       "cameras[0].type must be one of perspective, orthographic"},
+      {[](json& root) { root["cameras"][0]["perspective"]["yfov"] = "wide"; },
+       "cameras[0].perspective.yfov must be a number, got a string"},
+      {[](json& root) {
+         root["extensions"]["KHR_lights_punctual"]["lights"] =
+             json::array({{{"type", "point"}, {"intensity", "bright"}}});
+       },
+       "extensions.KHR_lights_punctual.lights[0].intensity must be a number, got a string"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    expect_refused("object-" + std::to_string(k), cases[k].first, cases[k].second);
+  }
 }
 
 TEST(GltfSchema, AssetVersionOtherThanTwoIsRefused) {
