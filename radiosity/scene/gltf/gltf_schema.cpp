@@ -1,12 +1,15 @@
 // The types and ranges the glTF 2.0 schema gives the fields this loader reads, checked on the
-// raw JSON. tinygltf leaves a field of the wrong type at its default without a word (`"mesh":
-// "0"` reads as no mesh, `"baseColorFactor": "red"` as white) and takes a negative index for
-// "absent", so a broken file would load with parts silently missing.
+// raw JSON in one pass that lists every problem it finds in its refusal. tinygltf leaves a field of
+// the wrong type at its default without a word (`"mesh": "0"` reads as no mesh, `"baseColorFactor":
+// "red"` as white) and takes a negative index for "absent", so a broken file would load with parts
+// silently missing.
 
+#include <algorithm>
 #include <cstdint>
 #include <initializer_list>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -46,8 +49,24 @@ class SchemaCheck {
  public:
   explicit SchemaCheck(const GltfFile& file) : file_(file) {}
 
+  // Notes a problem; the check goes on past it, and done() refuses with all of them.
   void refuse(const std::string& path, const std::string& problem) const {
-    file_.refuse(path + " " + problem + "; fix the file or re-export it");
+    problems_.push_back(path + " " + problem);
+  }
+
+  // Refuses the file in one line listing its problems (the first kListed of them), if any.
+  void done() const {
+    if (problems_.empty()) return;
+    constexpr std::size_t kListed = 8;
+    std::string line =
+        problems_.size() == 1 ? std::string() : std::to_string(problems_.size()) + " problems: ";
+    for (std::size_t k = 0; k < std::min(problems_.size(), kListed); ++k) {
+      line += (k ? "; " : "") + problems_[k];
+    }
+    if (problems_.size() > kListed) {
+      line += "; and " + std::to_string(problems_.size() - kListed) + " more";
+    }
+    file_.refuse(line + "; fix the file or re-export it");
   }
 
   // An index into another array: a whole number from 0 (the schema's minimum).
@@ -55,8 +74,9 @@ class SchemaCheck {
     const auto found = parent.find(key);
     if (found == parent.end()) return;
     const std::string where = join(path, key);
-    if (!found->is_number_integer()) refuse(where, "must be an index, got " + type_of(*found));
-    if (found->get<std::int64_t>() < 0) {
+    if (!found->is_number_integer()) {
+      refuse(where, "must be an index, got " + type_of(*found));
+    } else if (found->get<std::int64_t>() < 0) {
       refuse(where, "must be an index from 0, got " + found->dump());
     }
   }
@@ -67,9 +87,11 @@ class SchemaCheck {
     for (std::size_t k = 0; k < list->size(); ++k) {
       const json& item = (*list)[k];
       const std::string where = join(path, key) + "[" + std::to_string(k) + "]";
-      if (!item.is_number_integer()) refuse(where, "must be an index, got " + type_of(item));
-      if (item.get<std::int64_t>() < 0)
+      if (!item.is_number_integer()) {
+        refuse(where, "must be an index, got " + type_of(item));
+      } else if (item.get<std::int64_t>() < 0) {
         refuse(where, "must be an index from 0, got " + item.dump());
+      }
     }
   }
 
@@ -97,8 +119,7 @@ class SchemaCheck {
     if (found == parent.end()) return;
     if (!found->is_number_integer()) {
       refuse(join(path, key), "must be a whole number, got " + type_of(*found));
-    }
-    if (found->get<std::int64_t>() < least) {
+    } else if (found->get<std::int64_t>() < least) {
       refuse(join(path, key),
              "must be at least " + std::to_string(least) + ", got " + found->dump());
     }
@@ -116,7 +137,10 @@ class SchemaCheck {
               std::initializer_list<std::string_view> allowed) const {
     const auto found = parent.find(key);
     if (found == parent.end()) return;
-    string(parent, key, path);
+    if (!found->is_string()) {
+      refuse(join(path, key), "must be a string, got " + type_of(*found));
+      return;
+    }
     const std::string value = found->get<std::string>();
     for (std::string_view name : allowed) {
       if (value == name) return;
@@ -146,14 +170,20 @@ class SchemaCheck {
   const json* object(const json& parent, const char* key, const std::string& path) const {
     const auto found = parent.find(key);
     if (found == parent.end()) return nullptr;
-    if (!found->is_object()) refuse(join(path, key), "must be an object, got " + type_of(*found));
+    if (!found->is_object()) {
+      refuse(join(path, key), "must be an object, got " + type_of(*found));
+      return nullptr;
+    }
     return &*found;
   }
 
   const json* array(const json& parent, const char* key, const std::string& path) const {
     const auto found = parent.find(key);
     if (found == parent.end()) return nullptr;
-    if (!found->is_array()) refuse(join(path, key), "must be an array, got " + type_of(*found));
+    if (!found->is_array()) {
+      refuse(join(path, key), "must be an array, got " + type_of(*found));
+      return nullptr;
+    }
     return &*found;
   }
 
@@ -164,7 +194,10 @@ class SchemaCheck {
     if (!list) return;
     for (std::size_t k = 0; k < list->size(); ++k) {
       const std::string path = std::string(key) + "[" + std::to_string(k) + "]";
-      if (!(*list)[k].is_object()) refuse(path, "must be an object, got " + type_of((*list)[k]));
+      if (!(*list)[k].is_object()) {
+        refuse(path, "must be an object, got " + type_of((*list)[k]));
+        continue;
+      }
       check((*list)[k], path);
     }
   }
@@ -178,14 +211,19 @@ class SchemaCheck {
 
  private:
   const GltfFile& file_;
+  mutable std::vector<std::string> problems_;
 };
 
 void check_asset(const SchemaCheck& check, const json& root, const GltfFile& file) {
   const json* asset = check.object(root, "asset", "");
-  if (!asset) file.refuse("has no asset object, which glTF 2.0 requires; re-export the file");
+  if (!asset) {
+    check.done();
+    file.refuse("has no asset object, which glTF 2.0 requires; re-export the file");
+  }
   const auto version = asset->find("version");
   if (version == asset->end() || !version->is_string()) {
     check.refuse("asset.version", "must be a string such as \"2.0\"");
+    return;
   }
   const std::string text = version->get<std::string>();
   if (text.rfind("2.", 0) != 0) {
@@ -255,7 +293,10 @@ void check_schema(const GltfFile& file, std::string_view text) {
     for (std::size_t k = 0; k < primitives->size(); ++k) {
       const json& primitive = (*primitives)[k];
       const std::string where = path + ".primitives[" + std::to_string(k) + "]";
-      if (!primitive.is_object()) check.refuse(where, "must be an object");
+      if (!primitive.is_object()) {
+        check.refuse(where, "must be an object");
+        continue;
+      }
       if (const json* attributes = check.object(primitive, "attributes", where)) {
         for (const auto& [name, value] : attributes->items()) {
           check.index(*attributes, name.c_str(), where + ".attributes");
@@ -353,6 +394,7 @@ void check_schema(const GltfFile& file, std::string_view text) {
       });
     }
   }
+  check.done();
 }
 
 }  // namespace rad::gltf

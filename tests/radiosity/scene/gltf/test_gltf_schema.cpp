@@ -162,6 +162,28 @@ TEST(GltfSchema, EveryObjectTheLoaderReadsIsChecked) {
   }
 }
 
+// One pass finds every problem, and the one line names each (the first eight of them).
+TEST(GltfSchema, EveryProblemIsNamedInTheOneLine) {
+  const std::string message = refusal(edited_room("three", [](nlohmann::json& root) {
+    root["nodes"][1]["mesh"] = "0";
+    root["materials"][0]["doubleSided"] = 1;
+    root["accessors"][0]["count"] = -4;
+  }));
+  EXPECT_NE(message.find("3 problems: "), std::string::npos) << message;
+  for (const std::string words :
+       {"nodes[1].mesh must be an index, got a string",
+        "materials[0].doubleSided must be true or false, got the number 1",
+        "accessors[0].count must be at least 1, got -4"}) {
+    EXPECT_NE(message.find(words), std::string::npos) << message;
+  }
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  const std::string many = refusal(edited_room("many", [](nlohmann::json& root) {
+    for (int k = 0; k < 12; ++k) root["nodes"].push_back({{"mesh", "x"}});
+  }));
+  EXPECT_NE(many.find("12 problems: "), std::string::npos) << many;
+  EXPECT_NE(many.find("; and 4 more; fix the file or re-export it"), std::string::npos) << many;
+}
+
 TEST(GltfSchema, AssetVersionOtherThanTwoIsRefused) {
   const std::string message = refusal(
       edited_room("version-1", [](nlohmann::json& root) { root["asset"]["version"] = "1.0"; }));
