@@ -16,9 +16,11 @@ namespace rad {
 
 namespace {
 
-// Past this the mesh no longer fits the solver's time budget (nor, much further, uint32 ids),
-// however much memory the machine has.
-constexpr std::size_t fixed_element_limit = 20'000'000;
+// Element and vertex ids are 32-bit, and the item buffers keep a few values of their own: the
+// cap never passes 2^30, however much memory the machine has. Where the system does not say
+// how much it has, 20 million elements (about 22 GB) stand in for it.
+constexpr std::size_t kIdLimit = std::size_t{1} << 30;
+constexpr std::size_t kUnknownMemoryLimit = 20'000'000;
 
 // An edge must span many units in the last place of its coordinates, or its midpoint would round
 // onto an end point and bisection would never finish: 2^-36 of the largest coordinate leaves
@@ -164,7 +166,7 @@ struct ElementLimit {
 ElementLimit element_limit(const MeshingOptions& options) {
   const std::uint64_t memory =
       options.memory_bytes != 0 ? options.memory_bytes : physical_memory_bytes() / 4 * 3;
-  return {memory != 0 ? element_count_limit(memory) : fixed_element_limit, memory};
+  return {memory != 0 ? element_count_limit(memory) : kUnknownMemoryLimit, memory};
 }
 
 std::string gibibytes(std::uint64_t bytes) {
@@ -173,7 +175,7 @@ std::string gibibytes(std::uint64_t bytes) {
 
 [[noreturn]] void refuse_element_count(const Scene& scene, double max_edge,
                                        const std::string& how_many, const ElementLimit& limit) {
-  const std::string why = limit.count < fixed_element_limit
+  const std::string why = limit.memory_bytes != 0 && limit.count < kIdLimit
                               ? " for " + gibibytes(limit.memory_bytes) + " of memory at about " +
                                     std::to_string(kBytesPerElement) + " bytes an element"
                               : "";
@@ -254,7 +256,7 @@ std::uint64_t physical_memory_bytes() {
 
 std::size_t element_count_limit(std::uint64_t memory_bytes) {
   return static_cast<std::size_t>(
-      std::min<std::uint64_t>(memory_bytes / kBytesPerElement, fixed_element_limit));
+      std::min<std::uint64_t>(memory_bytes / kBytesPerElement, kIdLimit));
 }
 
 double default_max_edge(const Scene& scene) {

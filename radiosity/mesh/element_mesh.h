@@ -91,7 +91,7 @@ inline constexpr std::uint64_t kBytesPerElement = 1100;
 std::uint64_t physical_memory_bytes();
 
 // The most elements mesh_scene makes: what `memory_bytes` holds at kBytesPerElement, and never
-// more than 20 million (the solver's time budget and its 32-bit ids).
+// more than 2^30 (its 32-bit ids).
 std::size_t element_count_limit(std::uint64_t memory_bytes);
 
 // 1/16 of the scene's bounding-box diagonal.

@@ -36,9 +36,9 @@ rad::LoadOptions fuzz_load_options() {
   return options;
 }
 
-// mesh_scene's own cap is 20M elements, far too many for a fuzzer's iterations. With the default
-// max edge (1/16 of the bounding box's diagonal) a triangle makes at most a few hundred elements,
-// so bounding the triangles bounds the mesh; larger scenes are loaded but not meshed.
+// mesh_scene's own cap follows the machine's memory, far too many for a fuzzer's iterations. With
+// the default max edge (1/16 of the bounding box's diagonal) a triangle makes at most a few hundred
+// elements, so bounding the triangles bounds the mesh; larger scenes are loaded but not meshed.
 constexpr std::size_t kMaxMeshedTriangles = 512;
 
 // The programs' meshing (app/cli/cli_parsing.cpp's meshing_options without flags): two levels,

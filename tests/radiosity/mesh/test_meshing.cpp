@@ -140,12 +140,13 @@ std::size_t unique_positions(const ElementMesh& mesh) {
   return seen.size();
 }
 
-// The element cap follows the memory: kBytesPerElement bytes an element, and never past 20
-// million. A mesh of exactly the cap is made; one element more is refused before meshing, in
+// The element cap follows the memory: kBytesPerElement bytes an element, and never past 2^30
+// (32-bit ids). A mesh of exactly the cap is made; one element more is refused before meshing, in
 // one line naming --max-edge, the count it would make and the memory.
 TEST(MeshingLimit, ElementCapFollowsTheMemory) {
   EXPECT_EQ(element_count_limit(5 * kBytesPerElement + kBytesPerElement - 1), 5u);
-  EXPECT_EQ(element_count_limit(std::uint64_t{1} << 50), 20'000'000u);
+  EXPECT_EQ(element_count_limit(std::uint64_t{1} << 50), std::size_t{1} << 30);
+  EXPECT_EQ(element_count_limit(std::uint64_t{128} << 30), (std::uint64_t{128} << 30) / 1100);
   EXPECT_GT(physical_memory_bytes(), std::uint64_t{1} << 28);
 
   const Scene scene = cube();
