@@ -130,6 +130,13 @@ double point_to_triangle_above(glm::dvec3 point, glm::dvec3 normal, const Triang
   return clipped.size() >= 3 ? point_to_polygon_form_factor(point, normal, clipped) : 0.0;
 }
 
+// The same, and 0 unless the receiver (its centroid and normal) faces the point.
+double point_to_facing_triangle(glm::dvec3 point, glm::dvec3 normal, const Triangle& to,
+                                glm::dvec3 to_centroid, glm::dvec3 to_normal) {
+  return glm::dot(to_normal, point - to_centroid) > 0.0 ? point_to_triangle_above(point, normal, to)
+                                                        : 0.0;
+}
+
 }  // namespace
 
 double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& to,
@@ -147,10 +154,7 @@ double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& 
   const glm::dvec3 receiver_centroid = mesh_.centroid[receiver];
   const glm::dvec3 receiver_normal = mesh_.normal[receiver];
   auto from_point = [&](glm::dvec3 point, glm::dvec3 normal) {
-    // Only a receiver that faces the point gets light from it.
-    return glm::dot(receiver_normal, receiver_centroid - point) < 0.0
-               ? point_to_triangle_above(point, normal, to)
-               : 0.0;
+    return point_to_facing_triangle(point, normal, to, receiver_centroid, receiver_normal);
   };
   double weighted = 0.0;
   trees_[shooter]->visit(
@@ -186,11 +190,8 @@ NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter,
   const double factor = exact_factor(shooter, to, receiver);
   // From the hemicube's eye (less its hair of lift), over the part of the receiver above the
   // shooter's plane, and only where the receiver faces it.
-  const glm::dvec3 eye = mesh_.patch_centroid[shooter];
-  double from_point = 0.0;
-  if (glm::dot(mesh_.normal[receiver], eye - mesh_.centroid[receiver]) > 0.0) {
-    from_point = point_to_triangle_above(eye, normal, to);
-  }
+  const double from_point = point_to_facing_triangle(
+      mesh_.patch_centroid[shooter], normal, to, mesh_.centroid[receiver], mesh_.normal[receiver]);
   new_pairs_.push_back({receiver, factor, from_point});
   ++exact_pairs_;
   return new_pairs_.back();

@@ -162,7 +162,6 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     for (std::size_t k = 0; k < row.receivers.size(); ++k) {
       incoming += row.factors[k] * unshot_[row.receivers[k]];
     }
-    //
     // The overshoot is at most what the channel shoots anyway: a channel left with a rounding
     // residue (a patch whose other channel owes) would otherwise shoot the whole estimate,
     // owe it back at its next shot, and then overshoot again: a two-shot cycle in which the

@@ -5,6 +5,8 @@
 #include <iterator>
 #include <system_error>
 
+#include "radiosity/scene/gltf/gltf_reading.h"
+
 namespace rad::gltf {
 
 namespace {
@@ -25,7 +27,7 @@ ExternalFiles::ExternalFiles(const std::filesystem::path& scene_file, bool anywh
   std::error_code error;
   const std::filesystem::path parent = scene_file.parent_path();
   folder_ = std::filesystem::weakly_canonical(parent.empty() ? "." : parent, error);
-  base_ = parent.string();
+  uri_prefix_ = joined(parent.string(), "");
 }
 
 tinygltf::FsCallbacks ExternalFiles::callbacks() {
@@ -38,10 +40,7 @@ std::optional<std::filesystem::path> ExternalFiles::allowed(const std::string& p
   // directory: only the first is the scene's.
   std::filesystem::path candidate(path);
   std::string_view uri = path;
-  if (!base_.empty() && uri.size() > base_.size() && uri.starts_with(base_) &&
-      uri[base_.size()] == '/') {
-    uri.remove_prefix(base_.size() + 1);
-  }
+  if (uri.starts_with(uri_prefix_)) uri.remove_prefix(uri_prefix_.size());
   if (uri.starts_with("file:")) {
     // file:///an/absolute/path (file:/path, file://localhost/path): a path anywhere, which
     // glTF's relative URIs are not; read only when allowed.

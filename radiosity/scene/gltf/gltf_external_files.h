@@ -52,7 +52,7 @@ class ExternalFiles {
   std::optional<std::filesystem::path> allowed(const std::string& path);
 
   std::filesystem::path folder_;  // the scene file's, canonical
-  std::string base_;              // the scene file's folder as tinygltf joins URIs to it
+  std::string uri_prefix_;        // what tinygltf puts before each URI: joined(its folder, "")
   bool anywhere_;
   std::string refusal_;
   std::set<std::string> deferred_;

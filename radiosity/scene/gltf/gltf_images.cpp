@@ -150,16 +150,7 @@ TopLevelUris top_level_uris(std::string_view json) {
     } else if ((c == '}' || c == ']') && !is_array.empty()) {
       is_array.pop_back();
     } else if (c == '"') {
-      // The closing quote: the next one not escaped by an odd run of backslashes (memchr-fast
-      // through a base64 buffer's megabytes).
-      std::size_t end = i;
-      for (;;) {
-        end = json.find('"', end + 1);
-        if (end == std::string_view::npos) break;
-        std::size_t backslashes = 0;
-        while (json[end - 1 - backslashes] == '\\') ++backslashes;
-        if (backslashes % 2 == 0) break;
-      }
+      const std::size_t end = json_string_end(json, i);
       if (end == std::string_view::npos) break;
       const std::string_view raw = json.substr(i + 1, end - i - 1);
       i = end;
@@ -180,13 +171,23 @@ TopLevelUris top_level_uris(std::string_view json) {
   return uris;
 }
 
-// tinygltf's JoinPath: the scene's folder, a slash unless it ends in one, the file name.
+}  // namespace
+
+std::size_t json_string_end(std::string_view json, std::size_t open) {
+  std::size_t end = open;
+  for (;;) {
+    end = json.find('"', end + 1);
+    if (end == std::string_view::npos) return end;
+    std::size_t backslashes = 0;
+    while (json[end - 1 - backslashes] == '\\') ++backslashes;
+    if (backslashes % 2 == 0) return end;
+  }
+}
+
 std::string joined(const std::string& base_dir, const std::string& file) {
   if (base_dir.empty()) return file;
   return base_dir.back() == '/' ? base_dir + file : base_dir + "/" + file;
 }
-
-}  // namespace
 
 std::set<std::string> image_file_paths(std::string_view json, const std::string& base_dir) {
   const TopLevelUris scan = top_level_uris(json);

@@ -62,6 +62,14 @@ GltfFile parse_gltf(const std::filesystem::path& path, const LoadOptions& option
 // `nodes[3].mesh must be an index, got a string`. JSON that does not parse is left to tinygltf.
 void check_schema(const GltfFile& file, std::string_view json);
 
+// The position of the quote that closes the JSON string opened by the quote at `open`: the next
+// one not escaped by an odd run of backslashes, found by memchr-fast find() through a base64
+// buffer's megabytes; npos when the text ends first.
+std::size_t json_string_end(std::string_view json, std::size_t open);
+
+// tinygltf's JoinPath: the scene's folder, a slash unless it ends in one, the file name.
+std::string joined(const std::string& base_dir, const std::string& file);
+
 // For parse_gltf: the paths tinygltf will ask for as the files of the images the JSON lists
 // (the scene's folder `base_dir` joined with each percent-decoded URI), less those a buffer also
 // names.

@@ -236,21 +236,15 @@ void check_asset(const SchemaCheck& check, const json& root, const GltfFile& fil
 // The JSON with the contents of every string longer than 256 bytes left out (each becomes ""):
 // no field checked here is a long string, and the long ones (base64 buffers and images, the bulk
 // of a file with embedded data) would cost the parse far more than the structure does. Found
-// with memchr, as gltf_images.cpp finds image URIs; JSON that is not valid stays invalid.
+// with json_string_end, as gltf_images.cpp finds image URIs; JSON that is not valid stays
+// invalid.
 std::string without_long_strings(std::string_view text) {
   constexpr std::size_t kLongest = 256;
   std::string kept;
   std::size_t from = 0;
   for (std::size_t open = text.find('"'); open != std::string_view::npos;
        open = text.find('"', from)) {
-    std::size_t close = open;
-    for (;;) {
-      close = text.find('"', close + 1);
-      if (close == std::string_view::npos) break;
-      std::size_t backslashes = 0;
-      while (text[close - 1 - backslashes] == '\\') ++backslashes;
-      if (backslashes % 2 == 0) break;
-    }
+    const std::size_t close = json_string_end(text, open);
     if (close == std::string_view::npos) break;
     if (close - open - 1 > kLongest) {
       kept.append(text.substr(from, open - from)).append("\"\"");
