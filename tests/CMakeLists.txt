@@ -104,6 +104,8 @@ radiosity_test(test_solver_worker LABEL gl SOURCES app/worker/test_solver_worker
 radiosity_test(test_cameras LABEL unit SOURCES app/viewer/test_cameras.cpp LIBS radiosity_cameras)
 radiosity_test(test_bake_framing LABEL cli SOURCES app/cli/test_bake_framing.cpp
   LIBS radiosity_output nlohmann_json::nlohmann_json NEEDS radiosity-bake)
+radiosity_test(test_worker_solve LABEL gl SOURCES app/worker/test_worker_solve.cpp
+  LIBS radiosity_worker)
 radiosity_test(test_worker_command_sequence LABEL gl
   SOURCES app/worker/test_worker_command_sequence.cpp LIBS radiosity_worker)
 radiosity_test(test_viewer_screenshot LABEL cli SOURCES app/viewer/test_viewer_screenshot.cpp

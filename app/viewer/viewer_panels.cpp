@@ -68,6 +68,13 @@ void Viewer::draw_stats_panel() {
               static_cast<unsigned long long>(s.shots),
               static_cast<unsigned long long>(s.new_hemicubes), s.hemicubes_per_second,
               static_cast<unsigned long long>(s.hemicubes));
+  if (s.sky_passes_total > 0) {
+    // The first picture came from a coarser sky; the rest of its passes run between shots.
+    const std::string label = "sky " + std::to_string(s.sky_passes_done) + " of " +
+                              std::to_string(s.sky_passes_total) + " directions";
+    ImGui::ProgressBar(static_cast<float>(s.sky_passes_done) / s.sky_passes_total,
+                       ImVec2(-1.0f, 0.0f), label.c_str());
+  }
   ImGui::Text("unshot fraction %.3e   elapsed %.2f s", s.unshot_fraction, s.seconds);
   ImGui::Text("emitted power %.4g (RGB summed)",
               s.emitted_power.x + s.emitted_power.y + s.emitted_power.z);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <exception>
 #include <future>
+#include <tuple>
 #include <type_traits>
 
 #include <sys/resource.h>
@@ -145,6 +146,11 @@ Solve* SolverWorker::solve() {
 bool SolverWorker::busy() const {
   const auto* lit = std::get_if<Lit>(&state_);
   return lit && (lit->motion == Motion::Running || lit->steps_left > 0);
+}
+
+bool SolverWorker::refining_sky() {
+  auto* lit = std::get_if<Lit>(&state_);
+  return lit && lit->motion != Motion::Paused && lit->solve->sky_passes().second > 0;
 }
 
 void SolverWorker::hold(std::unique_ptr<Solve> solve) {
@@ -361,6 +367,7 @@ void SolverWorker::publish() {
       solve->history.emplace_back(solver.shots(), solver.unshot_fraction());
       solve->history_seconds.push_back(solver.elapsed_seconds());
     }
+    std::tie(snapshot->sky_passes_done, snapshot->sky_passes_total) = solve->sky_passes();
     snapshot->history = solve->history;
     snapshot->history_seconds = solve->history_seconds;
   }
@@ -380,7 +387,7 @@ void SolverWorker::loop() {
     std::deque<std::function<void()>> commands;
     {
       std::unique_lock lock(mutex_);
-      if (!busy() && commands_.empty() && !quit_) {
+      if (!busy() && !refining_sky() && commands_.empty() && !quit_) {
         wake_.wait_for(lock, std::chrono::milliseconds(200));
       }
       if (quit_) break;
@@ -406,7 +413,24 @@ void SolverWorker::loop() {
         lit.steps_left = 0;
       }
     }
-    if (shooting || !commands.empty()) publish();
+    const bool refining = refining_sky();
+    if (refining) {
+      try {
+        // The sky first: about 0.1 s of its passes for each 0.04 s of shots, since shots made
+        // under the coarse sky are partly undone by the corrections that follow. New light in
+        // a converged solve: it shoots again.
+        auto& lit = std::get<Lit>(state_);
+        const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+        bool relit = false;
+        do {
+          relit = lit.solve->refine_sky() || relit;
+        } while (refining_sky() && std::chrono::steady_clock::now() < until);
+        if (relit && lit.motion == Motion::Converged) lit.motion = Motion::Running;
+      } catch (const std::exception& error) {
+        message_ = error.what();  // the coarser sky stays
+      }
+    }
+    if (shooting || refining || !commands.empty()) publish();
   }
   // The solve's GL objects go while the worker's context is current (~Solve takes the driver
   // lock itself: it must not be held here).

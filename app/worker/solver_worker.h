@@ -78,6 +78,10 @@ struct SolverSnapshot {
   // factors", "lights", "sky", "solving") and the fraction of the whole build done before it.
   std::string phase;
   double phase_fraction = 0.0;
+  // After the first picture of a scene under a sky by parallel passes: the passes done and in
+  // all while the rest are rendered between shots (Solve::refine_sky); 0 and 0 otherwise.
+  int sky_passes_done = 0;
+  int sky_passes_total = 0;
 };
 
 class SolverWorker {
@@ -143,6 +147,7 @@ class SolverWorker {
   void go_dark();                           // nothing lights the current solve
   Solve* solve();                           // the current one, or null
   bool busy() const;                        // lit and running, or steps asked for
+  bool refining_sky();                      // lit, not paused, and sky passes left to render
   void refuse(std::string why) { message_ = std::move(why); }
   // Reports phases (publishing a Loading snapshot each time); cancelled once an open is posted
   // after `open_ticket` (or settings after `settings_ticket`), or the worker is closing.

@@ -1,6 +1,7 @@
 #include "app/worker/worker_solve.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "radiosity/common/errors.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
@@ -92,7 +93,58 @@ Solve::~Solve() {
   solver_.reset();
   locked_rows_.reset();
   const auto lock = DriverLock::hold();
+  sky_passes_.reset();
   form_factors_.reset();
+}
+
+std::vector<double> Solve::sky_fractions_in_stages(const gl::SkyOptions& options,
+                                                   const BuildProgress& progress) {
+  std::unique_ptr<gl::SkyPasses> sky;
+  {
+    const auto lock = DriverLock::hold();
+    sky = std::make_unique<gl::SkyPasses>(*geometry_, options);
+  }
+  try {
+    while (!sky->complete()) {
+      progress.begin("sky", 0.6 + 0.3 * sky->done() / sky->total());
+      const auto lock = DriverLock::hold();
+      sky->render(kSkyPassesPerHold);
+    }
+  } catch (...) {
+    const auto lock = DriverLock::hold();  // its GL buffers go under the lock
+    sky.reset();
+    throw;
+  }
+  return sky->fractions();
+}
+
+bool Solve::refine_sky() {
+  if (!sky_passes_) return false;
+  {
+    const auto lock = DriverLock::hold();
+    sky_passes_->render(1);  // its GL buffers go with the last pass
+  }
+  if (!sky_passes_->complete()) return false;
+  // The full sky replaces the coarse one in a single correction.
+  std::vector<double> fractions = sky_passes_->fractions();
+  sky_passes_.reset();
+  bool changed = false;
+  if (sky_) {
+    std::vector<glm::dvec3> change(fractions.size());
+    for (std::size_t e = 0; e < change.size(); ++e) {
+      change[e] = *sky_ * (fractions[e] - sky_fractions_[e]);
+      irradiance_[e] += change[e];
+    }
+    solver_->add_direct_irradiance(change);
+    changed = true;
+  }
+  sky_fractions_ = std::move(fractions);
+  return changed;
+}
+
+std::pair<int, int> Solve::sky_passes() const {
+  if (sky_passes_) return {sky_passes_->done(), sky_passes_->total()};
+  return {0, 0};
 }
 
 std::uint64_t Solve::hemicubes() const {
@@ -120,10 +172,14 @@ std::vector<glm::dvec3> Solve::irradiance_under(std::optional<glm::dvec3> sky,
     locked_rows_->set_between_batches({});
   } else {
     if (sky_fractions_.empty()) {
-      // The passes are GL work outside the rows: the whole sky under one hold of the lock, as
-      // the lights' passes are.
+      // The passes are GL work outside the rows, each under the lock, as the lights' passes
+      // are. The first picture comes from a coarser sky of kCoarseSkyDirections; refine_sky()
+      // renders the full one while the solver shoots.
+      gl::SkyOptions coarse;
+      coarse.directions = kCoarseSkyDirections;
+      sky_fractions_ = sky_fractions_in_stages(coarse, progress);
       const auto lock = DriverLock::hold();
-      sky_fractions_ = gl::sky_fractions(*geometry_);
+      sky_passes_ = std::make_unique<gl::SkyPasses>(*geometry_);
     }
     gl::add_sky_fractions(*sky, sky_fractions_, irradiance);
   }

@@ -28,7 +28,9 @@
 
 namespace rad::gl {
 class HemicubeFormFactors;
-}
+class SkyPasses;
+struct SkyOptions;
+}  // namespace rad::gl
 
 namespace rad::app {
 
@@ -81,6 +83,17 @@ class Solve {
   void resurface(const SurfaceEdits& edits);
   // The solver back to its emission, the history cleared.
   void restart();
+  // A sky by parallel passes starts from a coarser sky of kCoarseSkyDirections (about 1/8 of
+  // the time) so that the first picture does not wait for the whole one; each call renders one
+  // more pass of the full sky, and the last gives the solver the difference in light
+  // (ProgressiveSolver::add_direct_irradiance). Returns whether the solver got new light.
+  bool refine_sky();
+  // (passes done, passes in all) of the full sky while it is being rendered; (0, 0) otherwise.
+  std::pair<int, int> sky_passes() const;
+  // A spherical Fibonacci set of 32: +4.7% on the open box's floor where the full sky's 256
+  // give -0.89% (BENCHMARKS.md, "The sky by parallel passes").
+  static constexpr int kCoarseSkyDirections = 32;
+  static constexpr int kSkyPassesPerHold = 4;  // between checks for cancellation
 
   const std::shared_ptr<const Scene>& scene() const { return scene_; }
   const std::shared_ptr<const ElementMesh>& geometry() const { return geometry_; }
@@ -102,6 +115,10 @@ class Solve {
   void make_solver(std::vector<glm::dvec3> irradiance);
   std::vector<glm::dvec3> irradiance_under(std::optional<glm::dvec3> sky,
                                            const BuildProgress& progress);
+  // gl::sky_fractions with these options, its passes a few at a time under the driver lock,
+  // reporting and cancellable between them.
+  std::vector<double> sky_fractions_in_stages(const gl::SkyOptions& options,
+                                              const BuildProgress& progress);
 
   std::shared_ptr<const Scene> scene_;
   std::shared_ptr<const ElementMesh> geometry_;  // published: never written once built
@@ -111,9 +128,10 @@ class Solve {
   std::unique_ptr<DriverLockedRows> locked_rows_;  // what the solver and the sky ask for rows
   std::vector<glm::dvec3> light_irradiance_;       // from the punctual lights, per element
   // The part of each element's hemisphere that sees the sky (gl::sky_fractions), on a mesh of
-  // many patches: computed once per solve at the first sky, so a sky edit renders nothing.
+  // many patches: found once per solve at the first sky (then refined), so a sky edit renders none.
   std::vector<double> sky_fractions_;
-  std::vector<glm::dvec3> irradiance_;  // lights and sky together: the solver's
+  std::unique_ptr<gl::SkyPasses> sky_passes_;  // the full sky, while it is being rendered
+  std::vector<glm::dvec3> irradiance_;         // lights and sky together: the solver's
   std::optional<glm::dvec3> sky_;
   std::unique_ptr<ProgressiveSolver> solver_;  // never null once built
   std::uint64_t hemicubes_at_restart_ = 0;

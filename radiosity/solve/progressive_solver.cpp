@@ -101,6 +101,26 @@ void ProgressiveSolver::reset() {
   last_shooter_.reset();
 }
 
+void ProgressiveSolver::add_direct_irradiance(std::span<const glm::dvec3> change) {
+  const std::size_t count = mesh_.element_count();
+  if (change.size() != count) {
+    throw std::invalid_argument("add_direct_irradiance: one change per element");
+  }
+  if (direct_irradiance_.empty()) direct_irradiance_.assign(count, glm::dvec3(0.0));
+  for (std::size_t e = 0; e < count; ++e) {
+    direct_irradiance_[e] += change[e];
+    const glm::dvec3 bounce = mesh_.reflectance[e] * change[e];
+    radiosity_[e] += bounce;
+    unshot_[e] += bounce;
+    ledger_.emitted += mesh_.area[e] * bounce;
+  }
+  for (std::uint32_t p = 0; p < mesh_.patch_count(); ++p) {
+    patch_unshot_power_[p] = patch_unshot_sum(p);
+    queue_.set(p, unshot_power(p));
+  }
+  emitted_power_ = channel_sum(ledger_.emitted);
+}
+
 double ProgressiveSolver::unshot_power(std::size_t patch) const {
   return abs_channel_sum(patch_unshot_power_[patch]);
 }

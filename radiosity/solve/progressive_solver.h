@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,12 @@ class ProgressiveSolver {
 
   // Back to the start: B = dB = E + rho H, with the mesh's reflectance as it is now.
   void reset();
+
+  // More light from outside the mesh (one per element; negative where an estimate of it was too
+  // high): H grows by `change`, and B and dB by its first bounce rho x change, counted as
+  // emitted. The equations being linear, the shots made so far stay valid, and the solution
+  // converges to the one with the new H, as if that had been there from the start.
+  void add_direct_irradiance(std::span<const glm::dvec3> change);
 
   const ElementMesh& mesh() const { return mesh_; }
   std::uint64_t shots() const { return shots_; }

@@ -69,9 +69,12 @@ void LightBuffers::clear() {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size) {
+void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size, bool items) {
   // State set and restored inside each pass.
   glBindFramebuffer(GL_FRAMEBUFFER, target_->framebuffer());
+  // A pass for its depths alone writes no items: with colour writes off the rasteriser can skip
+  // the fragment shader and write depth straight from its early test.
+  if (!items) glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER);  // reversed Z: larger is nearer
@@ -90,6 +93,7 @@ void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size)
   glBindVertexArray(0);
   glUseProgram(0);
   glDisable(GL_SCISSOR_TEST);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDepthFunc(GL_LESS);
   glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -143,7 +147,7 @@ ParallelView LightBuffers::render_parallel(glm::dvec3 direction, bool items, boo
   clip_from_mesh[3] = glm::dvec4(-view.centre.x / view.half, -view.centre.y / view.half,
                                  1.0 + view.depth_low / view.depth_span, 1.0);
   clear();
-  draw(glm::mat4(clip_from_mesh), 0, 0, m);
+  draw(glm::mat4(clip_from_mesh), 0, 0, m, items);
   read_back(m, m, items, depths);
   ++parallel_passes_;
   return view;

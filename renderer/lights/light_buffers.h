@@ -68,7 +68,7 @@ class LightBuffers {
  private:
   void clear();
   // Draws every element into the pixels (x, y, size, size) of the atlas.
-  void draw(const glm::mat4& clip_from_mesh, int x, int y, int size);
+  void draw(const glm::mat4& clip_from_mesh, int x, int y, int size, bool items = true);
   void read_back(int width, int height, bool with_items, bool with_depth);
 
   const ElementMesh& mesh_;

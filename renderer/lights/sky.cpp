@@ -65,81 +65,100 @@ std::vector<glm::dvec3> sky_directions(int count, std::uint64_t seed) {
   return directions;
 }
 
-std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& options,
-                                  std::uint64_t* passes) {
+SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
+    : mesh_(mesh), options_(options) {
   check(options.directions >= 1 && options.directions <= 65536,
         "the number of directions " + std::to_string(options.directions) + " is outside 1..65536");
   check(options.samples == 1 || options.samples == 3,
         "samples per element must be 1 or 3, not " + std::to_string(options.samples));
-  const std::size_t count = mesh.element_count();
-  std::vector<double> seen(count, 0.0), weight(count, 0.0);
-  if (count == 0) return seen;
+  directions_ = sky_directions(options.directions, options.seed);
+  seen_.assign(mesh.element_count(), 0.0);
+  weight_.assign(mesh.element_count(), 0.0);
+  if (mesh.element_count() == 0) {
+    directions_.clear();  // nothing to light: no pass to render
+    return;
+  }
   LightBufferOptions buffer_options;
   buffer_options.parallel_resolution = options.resolution;
-  LightBuffers buffers(mesh, buffer_options);
+  buffers_ = std::make_unique<LightBuffers>(mesh, buffer_options);
+}
+
+SkyPasses::~SkyPasses() = default;
+
+void SkyPasses::render(int passes) {
+  for (; passes > 0 && done_ < directions_.size(); --passes) render_one(directions_[done_++]);
+  if (done_ == directions_.size()) buffers_.reset();  // its GL buffers are no longer needed
+}
+
+void SkyPasses::render_one(glm::dvec3 w) {
+  LightBuffers& buffers = *buffers_;
   const int m = buffers.parallel_resolution();
   const glm::dvec3 origin = buffers.origin();
   const std::span<const glm::dvec3> points =
-      options.samples == 1 ? std::span<const glm::dvec3>(kCentroid) : kThreePoints;
+      options_.samples == 1 ? std::span<const glm::dvec3>(kCentroid) : kThreePoints;
   const double share = 1.0 / static_cast<double>(points.size());
-
-  for (const glm::dvec3& w : sky_directions(options.directions, options.seed)) {
-    // The sky's light travels along -w.
-    const ParallelView view = buffers.render_parallel(-w, false, true);
-    if (passes) ++*passes;
-    const std::span<const float> depths = buffers.depths();
-    const double pixels_per_unit = m / (2.0 * view.half);
-    const glm::dvec2 low = view.centre - view.half;
-    const double bias = kDepthBias * view.depth_span;
-    for (std::size_t e = 0; e < count; ++e) {
-      const glm::dvec3& normal = mesh.normal[e];
-      const double cosine = glm::dot(normal, w);
-      if (!(cosine > 0.0)) continue;  // the sky is behind it (or edge on)
-      weight[e] += cosine;
-      // The element's plane in the view's frame: depth (along forward) changes by
-      // (n . right, n . up) / cos(theta) per unit across the beam.
-      const glm::dvec2 slope(glm::dot(normal, view.right) / cosine,
-                             glm::dot(normal, view.up) / cosine);
-      std::array<glm::dvec3, 3> corner;  // (right, up, forward) coordinates
-      for (int k = 0; k < 3; ++k) {
-        const glm::dvec3 p = mesh.corner(e, k) - origin;
-        corner[k] =
-            glm::dvec3(glm::dot(view.right, p), glm::dot(view.up, p), glm::dot(view.forward, p));
-      }
-      // The plane's own depth is compared at the centre of the pixel the point falls in (not at
-      // the point), so a surface that sees the sky matches its own pixel up to rounding however
-      // steeply it is seen; the bias grows with the slope for the rounding of its vertices.
-      const double margin = bias * (1.0 + std::abs(slope.x) + std::abs(slope.y));
-      int visible = 0;
-      for (const glm::dvec3& b : points) {
-        const glm::dvec3 q = b.x * corner[0] + b.y * corner[1] + b.z * corner[2];
-        const int x = std::clamp(static_cast<int>((q.x - low.x) * pixels_per_unit), 0, m - 1);
-        const int y = std::clamp(static_cast<int>((q.y - low.y) * pixels_per_unit), 0, m - 1);
-        const glm::dvec2 centre = low + (glm::dvec2(x, y) + 0.5) / pixels_per_unit;
-        const double own = q.z + glm::dot(slope, centre - glm::dvec2(q));
-        // Where the map shows nothing (its clear depth, 0) the point sees the sky, even when
-        // its plane, extended steeply to the pixel's centre, leaves the map's depth range.
-        const float depth = depths[static_cast<std::size_t>(y) * m + x];
-        const double map = view.depth_low + (1.0 - depth) * view.depth_span;
-        visible += depth == 0.0f || own <= map + margin;
-      }
-      // All points visible adds exactly cos, so that an unoccluded element's ratio is exactly 1.
-      seen[e] += visible == static_cast<int>(points.size()) ? cosine : cosine * (visible * share);
+  // The sky's light travels along -w.
+  const ParallelView view = buffers.render_parallel(-w, false, true);
+  const std::span<const float> depths = buffers.depths();
+  const double pixels_per_unit = m / (2.0 * view.half);
+  const glm::dvec2 low = view.centre - view.half;
+  const double bias = kDepthBias * view.depth_span;
+  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
+    const glm::dvec3& normal = mesh_.normal[e];
+    const double cosine = glm::dot(normal, w);
+    if (!(cosine > 0.0)) continue;  // the sky is behind it (or edge on)
+    weight_[e] += cosine;
+    // The element's plane in the view's frame: depth (along forward) changes by
+    // (n . right, n . up) / cos(theta) per unit across the beam.
+    const glm::dvec2 slope(glm::dot(normal, view.right) / cosine,
+                           glm::dot(normal, view.up) / cosine);
+    std::array<glm::dvec3, 3> corner;  // (right, up, forward) coordinates
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 p = mesh_.corner(e, k) - origin;
+      corner[k] =
+          glm::dvec3(glm::dot(view.right, p), glm::dot(view.up, p), glm::dot(view.forward, p));
     }
+    // The plane's own depth is compared at the centre of the pixel the point falls in (not at
+    // the point), so a surface that sees the sky matches its own pixel up to rounding however
+    // steeply it is seen; the bias grows with the slope for the rounding of its vertices.
+    const double margin = bias * (1.0 + std::abs(slope.x) + std::abs(slope.y));
+    int visible = 0;
+    for (const glm::dvec3& b : points) {
+      const glm::dvec3 q = b.x * corner[0] + b.y * corner[1] + b.z * corner[2];
+      const int x = std::clamp(static_cast<int>((q.x - low.x) * pixels_per_unit), 0, m - 1);
+      const int y = std::clamp(static_cast<int>((q.y - low.y) * pixels_per_unit), 0, m - 1);
+      const glm::dvec2 centre = low + (glm::dvec2(x, y) + 0.5) / pixels_per_unit;
+      const double own = q.z + glm::dot(slope, centre - glm::dvec2(q));
+      // Where the map shows nothing (its clear depth, 0) the point sees the sky, even when
+      // its plane, extended steeply to the pixel's centre, leaves the map's depth range.
+      const float depth = depths[static_cast<std::size_t>(y) * m + x];
+      const double map = view.depth_low + (1.0 - depth) * view.depth_span;
+      visible += depth == 0.0f || own <= map + margin;
+    }
+    // All points visible adds exactly cos, so that an unoccluded element's ratio is exactly 1.
+    seen_[e] += visible == static_cast<int>(points.size()) ? cosine : cosine * (visible * share);
   }
+}
 
+std::vector<double> SkyPasses::fractions() {
   // A face pressed against another sees its neighbour at its own depth, and would pass for
   // unoccluded: sealed faces get no sky, and faces lying over one another share it.
-  const CoincidentFaces coincident = find_coincident_faces(mesh);
-  for (std::size_t e = 0; e < count; ++e) {
-    if (coincident.sealed[e] || !(weight[e] > 0.0)) {
-      seen[e] = 0.0;
-      continue;
-    }
-    const double fraction = seen[e] == weight[e] ? 1.0 : seen[e] / weight[e];
-    seen[e] = fraction * coincident.own_share[e];
+  if (!coincident_) coincident_ = std::make_unique<CoincidentFaces>(find_coincident_faces(mesh_));
+  std::vector<double> fractions(mesh_.element_count(), 0.0);
+  for (std::size_t e = 0; e < fractions.size(); ++e) {
+    if (coincident_->sealed[e] || !(weight_[e] > 0.0)) continue;
+    const double fraction = seen_[e] == weight_[e] ? 1.0 : seen_[e] / weight_[e];
+    fractions[e] = fraction * coincident_->own_share[e];
   }
-  return seen;
+  return fractions;
+}
+
+std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& options,
+                                  std::uint64_t* passes) {
+  SkyPasses sky(mesh, options);
+  sky.render(sky.total());
+  if (passes) *passes += sky.done();
+  return sky.fractions();
 }
 
 void add_sky_fractions(glm::dvec3 sky, std::span<const double> fractions,

@@ -22,14 +22,18 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
 
+#include "radiosity/form_factors/coincident_faces.h"
 #include "radiosity/mesh/element_mesh.h"
 
 namespace rad::gl {
+
+class LightBuffers;
 
 struct SkyOptions {
   // K, over the whole sphere (about half of them above any one element). The default from the
@@ -64,6 +68,38 @@ std::vector<glm::dvec3> sky_directions(int count, std::uint64_t seed);
 // for options out of range.
 std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& options = {},
                                   std::uint64_t* passes = nullptr);
+
+// sky_fractions' passes a few at a time, for a caller that does other work between them (the
+// viewer, which starts from a coarser sky of fewer directions and refines it while it solves).
+// Once every pass is done, fractions() is exactly sky_fractions()'s.
+class SkyPasses {
+ public:
+  // Throws InputError for options out of range.
+  SkyPasses(const ElementMesh& mesh, const SkyOptions& options = {});
+  ~SkyPasses();
+  SkyPasses(const SkyPasses&) = delete;
+  SkyPasses& operator=(const SkyPasses&) = delete;
+
+  int total() const { return static_cast<int>(directions_.size()); }
+  int done() const { return static_cast<int>(done_); }
+  bool complete() const { return done_ == directions_.size(); }
+  // Renders the next `passes` directions (fewer where fewer are left); the GL buffers go with
+  // the last.
+  void render(int passes);
+  // The sky_fractions() estimate from the passes done so far (all 0 before the first).
+  std::vector<double> fractions();
+
+ private:
+  void render_one(glm::dvec3 direction);
+
+  const ElementMesh& mesh_;
+  SkyOptions options_;
+  std::vector<glm::dvec3> directions_;
+  std::size_t done_ = 0;
+  std::unique_ptr<LightBuffers> buffers_;
+  std::unique_ptr<CoincidentFaces> coincident_;  // found at the first fractions()
+  std::vector<double> seen_, weight_;            // per element: sum of V cos+, sum of cos+
+};
 
 // Adds sky x fractions[e] to every element's irradiance: what sky_fractions() gives a sky of
 // radiosity `sky`, which a caller can keep and light again at any radiosity without a pass.

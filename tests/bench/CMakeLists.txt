@@ -35,3 +35,8 @@ target_link_libraries(bench_view PRIVATE radiosity_output benchmark::benchmark)
 radiosity_add_executable(bench_hemicube_phases bench_hemicube_phases.cpp)
 target_link_libraries(bench_hemicube_phases PRIVATE radiosity_hemicube radiosity_form_factors
                                                     radiosity_gltf)
+
+# How long the viewer's worker takes to its first picture, the whole sky and convergence on any
+# scene (BENCHMARKS.md, "The first picture in the viewer").
+radiosity_add_executable(bench_first_picture bench_first_picture.cpp)
+target_link_libraries(bench_first_picture PRIVATE radiosity_worker)

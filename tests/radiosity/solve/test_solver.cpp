@@ -245,6 +245,46 @@ TEST(Solver, AnOvershotShooterNeverOwesMoreThanItHad) {
   EXPECT_GT(overshot, 100u);  // the overshooting did happen
 }
 
+TEST(Solver, LightAddedPartWayConvergesAsIfItHadBeenThereFromTheStart) {
+  // The viewer's sky arrives in stages (a coarse estimate, then corrections of either sign):
+  // a solve given H1, shot for a while, then told H2 - H1, converges to the solve under H2.
+  RandomScene scene = random_scene(30, 11, 0.8, false);
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<dvec3> coarse(30), exact(30), change(30);
+  for (std::size_t e = 0; e < 30; ++e) {
+    exact[e] = dvec3(unit(random), unit(random), unit(random));
+    coarse[e] = exact[e] * (0.5 + unit(random));  // some too low, some too high
+    change[e] = exact[e] - coarse[e];
+  }
+  MatrixFormFactors form_factors(scene.f);
+  rad::ProgressiveSolver solver(scene.mesh, form_factors, true, coarse);
+  ASSERT_EQ(solver.shoot(7), 1u);
+  for (int k = 0; k < 6; ++k) solver.shoot();
+  const double emitted_before = solver.ledger().emitted.x;
+  solver.add_direct_irradiance(change);
+  double bounce = 0.0;
+  for (std::size_t e = 0; e < 30; ++e) {
+    bounce += scene.mesh.area[e] * scene.mesh.reflectance[e].x * change[e].x;
+  }
+  EXPECT_NEAR(solver.ledger().emitted.x, emitted_before + bounce, 1e-12);
+  for (std::size_t e = 0; e < 30; ++e) EXPECT_EQ(solver.direct_irradiance()[e], exact[e]);
+  rad::SolverOptions until;
+  until.stop_unshot = 1e-12;
+  ASSERT_EQ(solver.run(until), rad::StopReason::Converged);
+
+  MatrixFormFactors fresh_factors(scene.f);
+  rad::ProgressiveSolver fresh(scene.mesh, fresh_factors, true, exact);
+  ASSERT_EQ(fresh.run(until), rad::StopReason::Converged);
+  EXPECT_LT(max_relative_error(solver.radiosity(), fresh.radiosity()), 1e-9);
+  // The ledger balances with the added light counted as emitted.
+  const rad::EnergyLedger& ledger = solver.ledger();
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(ledger.shot[c], ledger.received[c] + ledger.escaped[c], 1e-9 * ledger.shot[c]);
+  }
+  EXPECT_THROW(solver.add_direct_irradiance(std::vector<dvec3>(3)), std::invalid_argument);
+}
+
 TEST(Solver, AmbientTermFillsInTheUnshotEnergy) {
   // Before any shot, the ambient term is the emitted power spread over the area and reflected
   // 1 / (1 - rho_avg) times.

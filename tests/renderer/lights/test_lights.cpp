@@ -425,6 +425,39 @@ TEST(Sky, ParallelPassesCostKWhateverTheElementCount) {
   EXPECT_GT(elements[1], 100 * elements[0]);
 }
 
+// The floor's mean sky fraction in the open box, against its closed form F (Howell C-11).
+double open_box_floor_error(const rad::ElementMesh& mesh, const std::vector<double>& fractions) {
+  double seen = 0.0, area = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] != 1) continue;  // the floor
+    seen += mesh.area[e] * fractions[e];
+    area += mesh.area[e];
+  }
+  return seen / area / rad::test::parallel_opposed_rectangles(1, 1, 1) - 1.0;
+}
+
+TEST(Sky, PassesAFewAtATimeGiveExactlyTheWholeSky) {
+  // The viewer's worker starts from a coarse sky of 32 directions (its first picture) and
+  // renders the full one a pass at a time between shots (app/worker/worker_solve.h).
+  rad::test::shared_gl_context();
+  const rad::ElementMesh mesh = mesh_of(rad::test::open_box(), 0.1);
+  rad::gl::SkyOptions coarse;
+  coarse.directions = 32;
+  rad::gl::SkyPasses first(mesh, coarse);
+  first.render(first.total());
+  // A Fibonacci set of 32: +4.7% for seed 1 (BENCHMARKS.md, "The sky by parallel passes").
+  EXPECT_NEAR(open_box_floor_error(mesh, first.fractions()), 0.047, 0.005);
+
+  rad::gl::SkyPasses sky(mesh);
+  ASSERT_EQ(sky.total(), 256);
+  for (const double f : sky.fractions()) ASSERT_EQ(f, 0.0) << "no pass yet, no sky";
+  while (!sky.complete()) sky.render(37);  // the last render has fewer left than it asks for
+  EXPECT_EQ(sky.done(), 256);
+  sky.render(1);  // and no more
+  EXPECT_EQ(sky.done(), 256);
+  EXPECT_EQ(sky.fractions(), rad::gl::sky_fractions(mesh));
+}
+
 TEST(Sky, ParallelPassesAreTheSameForASeedAndTurnWithIt) {
   rad::test::shared_gl_context();
   const rad::ElementMesh mesh = mesh_of(rad::test::open_box(), 0.1);
