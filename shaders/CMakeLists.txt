@@ -5,6 +5,7 @@ set(RADIOSITY_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/display.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/hemicube.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/hemicube.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/hemicube_glass.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/hemicube_layered.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/hemicube_layered.geom
 )

@@ -11,7 +11,8 @@ FormFactorCache::FormFactorCache(FormFactorSource& source, std::size_t shooter_c
 
 std::size_t FormFactorCache::row_bytes(const FormFactorRow& row) {
   return row.receivers.capacity() * sizeof(std::uint32_t) +
-         row.factors.capacity() * sizeof(double) + sizeof(Entry);
+         row.factors.capacity() * sizeof(double) + row.tint.capacity() * sizeof(glm::dvec3) +
+         sizeof(Entry);
 }
 
 bool FormFactorCache::lookup(std::uint32_t shooter, int precision, FormFactorRow& row) {
@@ -21,6 +22,8 @@ bool FormFactorCache::lookup(std::uint32_t shooter, int precision, FormFactorRow
   row.receivers.assign(entry.row.receivers.begin(), entry.row.receivers.end());
   row.factors.assign(entry.row.factors.begin(), entry.row.factors.end());
   row.blocked = entry.row.blocked;
+  row.tint.assign(entry.row.tint.begin(), entry.row.tint.end());
+  row.open = entry.row.open;
   ++reused_;
   return true;
 }
@@ -31,6 +34,8 @@ void FormFactorCache::keep(std::uint32_t shooter, int precision, const FormFacto
   kept.receivers.assign(row.receivers.begin(), row.receivers.end());
   kept.factors.assign(row.factors.begin(), row.factors.end());
   kept.blocked = row.blocked;
+  kept.tint.assign(row.tint.begin(), row.tint.end());
+  kept.open = row.open;
   const std::size_t size = row_bytes(kept);
   if (size > budget_) return;  // a row larger than the whole budget is not kept
   evict_until_fits(size);

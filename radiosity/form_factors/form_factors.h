@@ -4,12 +4,15 @@
 // CPU reference (reference_form_factors.h); decorators: the exact near field (near_field.h) and
 // the row cache (form_factor_cache.h). The solver sees only this interface.
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
 #include <vector>
+
+#include <glm/glm.hpp>
 
 namespace rad {
 
@@ -21,16 +24,35 @@ struct FormFactorRow {
   // without passing it on; the rest, 1 - sum() - blocked, sees nothing (the open sky). Sources
   // that cannot tell leave it 0.
   double blocked = 0.0;
+  // Light that goes on through surfaces that let it pass (ElementMesh::transmittance): empty
+  // where the source saw none on the way, so that a scene without them keeps its rows, and their
+  // cost, as they were. Else one per receiver, the colour of its factor: receiver k gets
+  // factors[k] x tint[k] of each channel (1 where it was seen directly, the product of the
+  // panes' transmittances where through them), and `open` is what of each channel reaches the
+  // open sky, directly or through panes.
+  std::vector<glm::dvec3> tint;
+  glm::dvec3 open{0.0};
 
   void clear() {
     receivers.clear();
     factors.clear();
     blocked = 0.0;
+    tint.clear();
+    open = glm::dvec3(0.0);
   }
   double sum() const {
     double total = 0.0;
     for (double f : factors) total += f;
     return total;
+  }
+  // Receiver k's factor in each channel.
+  glm::dvec3 factor(std::size_t k) const {
+    return tint.empty() ? glm::dvec3(factors[k]) : factors[k] * tint[k];
+  }
+  // What of each channel sees the open sky: neither a surface nor a surface's back. A row may
+  // sum a hair above 1 from round-off in a closed scene: no sky there.
+  glm::dvec3 open_sky() const {
+    return tint.empty() ? glm::dvec3(std::max(0.0, 1.0 - sum() - blocked)) : open;
   }
 };
 

@@ -55,10 +55,12 @@ void NearFieldCorrection::correct(std::uint32_t shooter, FormFactorRow& row) {
   for (std::size_t k = 0; k < row.receivers.size(); ++k) {
     if (coincident_.sealed[row.receivers[k]]) continue;
     row.receivers[kept] = row.receivers[k];
+    if (!row.tint.empty()) row.tint[kept] = row.tint[k];
     row.factors[kept++] = row.factors[k];
   }
   row.receivers.resize(kept);
   row.factors.resize(kept);
+  if (!row.tint.empty()) row.tint.resize(kept);
 
   // The source's row sum is what it measured of light leaving the shooter that lands anywhere;
   // near receivers get their exact share of it and the far ones share the rest as measured.

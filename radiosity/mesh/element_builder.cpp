@@ -181,6 +181,15 @@ void ElementAppender::add(std::size_t triangle, const SubTriangle& piece, std::u
   glm::dvec3 reflectance = textured_value(scene_, material.base_color, material.base_color_texture,
                                           scene_.corner_base_color_uv, triangle, piece);
   if (!scene_.corner_color.empty()) reflectance *= mean_corner_color(scene_, triangle, piece);
+  if (material.transmission > 0.0) {
+    // The first element that passes light: every one before it passes none.
+    mesh_.transmittance.resize(mesh_.area.size() - 1, glm::dvec3(0.0));
+    const double t = material.transmission;
+    mesh_.transmittance.push_back(material.transmission_tinted ? t * reflectance : glm::dvec3(t));
+    reflectance *= 1.0 - t;
+  } else if (!mesh_.transmittance.empty()) {
+    mesh_.transmittance.push_back(glm::dvec3(0.0));
+  }
   mesh_.reflectance.push_back(reflectance);
   mesh_.emission.push_back(textured_value(scene_, material.emission, material.emissive_texture,
                                           scene_.corner_emissive_uv, triangle, piece));

@@ -37,6 +37,10 @@ struct ElementMesh {
   std::vector<glm::dvec3> centroid;
   std::vector<glm::dvec3> reflectance;  // linear RGB, base colour times the texture's mean
   std::vector<glm::dvec3> emission;     // radiosity emitted, linear RGB
+  // The share of the light arriving that passes through, per channel (Material::transmission,
+  // tinted): empty when no element lets light through, which keeps such scenes' paths as they
+  // were; reflectance is then the diffuse part's, (1 - t) x the base colour.
+  std::vector<glm::dvec3> transmittance;
   std::vector<std::array<std::uint32_t, 3>> element_vertices;  // counter-clockwise from the front
   std::vector<std::uint32_t> element_material;                 // index into Scene::materials
   std::vector<std::uint32_t> element_source_triangle;          // index into the scene's triangles
@@ -77,6 +81,9 @@ struct ElementMesh {
   std::size_t vertex_count() const { return vertex_position.size(); }
   glm::dvec3 corner(std::size_t element, int k) const {
     return vertex_position[element_vertices[element][k]];
+  }
+  bool transmissive(std::size_t element) const {
+    return !transmittance.empty() && transmittance[element] != glm::dvec3(0.0);
   }
   bool gathered(std::size_t patch) const {
     return !patch_gathered.empty() && patch_gathered[patch] != 0;

@@ -185,6 +185,7 @@ void gather_patches(ElementMesh& mesh) {
   permute(mesh.centroid, order);
   permute(mesh.reflectance, order);
   permute(mesh.emission, order);
+  if (!mesh.transmittance.empty()) permute(mesh.transmittance, order);
   permute(mesh.element_vertices, order);
   permute(mesh.element_material, order);
   permute(mesh.element_source_triangle, order);

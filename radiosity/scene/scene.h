@@ -37,6 +37,13 @@ struct Material {
   // glTF's doubleSided: the back of the surface shows too. The solver still lights the front
   // only; the framing (view.h) counts such a surface as a wall from either side.
   bool double_sided = false;
+  // The share of the light arriving that passes through, going on in its direction (thin-walled
+  // glazing: no refraction): KHR_materials_transmission's transmissionFactor, or 1 - alpha for
+  // alphaMode BLEND, read as coverage. The diffuse part reflects the rest, (1 - t) x the base
+  // colour. What passes is tinted by the base colour for transmission, and not for coverage
+  // (the uncovered part of a surface is not there).
+  double transmission = 0.0;
+  bool transmission_tinted = true;
 };
 
 // A perspective or orthographic camera placed in the world (glTF cameras look down their local

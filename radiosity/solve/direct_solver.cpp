@@ -28,7 +28,7 @@ glm::dvec3 gathered(const ElementMesh& mesh, const FormFactorRow& row,
                     const std::vector<glm::dvec3>& radiosity, std::size_t i) {
   glm::dvec3 incoming{0.0};
   for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-    incoming += row.factors[k] * radiosity[row.receivers[k]];
+    incoming += row.factor(k) * radiosity[row.receivers[k]];
   }
   return mesh.emission[i] + mesh.reflectance[i] * incoming;
 }

@@ -66,9 +66,8 @@ void add_sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky, FormFactorSourc
     }
     rows.compute_rows(shooters, std::span(batch_rows.data(), shooters.size()));
     for (std::size_t k = 0; k < shooters.size(); ++k) {
-      // What sees neither a surface nor a surface's back sees the sky; a row may sum a hair
-      // above 1 from round-off in a closed scene: no sky there.
-      const double open = std::max(0.0, 1.0 - batch_rows[k].sum() - batch_rows[k].blocked);
+      // What sees neither a surface nor a surface's back sees the sky, through any panes.
+      const glm::dvec3 open = batch_rows[k].open_sky();
       for (std::uint32_t e = mesh.patch_first_element[shooters[k]];
            e < mesh.patch_first_element[shooters[k] + 1]; ++e) {
         irradiance[e] += sky * open;

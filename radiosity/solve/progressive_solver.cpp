@@ -159,8 +159,15 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     // debt back exactly, which clears it. Overshooting there too could cancel the debt against
     // the estimate and shoot nothing, again and again, while the debt stays on the queue.
     glm::dvec3 incoming{0.0};
-    for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-      incoming += row.factors[k] * unshot_[row.receivers[k]];
+    if (row.tint.empty()) {
+      for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+        incoming += row.factors[k] * unshot_[row.receivers[k]];
+      }
+    } else {
+      // Light comes back through the same panes it went out through.
+      for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+        incoming += row.factor(k) * unshot_[row.receivers[k]];
+      }
     }
     // The overshoot is at most what the channel shoots anyway: a channel left with a rounding
     // residue (a patch whose other channel owes) would otherwise shoot the whole estimate,
@@ -176,11 +183,7 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
 
   const glm::dvec3 shot_power = shot_radiosity * shooter_area;
   double row_sum = 0.0;
-  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-    const std::uint32_t receiver = row.receivers[k];
-    const double factor = row.factors[k];
-    row_sum += factor;
-    const glm::dvec3 arriving_power = shot_power * factor;
+  auto receive = [&](std::uint32_t receiver, const glm::dvec3& arriving_power) {
     const glm::dvec3 reflected_power = mesh_.reflectance[receiver] * arriving_power;
     const glm::dvec3 added = reflected_power / mesh_.area[receiver];
     radiosity_[receiver] += added;
@@ -193,6 +196,27 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     }
     ledger_.received += arriving_power;
     ledger_.reflected += reflected_power;
+  };
+  // Light that stops at a surface (not going on through it), for a row through glass.
+  glm::dvec3 landed_power{0.0};
+  if (row.tint.empty()) {
+    for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+      const double factor = row.factors[k];
+      row_sum += factor;
+      receive(row.receivers[k], shot_power * factor);
+    }
+  } else {
+    // What a pane passes on, the row has already given to what lies behind it.
+    for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+      const std::uint32_t receiver = row.receivers[k];
+      const glm::dvec3 arriving_power = shot_power * row.factor(k);
+      receive(receiver, arriving_power);
+      const glm::dvec3 passed = mesh_.transmissive(receiver)
+                                    ? mesh_.transmittance[receiver] * arriving_power
+                                    : glm::dvec3(0.0);
+      ledger_.transmitted += passed;
+      landed_power += arriving_power - passed;
+    }
   }
   // The queue once per patch reached, not once per receiver: a row of a dense scene reaches
   // a hundred thousand elements in a few hundred patches.
@@ -202,7 +226,7 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
   }
   touched_patches_.clear();
   ledger_.shot += shot_power;
-  ledger_.escaped += shot_power * (1.0 - row_sum);
+  ledger_.escaped += row.tint.empty() ? shot_power * (1.0 - row_sum) : shot_power - landed_power;
 
   for (std::uint32_t e = first; e < last; ++e) unshot_[e] -= shot_radiosity;
   // Summed afresh, so that a patch that shot all it had is exactly zero, not a rounding residue.

@@ -39,13 +39,16 @@ enum class StopReason { Running, Converged, MaxShots, TimeLimit, NothingToShoot 
 const char* to_string(StopReason reason);
 
 // Power bookkeeping in double, per channel (power = radiosity x area). Invariants, up to
-// rounding: shot = received + escaped, and emitted + reflected = shot + unshot.
+// rounding: shot = received - transmitted + escaped, and emitted + reflected = shot + unshot.
 struct EnergyLedger {
   glm::dvec3 emitted{0.0};  // emission, plus the first bounce of the lights and the sky
   glm::dvec3 shot{0.0};
   glm::dvec3 received{0.0};   // reaching receivers, before their reflectance
   glm::dvec3 escaped{0.0};    // leaving the scene (hemicube pixels that see nothing)
   glm::dvec3 reflected{0.0};  // received x reflectance: what was added to B and dB
+  // Received by surfaces that let light through (glass), x their transmittance: what went on
+  // through them to be received again behind, or to escape.
+  glm::dvec3 transmitted{0.0};
 };
 
 class ProgressiveSolver {

@@ -149,6 +149,7 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options)
     glCreateBuffers(1, &face_masks_);
     face_mask_scratch_.assign(count, 0);
   }
+  if (!mesh.transmittance.empty()) make_glass(atlas_width, layout.height());
 }
 
 Hemicube::~Hemicube() {
@@ -202,6 +203,7 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
     // Start rasterising this hemicube while the next one is culled and submitted.
     glFlush();
   }
+  if (glass_) render_glass_layers(slots);
   if (clock.on) {
     glFinish();
     clock.lap(phases_.raster);
@@ -221,7 +223,11 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
 
   for (int slot = 0; slot < slots; ++slot) {
     rows[slot].clear();
-    accumulate(slot, slots, layouts_[slot_level_[slot]], rows[slot]);
+    if (slot_sees_glass(slot)) {
+      accumulate_through_glass(slot, slots, layouts_[slot_level_[slot]], rows[slot]);
+    } else {
+      accumulate(slot, slots, layouts_[slot_level_[slot]], rows[slot]);
+    }
     ++rows_computed_;
   }
   clock.lap(phases_.accumulate);
@@ -243,6 +249,7 @@ void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int s
   const glm::dvec3 eye = mesh_.patch_centroid[shooter] - origin_ + normal * (0.5 * near);
 
   cull(frame, eye, slot);
+  if (glass_) split_glass(slot, frame, eye, near);
   if (options_.single_draw) merge_faces(slot);
   clock.lap(phases_.cull);
   render_culled(layout, slot, frame, eye, near);

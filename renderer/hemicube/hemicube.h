@@ -127,6 +127,26 @@ class Hemicube final : public FormFactorSource {
   void merge_faces(int slot);
   void accumulate(int slot, int slots, const HemicubeLayout& layout, FormFactorRow& row);
 
+  // Surfaces that let light through (hemicube_glass.cpp). The opaque pass draws the rest, so
+  // that each pixel knows what lies behind the panes; the panes are peeled in layers in front of
+  // it, and a pixel's delta form factor goes to each pane it meets and to what lies behind,
+  // weighted by the transmittances on the way. Null without such surfaces: nothing changes.
+  struct Glass;
+  struct GlassDeleter {
+    void operator()(Glass* glass) const;
+  };
+  std::unique_ptr<Glass, GlassDeleter> glass_;
+  void make_glass(int atlas_width, int atlas_height);
+  // After cull(): moves the slot's transmissive elements from its draw lists to the glass's,
+  // and keeps the slot's view for the layers.
+  void split_glass(int slot, const glm::dmat3& frame, glm::dvec3 eye, double near);
+  // After the opaque pass: renders and reads back the glass layers of the batch.
+  void render_glass_layers(int slots);
+  // True when the slot drew panes: accumulate_through_glass() gives its row then.
+  bool slot_sees_glass(int slot) const;
+  void accumulate_through_glass(int slot, int slots, const HemicubeLayout& layout,
+                                FormFactorRow& row);
+
   const ElementMesh& mesh_;
   HemicubeOptions options_;
   // The resolutions shots may use, finest (N) first; each slot's column of the atlas is N wide.

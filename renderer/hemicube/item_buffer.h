@@ -45,6 +45,8 @@ class ItemBuffer {
   ItemBuffer& operator=(const ItemBuffer&) = delete;
 
   GLuint framebuffer() const { return framebuffer_; }
+  // For passes that read what an earlier one drew (texelFetch; its filters are NEAREST).
+  GLuint depth_texture() const { return depth_; }
   // Binds it as the draw framebuffer, scissor off, and clears it to no item and the farthest
   // depth (0: item passes use reversed Z). It stays bound.
   void bind_and_clear() const;

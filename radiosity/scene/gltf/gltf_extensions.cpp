@@ -16,9 +16,13 @@ namespace {
 // Extensions this loader follows. A file may require them; every other required one changes
 // the meaning of the data (compression, instancing, texture formats) in ways this loader does
 // not follow, and an optional one is ignored with a warning.
-constexpr std::array<std::string_view, 5> kUnderstoodExtensions = {
-    "KHR_materials_emissive_strength", "KHR_mesh_quantization", "KHR_texture_transform",
-    "KHR_materials_unlit", "KHR_lights_punctual"};
+constexpr std::array<std::string_view, 6> kUnderstoodExtensions = {
+    "KHR_materials_emissive_strength",
+    "KHR_mesh_quantization",
+    "KHR_texture_transform",
+    "KHR_materials_unlit",
+    "KHR_lights_punctual",
+    "KHR_materials_transmission"};
 
 // Why a raw scan of the JSON and not tinygltf's ExtensionMaps: tinygltf fills those on most
 // objects but not on all (an accessor's `sparse` and its `indices` and `values`, for one), and an

@@ -97,6 +97,25 @@ double emissive_strength(const GltfFile& file, const tinygltf::Material& materia
   return value;
 }
 
+// KHR_materials_transmission's transmissionFactor (0 without the extension). Its texture's mean
+// is not read yet: the factor alone is used, with a warning.
+double transmission_factor(const GltfFile& file, const tinygltf::Material& material,
+                           const std::string& what, std::vector<std::string>& warnings) {
+  const auto extension = material.extensions.find("KHR_materials_transmission");
+  if (extension == material.extensions.end() || !extension->second.IsObject()) return 0.0;
+  const tinygltf::Value& factor = extension->second.Get("transmissionFactor");
+  const double value = factor.IsNumber() ? factor.GetNumberAsDouble() : 0.0;
+  if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
+    file.refuse(what + " has transmissionFactor " + std::to_string(value) +
+                ", which must be a number in [0, 1]; fix the material and re-export");
+  }
+  if (extension->second.Has("transmissionTexture")) {
+    warnings.push_back(what + " has a transmissionTexture, which is not read yet; its " +
+                       "transmissionFactor is used alone");
+  }
+  return value;
+}
+
 // The numbers of a JSON array of `length` numbers in an extension, or `if_absent` when missing.
 std::vector<double> numbers(const GltfFile& file, const tinygltf::Value& object, const char* key,
                             std::vector<double> if_absent, const std::string& what) {
@@ -353,7 +372,26 @@ MaterialTable::MaterialTable(GltfFile& file, Scene& scene)
                     ", which must be a number >= 0; fix the material and re-export");
       }
     } else if (source.alphaMode == "BLEND") {
-      scene.warnings.push_back(what + " is alphaMode BLEND; it is treated as opaque");
+      // Alpha is coverage: the light passes the part of the surface that is not there, as it
+      // is. Only the factor's alpha counts so far (not the texture's or COLOR_0's).
+      const double alpha = pbr.baseColorFactor.size() == 4 ? pbr.baseColorFactor[3] : 1.0;
+      if (!std::isfinite(alpha) || alpha < 0.0 || alpha > 1.0 + 1e-6) {
+        file.refuse(what + " has a baseColorFactor alpha of " + std::to_string(alpha) +
+                    " outside [0, 1]; fix the material and re-export");
+      }
+      material.transmission = 1.0 - std::min(alpha, 1.0);
+      material.transmission_tinted = false;
+      if (pbr.baseColorTexture.index >= 0) {
+        scene.warnings.push_back(what + " is alphaMode BLEND with a base colour texture, " +
+                                 "whose alpha is not read yet; its baseColorFactor alpha is used");
+      }
+    }
+    if (const double t = transmission_factor(file, source, what, scene.warnings); t > 0.0) {
+      // Glazing that covers part of the surface passes t of what meets it; one tint serves
+      // both parts, the glass's where there is any.
+      const double covered = 1.0 - material.transmission;
+      material.transmission += covered * t;
+      material.transmission_tinted = covered > 0.0;
     }
     scene.materials.push_back(std::move(material));
     readings_.push_back(reading);

@@ -320,6 +320,12 @@ void check_schema(const GltfFile& file, std::string_view text) {
         check.number(*strength, "emissiveStrength",
                      path + ".extensions.KHR_materials_emissive_strength");
       }
+      if (const json* transmission =
+              check.object(*extensions, "KHR_materials_transmission", path + ".extensions")) {
+        const std::string where = path + ".extensions.KHR_materials_transmission";
+        check.number(*transmission, "transmissionFactor", where);
+        check.texture_reference(*transmission, "transmissionTexture", where);
+      }
     }
     for (const char* key : {"emissiveTexture", "normalTexture", "occlusionTexture"}) {
       check.texture_reference(material, key, path);

@@ -295,7 +295,7 @@ TEST(GltfExtensions, OptionalUnknownOnesAreWarnedAboutOnceEach) {
   EXPECT_EQ(scene.triangle_count(), 1u);
 }
 
-TEST(GltfAlphaModes, MaskLeavesOutTrianglesBelowTheCutoffBlendIsOpaque) {
+TEST(GltfAlphaModes, MaskLeavesOutTrianglesBelowTheCutoffBlendPassesOneMinusAlpha) {
   const Scene scene = load_gltf(kCoverage / "alpha_modes.gltf");
   // Kept: the opaque half of the cutout texture (x = 2), "Solid" (x = 6), "Glass" (x = 8).
   ASSERT_EQ(scene.triangle_count(), 3u);
@@ -303,8 +303,33 @@ TEST(GltfAlphaModes, MaskLeavesOutTrianglesBelowTheCutoffBlendIsOpaque) {
   EXPECT_DOUBLE_EQ(scene.corner_position[3].x, 6.0);
   EXPECT_DOUBLE_EQ(scene.corner_position[6].x, 8.0);
   EXPECT_TRUE(any_warning_mentions(scene, "left out 3 triangle(s)"));
-  EXPECT_TRUE(any_warning_mentions(scene, "material \"Glass\" is alphaMode BLEND"));
-  EXPECT_EQ(scene.warnings.size(), 2u);
+  EXPECT_EQ(scene.warnings.size(), 1u);
+  // BLEND's alpha is coverage: "Glass" (alpha 0.2) lets 0.8 of the light through, untinted.
+  const Material& glass = scene.materials[scene.triangle_material[2]];
+  EXPECT_EQ(glass.name, "Glass");
+  EXPECT_DOUBLE_EQ(glass.transmission, 0.8);
+  EXPECT_FALSE(glass.transmission_tinted);
+  EXPECT_EQ(scene.materials[scene.triangle_material[1]].transmission, 0.0);
+}
+
+TEST(GltfTransmission, GlassPassesTTimesItsBaseColourAndReflectsTheRest) {
+  const Scene scene =
+      load_gltf(std::filesystem::path(RADIOSITY_TEST_DATA_DIR) / "glass" / "transmission.gltf");
+  EXPECT_TRUE(scene.warnings.empty());
+  ASSERT_EQ(scene.materials.size(), 2u);
+  EXPECT_EQ(scene.materials[0].transmission, 0.75);
+  EXPECT_TRUE(scene.materials[0].transmission_tinted);
+  // BLEND's alpha 0.5 uncovers half; the glass covering the other half passes half of its light.
+  EXPECT_EQ(scene.materials[1].transmission, 0.75);
+  const ElementMesh mesh = mesh_scene(scene);
+  ASSERT_EQ(mesh.transmittance.size(), mesh.element_count());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] != 0) continue;
+    EXPECT_EQ(mesh.transmittance[e], glm::dvec3(0.375, 0.75, 0.75));
+    EXPECT_EQ(mesh.reflectance[e], glm::dvec3(0.125, 0.25, 0.25));
+  }
+  // Without such materials the mesh carries no transmittance at all.
+  EXPECT_TRUE(mesh_scene(load_gltf(kCoverage / "two_scenes.gltf")).transmittance.empty());
 }
 
 }  // namespace

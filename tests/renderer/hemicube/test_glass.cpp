@@ -1,0 +1,171 @@
+// Light through glass (KHR_materials_transmission, thin-walled): an open box under the sky with
+// a glass lid, against the parallel-plate form factor; a furnace with a clear pane inside,
+// against E / (1 - rho); and the ledger's balance with what the panes pass on.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "radiosity/mesh/element_mesh.h"
+#include "radiosity/solve/lights.h"
+#include "radiosity/solve/progressive_solver.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
+#include "tests/support/analytic_form_factors.h"
+#include "tests/support/gl_test_context.h"
+#include "tests/support/scene_builder.h"
+
+namespace {
+
+using glm::dvec3;
+
+// A thin-walled glass material: transmission t, base colour `colour`.
+std::uint32_t add_glass(rad::Scene& scene, double t, dvec3 colour = dvec3(1.0)) {
+  const std::uint32_t glass = rad::test::add_material(scene, "glass", colour);
+  scene.materials[glass].transmission = t;
+  return glass;
+}
+
+// The unit box of rad::test::open_box (black walls, a floor of reflectance 0.5), its lid of
+// a glass lid of transmission `lid` facing in (none where lid < 0).
+rad::Scene box_under_the_sky(double lid) {
+  if (lid < 0.0) return rad::test::open_box();
+  rad::Scene scene;
+  const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
+  const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
+  const auto glass = add_glass(scene, lid);
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                            {black, black, black, black, floor, glass});
+  return scene;
+}
+
+struct Lit {
+  dvec3 floor_mean{0.0};  // the floor's mean radiosity
+  rad::EnergyLedger ledger;
+};
+
+// Solves the box under a uniform sky of radiosity 1, the sky from the patches' rows.
+Lit solve_under_the_sky(const rad::Scene& scene) {
+  rad::test::shared_gl_context();
+  rad::MeshingOptions meshing;
+  meshing.max_edge = 0.2;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  rad::gl::HemicubeOptions options;
+  options.resolution = 128;
+  rad::gl::HemicubeFormFactors rows(mesh, options);
+  std::vector<dvec3> irradiance(mesh.element_count(), dvec3(0.0));
+  rad::add_sky_irradiance(mesh, dvec3(1.0), rows, irradiance);
+  rad::ProgressiveSolver solver(mesh, rows, true, irradiance);
+  rad::SolverOptions until;
+  until.stop_unshot = 1e-6;
+  EXPECT_EQ(solver.run(until), rad::StopReason::Converged);
+  Lit lit;
+  dvec3 power(0.0);
+  double area = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] != 1) continue;
+    power += mesh.area[e] * solver.radiosity()[e];
+    area += mesh.area[e];
+  }
+  lit.floor_mean = power / area;
+  lit.ledger = solver.ledger();
+  return lit;
+}
+
+void expect_balanced(const rad::EnergyLedger& ledger) {
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(ledger.shot[c], ledger.received[c] - ledger.transmitted[c] + ledger.escaped[c],
+                1e-9 * ledger.shot[c])
+        << "channel " << c;
+  }
+}
+
+TEST(Glass, AClearLidLetsTheSkyOntoTheFloorAsIfItWereNotThere) {
+  // The floor sees the sky through the lid only: rho S F, F the parallel-plate factor (Howell
+  // C-11) to the opening; the walls are black and the floor cannot see itself. A clear lid
+  // (t = 1) reflects nothing and passes all.
+  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
+  const double expected = 0.5 * 1.0 * f;
+  const Lit open = solve_under_the_sky(box_under_the_sky(-1.0));
+  EXPECT_NEAR(open.floor_mean.x / expected, 1.0, 0.03);
+  const Lit clear = solve_under_the_sky(box_under_the_sky(1.0));
+  EXPECT_NEAR(clear.floor_mean.x / expected, 1.0, 0.03);
+  EXPECT_NEAR(clear.floor_mean.x / open.floor_mean.x, 1.0, 1e-3);
+  expect_balanced(clear.ledger);
+  EXPECT_GT(clear.ledger.transmitted.x, 0.0);
+}
+
+TEST(Glass, AHalfClearLidPassesHalfTheSkyAndReflectsTheFloorsLightBack) {
+  // t = 0.5, white: the lid passes t of the sky, S t F, and its diffuse part (reflectance
+  // (1 - t) = 0.5) sends back rho_lid F B_floor of the floor's light (the lid sees the floor
+  // as the floor sees it, by F), of which F reaches the floor again:
+  //   B = rho (t S F + F rho_lid F B)  =>  B = rho t S F / (1 - rho rho_lid F^2).
+  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
+  const double rho = 0.5, t = 0.5, rho_lid = 0.5;
+  const double expected = rho * t * f / (1.0 - rho * rho_lid * f * f);
+  const Lit half = solve_under_the_sky(box_under_the_sky(0.5));
+  EXPECT_NEAR(half.floor_mean.x / expected, 1.0, 0.03);
+  expect_balanced(half.ledger);
+}
+
+TEST(Glass, TwoTintedPanesOneAboveTheOtherMultiplyTheirColours) {
+  // Two panes across the box, the lid and one at z = 0.9, each of transmission 1 and base
+  // colour c: they reflect nothing, and the floor sees the sky through both, rho S F c^2 per
+  // channel (the walls between them are black). The panes are peeled in two layers.
+  const dvec3 colour(0.5, 1.0, 0.8);
+  rad::Scene scene;
+  const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
+  const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
+  const auto tinted = add_glass(scene, 1.0, colour);
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                            {black, black, black, black, floor, tinted});
+  rad::test::add_square_z(scene, 0.9, false, tinted);
+  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
+  const Lit lit = solve_under_the_sky(scene);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(lit.floor_mean[c] / (0.5 * f * colour[c] * colour[c]), 1.0, 0.03)
+        << "channel " << c;
+  }
+  expect_balanced(lit.ledger);
+}
+
+TEST(Glass, AClearPaneInAFurnaceLeavesEveryWallAtEOverOneMinusRho) {
+  // A closed unit box emitting E = 5 with reflectance 0.5 everywhere has B = E / (1 - rho) =
+  // 10 on every wall; a clear pane across its middle (t = 1) changes nothing, and has no
+  // radiosity of its own (it reflects nothing).
+  rad::Scene scene;
+  const auto wall = rad::test::add_material(scene, "wall", dvec3(0.5), dvec3(5.0));
+  const auto pane = add_glass(scene, 1.0);
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0), {wall});
+  rad::test::add_quad(scene, {0.2, 0.2, 0.5}, {0.8, 0.2, 0.5}, {0.8, 0.8, 0.5}, {0.2, 0.8, 0.5},
+                      pane);
+  rad::test::shared_gl_context();
+  rad::MeshingOptions meshing;
+  meshing.max_edge = 0.25;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  rad::gl::HemicubeOptions options;
+  options.resolution = 128;
+  rad::gl::HemicubeFormFactors rows(mesh, options);
+  rad::ProgressiveSolver solver(mesh, rows, true);
+  rad::SolverOptions until;
+  until.stop_unshot = 1e-4;
+  ASSERT_EQ(solver.run(until), rad::StopReason::Converged);
+  std::size_t panes = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] == pane) {
+      ++panes;
+      ASSERT_EQ(solver.radiosity()[e], dvec3(0.0)) << "element " << e;
+      continue;
+    }
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_NEAR(solver.radiosity()[e][c] / 10.0, 1.0, 0.005) << "element " << e;
+    }
+  }
+  EXPECT_GT(panes, 0u);
+  expect_balanced(solver.ledger());
+  EXPECT_GT(solver.ledger().transmitted.x, 0.0);
+}
+
+}  // namespace
