@@ -289,6 +289,40 @@ bool Bvh::occluded(glm::dvec3 origin, glm::dvec3 target, std::uint32_t ignore_a,
   return blocked;
 }
 
+glm::dvec3 Bvh::transmittance(glm::dvec3 origin, glm::dvec3 target,
+                              std::span<const glm::dvec3> transmittance, std::uint32_t ignore_a,
+                              std::uint32_t ignore_b) const {
+  const glm::dvec3 direction = target - origin;
+  Ray ray{origin, direction, safe_inverse(direction), segment_end_margin, 1.0 - segment_end_margin};
+  glm::dvec3 passed(1.0);
+  // A ray through the edge two elements of a pane share hits both: a crossing at the distance
+  // of one already counted is the same surface.
+  constexpr std::size_t kCrossings = 32;
+  std::array<double, kCrossings> crossed;
+  std::size_t crossings = 0;
+  const double same = 1e-9;
+  Hit hit;
+  traverse(ray, [&](std::uint32_t k, const Ray& query) {
+    const std::uint32_t element = elements_[k];
+    if (element == ignore_a || element == ignore_b || !intersect_triangle(k, query, hit)) {
+      return false;
+    }
+    const glm::dvec3& pane = transmittance[element];
+    if (pane == glm::dvec3(0.0)) {
+      passed = pane;
+      return true;
+    }
+    const auto first = crossed.begin(), last = first + crossings;
+    if (std::any_of(first, last, [&](double t) { return std::abs(t - hit.t) < same; })) {
+      return false;
+    }
+    if (crossings < kCrossings) crossed[crossings++] = hit.t;
+    passed *= pane;
+    return false;
+  });
+  return passed;
+}
+
 std::optional<Hit> Bvh::intersect(glm::dvec3 origin, glm::dvec3 direction, double t_max,
                                   std::uint32_t ignore) const {
   Ray ray{origin, direction, safe_inverse(direction), 0.0, t_max};

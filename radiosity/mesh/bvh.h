@@ -39,6 +39,14 @@ class Bvh {
   bool occluded(glm::dvec3 origin, glm::dvec3 target, std::uint32_t ignore_a = no_element,
                 std::uint32_t ignore_b = no_element) const;
 
+  // What of each channel gets through the open segment origin -> target, as occluded() finds
+  // what crosses it: the product of the crossing elements' `transmittance` (one per element,
+  // ElementMesh::transmittance), 0 as soon as one passes nothing.
+  glm::dvec3 transmittance(glm::dvec3 origin, glm::dvec3 target,
+                           std::span<const glm::dvec3> transmittance,
+                           std::uint32_t ignore_a = no_element,
+                           std::uint32_t ignore_b = no_element) const;
+
   // The nearest element hit by origin + t * direction with 0 < t < t_max, skipping `ignore`
   // (typically the element the ray starts on).
   std::optional<Hit> intersect(glm::dvec3 origin, glm::dvec3 direction,

@@ -66,6 +66,12 @@ LightRays::LightRays(const ElementMesh& mesh, const LightRayOptions& options)
   reach_ = mesh.vertex_count() ? 2.0 * glm::length(high - low) + 1.0 : 1.0;
 }
 
+glm::dvec3 LightRays::visibility(glm::dvec3 from, glm::dvec3 to, std::uint32_t receiver) const {
+  // Without glass a ray is clear or blocked, and the first blocker ends it.
+  if (mesh_.transmittance.empty()) return glm::dvec3(bvh_.occluded(from, to, receiver) ? 0.0 : 1.0);
+  return bvh_.transmittance(from, to, mesh_.transmittance, receiver);
+}
+
 template <typename PieceFlux>
 void LightRays::add_over_pieces(PieceFlux&& piece_flux, std::vector<glm::dvec3>& flux) {
   const auto count = static_cast<std::uint32_t>(mesh_.element_count());
@@ -108,8 +114,9 @@ void LightRays::add_point_flux(glm::dvec3 position, const Intensity& intensity,
         const glm::dvec3 power = intensity(to_centre / distance, distance);
         if (power == glm::dvec3(0.0)) return power;  // outside a spot's cone, beyond the range
         ++rays;
-        if (bvh_.occluded(position, centre, e)) return glm::dvec3(0.0);
-        return power * triangle_solid_angle(position, a, b, c);
+        const glm::dvec3 passed = visibility(position, centre, e);
+        if (passed == glm::dvec3(0.0)) return passed;
+        return passed * power * triangle_solid_angle(position, a, b, c);
       },
       flux);
 }
@@ -125,8 +132,9 @@ void LightRays::add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminance,
         if (!(cos_incidence > 0.0)) return glm::dvec3(0.0);
         const glm::dvec3 centre = (a + b + c) / 3.0;
         ++rays;
-        if (bvh_.occluded(centre, centre - reach_ * forward, e)) return glm::dvec3(0.0);
-        return illuminance * (share * mesh_.area[e] * cos_incidence);
+        const glm::dvec3 passed = visibility(centre, centre - reach_ * forward, e);
+        if (passed == glm::dvec3(0.0)) return passed;
+        return passed * illuminance * (share * mesh_.area[e] * cos_incidence);
       },
       flux);
 }

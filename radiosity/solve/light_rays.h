@@ -11,7 +11,8 @@
 // for a point light they cost about what rendering a depth cube of the same scene costs on
 // llvmpipe (BENCHMARKS.md, "Direct light by closed form"), they need no GL context and no depth
 // bias, and a shadow edge is as sharp as the pieces are, not a depth map's pixels. Only the
-// front of an element receives; any surface, front or back, blocks.
+// front of an element receives; any surface, front or back, blocks, except that glass
+// (ElementMesh::transmittance) passes its transmittance on, from either side.
 
 #include <array>
 #include <cstdint>
@@ -54,6 +55,9 @@ class LightRays final : public LightTransport {
   // element's sum is written by one thread only.
   template <typename PieceFlux>
   void add_over_pieces(PieceFlux&& piece_flux, std::vector<glm::dvec3>& flux);
+  // What of each channel the segment from -> to lets through to `receiver`: 1 or 0, or
+  // through glass (ElementMesh::transmittance) the product of the panes' transmittances.
+  glm::dvec3 visibility(glm::dvec3 from, glm::dvec3 to, std::uint32_t receiver) const;
 
   const ElementMesh& mesh_;
   Bvh bvh_;

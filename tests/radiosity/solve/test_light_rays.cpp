@@ -256,6 +256,41 @@ TEST(LightRays, SpotConeIsExactInsideAndFollowsTheFalloffBetween) {
   EXPECT_LT(worst_between, 0.01);
 }
 
+TEST(LightRays, GlassPassesItsTransmittanceFromEitherSide) {
+  // A floor under two panes of glass (transmission 1, base colour c, facing up and down), lit
+  // from straight above by a sun and by a point light: the floor under both gets c^2 of the
+  // light in each channel, the panes' fronts get what the panes above them pass.
+  const dvec3 colour(0.5, 1.0, 0.8);
+  rad::Scene scene = floor_scene(4.0);
+  const auto glass = rad::test::add_material(scene, "glass", colour);
+  scene.materials[glass].transmission = 1.0;
+  rad::test::add_quad(scene, {-3, -3, 1}, {3, -3, 1}, {3, 3, 1}, {-3, 3, 1}, glass);  // up
+  rad::test::add_quad(scene, {-3, -3, 2}, {-3, 3, 2}, {3, 3, 2}, {3, -3, 2}, glass);  // down
+  const rad::ElementMesh mesh = mesh_of(scene, 1.0);
+  ASSERT_FALSE(mesh.transmittance.empty());
+  const std::vector<dvec3> sunlit = irradiance_of(mesh, {sun(dvec3(0, 0, -1), kPi)});
+  const std::vector<dvec3> bulb_lit = irradiance_of(mesh, {point_light(dvec3(0, 0, 3), 1.0)});
+  const std::vector<dvec3> unglazed =
+      irradiance_of(mesh_of(floor_scene(4.0), 1.0), {point_light(dvec3(0, 0, 3), 1.0)});
+  std::size_t floor = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const bool pane_facing_up = mesh.element_material[e] == glass && mesh.normal[e].z > 0.0;
+    if (mesh.element_material[e] == glass && !pane_facing_up) {
+      EXPECT_EQ(sunlit[e], dvec3(0.0)) << "the upper pane faces away from the light";
+      continue;
+    }
+    const dvec3 passed = pane_facing_up ? colour : colour * colour;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sunlit[e][c], passed[c], 1e-12) << "element " << e;
+    if (pane_facing_up) continue;
+    // The floor's elements keep their order in the mesh with the panes after them.
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(bulb_lit[e][c], passed[c] * unglazed[floor][c], 1e-12 * unglazed[floor][c]);
+    }
+    ++floor;
+  }
+  EXPECT_EQ(floor, mesh_of(floor_scene(4.0), 1.0).element_count());
+}
+
 TEST(LightRays, RefusesLevelsOutsideTheirRange) {
   const rad::ElementMesh mesh = mesh_of(floor_scene(1.0), 1.0);
   rad::LightRayOptions options;
