@@ -3,6 +3,7 @@
 
 in vec3 radiosity;
 in vec3 view_offset;
+in vec3 passed;
 flat in float culled_from_behind;
 
 uniform float exposure;
@@ -11,7 +12,10 @@ uniform float gamma;      // 0 selects the exact sRGB curve
 uniform float headlight;  // 0 for radiosity; > 0 shades by the view angle to show the shape
 uniform vec4 overlay;     // alpha > 0: draw this colour instead (wireframe, highlights)
 
-out vec4 fragment_color;
+layout(location = 0, index = 0) out vec4 fragment_color;
+// The second source of the blend: what of the picture behind shows through (0 where opaque,
+// and ignored there, where blending is off).
+layout(location = 0, index = 1) out vec4 pass_through;
 
 vec3 tone(vec3 c) {
   if (tone_map == 1) return c / (1.0 + c);
@@ -32,6 +36,7 @@ void main() {
   // glTF draws a material that is not doubleSided from the front only, so a room seen from
   // outside shows its inside; per fragment, since one draw holds both kinds of material.
   if (culled_from_behind > 0.5 && !gl_FrontFacing) discard;
+  pass_through = vec4(passed, 0.0);
   if (overlay.a > 0.0) {
     fragment_color = overlay;
     return;

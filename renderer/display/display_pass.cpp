@@ -43,8 +43,26 @@ void DisplayPass::draw(const GpuMesh& mesh, const View& view, double aspect,
   glUniform1f(program_.uniform("gamma"), settings.gamma);
   glUniform1f(program_.uniform("headlight"), settings.headlight);
   glUniform4f(program_.uniform("overlay"), 0.0f, 0.0f, 0.0f, 0.0f);
-  mesh.draw();
+  if (!mesh.has_transmissive()) {
+    mesh.draw();
+  } else {
+    mesh.draw_opaque();
+    draw_transmissive(mesh);
+  }
   glUseProgram(0);
+}
+
+void DisplayPass::draw_transmissive(const GpuMesh& mesh) const {
+  // Over the opaque picture, each pane adds its own light and passes its transmittance of
+  // what lies behind (dual-source blending: colour + transmittance x destination), in the
+  // displayed values. The panes are not sorted: what they pass multiplies in any order, and
+  // only where panes overlap does their own light come out in draw order.
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_SRC1_COLOR);
+  glDepthMask(GL_FALSE);
+  mesh.draw_transmissive();
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
 }
 
 void DisplayPass::draw_wireframe(const GpuMesh& mesh, const View& view, double aspect,

@@ -37,6 +37,7 @@ class DisplayPass {
 
  private:
   void set_view(const GpuMesh& mesh, const View& view, double aspect) const;
+  void draw_transmissive(const GpuMesh& mesh) const;
 
   ShaderProgram program_;
 };

@@ -8,6 +8,7 @@ namespace {
 constexpr GLuint kPositionAttribute = 0;
 constexpr GLuint kColorAttribute = 1;
 constexpr GLuint kOneSidedAttribute = 2;
+constexpr GLuint kTransmittanceAttribute = 3;
 }  // namespace
 
 GpuMesh::GpuMesh(const ElementMesh& mesh, glm::dvec3 origin, std::span<const Material> materials)
@@ -36,6 +37,9 @@ GpuMesh::GpuMesh(const ElementMesh& mesh, glm::dvec3 origin, std::span<const Mat
     glVertexArrayAttribFormat(vao_, attribute, 3, GL_FLOAT, GL_FALSE, 0);
     glVertexArrayAttribBinding(vao_, attribute, attribute);
   }
+  // Without transmissive surfaces the attribute reads the current value, 0: opaque.
+  glDisableVertexArrayAttrib(vao_, kTransmittanceAttribute);
+  if (!mesh.transmittance.empty()) add_transmittance(mesh);
   if (materials.empty()) {
     glDisableVertexArrayAttrib(vao_, kOneSidedAttribute);  // reads the current value, 0
     return;
@@ -54,10 +58,42 @@ GpuMesh::GpuMesh(const ElementMesh& mesh, glm::dvec3 origin, std::span<const Mat
   glVertexArrayAttribBinding(vao_, kOneSidedAttribute, kOneSidedAttribute);
 }
 
+void GpuMesh::add_transmittance(const ElementMesh& mesh) {
+  // Vertices weld within a material only, so a pane's vertices are its own; where its
+  // elements' transmittances differ (a textured base colour), a vertex takes their mean.
+  std::vector<glm::vec3> transmittance(mesh.vertex_count(), glm::vec3(0.0f));
+  std::vector<std::uint32_t> ordered;
+  ordered.reserve(3 * mesh.element_count());
+  for (int transmissive = 0; transmissive < 2; ++transmissive) {
+    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+      if (mesh.transmissive(e) != (transmissive == 1)) continue;
+      ordered.insert(ordered.end(), mesh.element_vertices[e].begin(),
+                     mesh.element_vertices[e].end());
+      transmissive_count_ += transmissive;
+    }
+  }
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    glm::dvec3 sum(0.0);
+    const std::uint32_t first = mesh.vertex_element_offset[v], last = mesh.vertex_element_offset[v + 1];
+    for (std::uint32_t k = first; k < last; ++k) sum += mesh.transmittance[mesh.vertex_elements[k]];
+    if (last > first) transmittance[v] = glm::vec3(sum / double(last - first));
+  }
+  glCreateBuffers(1, &transmittance_);
+  glNamedBufferStorage(transmittance_, transmittance.size() * sizeof(glm::vec3),
+                       transmittance.data(), 0);
+  glVertexArrayVertexBuffer(vao_, kTransmittanceAttribute, transmittance_, 0, sizeof(glm::vec3));
+  glEnableVertexArrayAttrib(vao_, kTransmittanceAttribute);
+  glVertexArrayAttribFormat(vao_, kTransmittanceAttribute, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao_, kTransmittanceAttribute, kTransmittanceAttribute);
+  glCreateBuffers(1, &ordered_indices_);
+  glNamedBufferStorage(ordered_indices_, ordered.size() * sizeof(GLuint), ordered.data(), 0);
+}
+
 GpuMesh::~GpuMesh() {
   glDeleteVertexArrays(1, &vao_);
-  const GLuint buffers[] = {positions_, colors_, indices_, one_sided_};
-  glDeleteBuffers(4, buffers);  // a 0 among them is ignored
+  const GLuint buffers[] = {positions_, colors_, indices_, one_sided_, transmittance_,
+                            ordered_indices_};
+  glDeleteBuffers(6, buffers);  // a 0 among them is ignored
 }
 
 void GpuMesh::set_colors(std::span<const glm::vec3> colors) {
@@ -76,6 +112,22 @@ void GpuMesh::draw_elements(std::size_t first, std::size_t count) const {
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * count), GL_UNSIGNED_INT,
                  reinterpret_cast<const void*>(3 * first * sizeof(GLuint)));
   glBindVertexArray(0);
+}
+
+void GpuMesh::draw_opaque() const {
+  const std::size_t count = static_cast<std::size_t>(index_count_) / 3;
+  draw_ordered(0, count - transmissive_count_);
+}
+
+void GpuMesh::draw_transmissive() const {
+  const std::size_t count = static_cast<std::size_t>(index_count_) / 3;
+  draw_ordered(count - transmissive_count_, transmissive_count_);
+}
+
+void GpuMesh::draw_ordered(std::size_t first, std::size_t count) const {
+  glVertexArrayElementBuffer(vao_, ordered_indices_);
+  draw_elements(first, count);
+  glVertexArrayElementBuffer(vao_, indices_);
 }
 
 }  // namespace rad::gl

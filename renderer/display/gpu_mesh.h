@@ -27,6 +27,12 @@ class GpuMesh {
   void draw() const;
   // Only elements [first, first + count), in the mesh's element order.
   void draw_elements(std::size_t first, std::size_t count) const;
+  // Surfaces that let light through (ElementMesh::transmittance) carry it per vertex, for the
+  // display pass's blending, and draw apart: draw_opaque() everything else, then
+  // draw_transmissive() them. Without any, draw() is all there is.
+  bool has_transmissive() const { return transmissive_count_ > 0; }
+  void draw_opaque() const;
+  void draw_transmissive() const;
 
   glm::dvec3 origin() const { return origin_; }
   std::size_t vertex_count() const { return vertex_count_; }
@@ -40,6 +46,13 @@ class GpuMesh {
   GLuint colors_ = 0;
   GLuint one_sided_ = 0;  // 0 where no materials were given
   GLuint indices_ = 0;
+  // With transmissive surfaces: each vertex's transmittance, and the elements' indices with
+  // the opaque ones first and the transmissive ones (transmissive_count_ of them) last.
+  GLuint transmittance_ = 0;
+  GLuint ordered_indices_ = 0;
+  std::size_t transmissive_count_ = 0;
+  void add_transmittance(const ElementMesh& mesh);
+  void draw_ordered(std::size_t first, std::size_t count) const;
 };
 
 }  // namespace rad::gl

@@ -49,7 +49,10 @@ struct SkyOptions {
 };
 
 // Whether the sky on `mesh` comes from its patches' rows rather than from parallel passes.
+// Through glass (ElementMesh::transmittance) always: the rows see the sky through the panes,
+// tinted, and the depth maps do not (a pane would block like a wall).
 inline bool sky_from_rows(const ElementMesh& mesh, const SkyOptions& options = {}) {
+  if (!mesh.transmittance.empty()) return true;
   return mesh.patch_count() <= options.row_patches &&
          mesh.patch_count() * mesh.element_count() <= options.row_triangles;
 }

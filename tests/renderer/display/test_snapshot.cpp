@@ -1,6 +1,7 @@
 // Headless pictures of the Cornell box: the bake's PNG against a golden image, and the two
 // headless backends against each other.
 #include <filesystem>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -86,18 +87,21 @@ TEST(Snapshot, OsmesaAndEglAgree) {
 // A box seen from outside, its walls facing inwards: red nearest the eye (+z), green at the far
 // end (-z). One-sided, the near wall shows its back and is culled, so the far wall shows through;
 // doubleSided, the near wall hides it.
-rad::Image box_from_outside(bool double_sided) {
+// With `near_colour`, the near wall is glass of that colour and transmission 1 instead.
+rad::Image box_from_outside(bool double_sided,
+                            std::optional<glm::dvec3> near_colour = std::nullopt) {
   rad::Scene scene;
   const auto white = rad::test::add_material(scene, "white", glm::dvec3(0.8));
   const auto green = rad::test::add_material(scene, "green", glm::dvec3(0.1, 0.8, 0.1));
-  const auto red = rad::test::add_material(scene, "red", glm::dvec3(0.8, 0.1, 0.1));
+  const auto red = rad::test::add_material(scene, "red", near_colour.value_or(glm::dvec3(0.8, 0.1, 0.1)));
   for (rad::Material& material : scene.materials) material.double_sided = double_sided;
+  if (near_colour) scene.materials[red].transmission = 1.0;
   rad::test::add_box_inside(scene, glm::dvec3(-1.0), glm::dvec3(1.0),
                             {white, white, white, white, green, red});
   const rad::ElementMesh mesh = rad::mesh_scene(scene);
   std::vector<glm::dvec3> shown(mesh.element_count());
   for (std::size_t e = 0; e < shown.size(); ++e) {
-    shown[e] = scene.materials[mesh.element_material[e]].base_color;
+    shown[e] = mesh.reflectance[e];
   }
   const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
   rad::gl::GpuMesh gpu_mesh(mesh, glm::dvec3(0.0), scene.materials);
@@ -118,6 +122,21 @@ TEST(Snapshot, OneSidedBacksAreCulledAndDoubleSidedOnesShow) {
   EXPECT_GT(centre(one_sided, 1), 2 * centre(one_sided, 0)) << "the far wall, green, shows";
   const rad::Image double_sided = box_from_outside(true);
   EXPECT_GT(centre(double_sided, 0), 2 * centre(double_sided, 1)) << "the near wall, red, hides it";
+}
+
+TEST(Snapshot, GlassShowsWhatLiesBehindItThroughItsColour) {
+  auto centre = [](const rad::Image& image, int c) {
+    return static_cast<int>(image.rgba[4 * (16 * image.width + 16) + c]);
+  };
+  // A clear near wall (transmission 1, white) reflects nothing and shows the far wall as if it
+  // were not there; a tinted one passes its colour of it (in displayed values).
+  const rad::Image open = box_from_outside(false);
+  const rad::Image clear = box_from_outside(true, glm::dvec3(1.0));
+  const rad::Image tinted = box_from_outside(true, glm::dvec3(0.5, 0.5, 0.0));
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(centre(clear, c), centre(open, c)) << "channel " << c;
+    EXPECT_NEAR(centre(tinted, c), (c == 2 ? 0.0 : 0.5) * centre(open, c), 1.0) << "channel " << c;
+  }
 }
 
 }  // namespace
