@@ -74,7 +74,8 @@ void GpuMesh::add_transmittance(const ElementMesh& mesh) {
   }
   for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
     glm::dvec3 sum(0.0);
-    const std::uint32_t first = mesh.vertex_element_offset[v], last = mesh.vertex_element_offset[v + 1];
+    const std::uint32_t first = mesh.vertex_element_offset[v],
+                        last = mesh.vertex_element_offset[v + 1];
     for (std::uint32_t k = first; k < last; ++k) sum += mesh.transmittance[mesh.vertex_elements[k]];
     if (last > first) transmittance[v] = glm::vec3(sum / double(last - first));
   }
@@ -91,8 +92,8 @@ void GpuMesh::add_transmittance(const ElementMesh& mesh) {
 
 GpuMesh::~GpuMesh() {
   glDeleteVertexArrays(1, &vao_);
-  const GLuint buffers[] = {positions_, colors_, indices_, one_sided_, transmittance_,
-                            ordered_indices_};
+  const GLuint buffers[] = {positions_, colors_,        indices_,
+                            one_sided_, transmittance_, ordered_indices_};
   glDeleteBuffers(6, buffers);  // a 0 among them is ignored
 }
 

@@ -93,7 +93,8 @@ rad::Image box_from_outside(bool double_sided,
   rad::Scene scene;
   const auto white = rad::test::add_material(scene, "white", glm::dvec3(0.8));
   const auto green = rad::test::add_material(scene, "green", glm::dvec3(0.1, 0.8, 0.1));
-  const auto red = rad::test::add_material(scene, "red", near_colour.value_or(glm::dvec3(0.8, 0.1, 0.1)));
+  const auto red =
+      rad::test::add_material(scene, "red", near_colour.value_or(glm::dvec3(0.8, 0.1, 0.1)));
   for (rad::Material& material : scene.materials) material.double_sided = double_sided;
   if (near_colour) scene.materials[red].transmission = 1.0;
   rad::test::add_box_inside(scene, glm::dvec3(-1.0), glm::dvec3(1.0),
