@@ -181,12 +181,16 @@ void ElementAppender::add(std::size_t triangle, const SubTriangle& piece, std::u
   glm::dvec3 reflectance = textured_value(scene_, material.base_color, material.base_color_texture,
                                           scene_.corner_base_color_uv, triangle, piece);
   if (!scene_.corner_color.empty()) reflectance *= mean_corner_color(scene_, triangle, piece);
-  if (material.transmission > 0.0) {
+  if (material.transmissive()) {
     // The first element that passes light: every one before it passes none.
     mesh_.transmittance.resize(mesh_.area.size() - 1, glm::dvec3(0.0));
+    const double covered =
+        textured_value(scene_, glm::dvec3(material.coverage), material.coverage_texture,
+                       scene_.corner_base_color_uv, triangle, piece)
+            .x;
     const double t = material.transmission;
-    mesh_.transmittance.push_back(material.transmission_tinted ? t * reflectance : glm::dvec3(t));
-    reflectance *= 1.0 - t;
+    mesh_.transmittance.push_back((1.0 - covered) + covered * t * reflectance);
+    reflectance *= covered * (1.0 - t);
   } else if (!mesh_.transmittance.empty()) {
     mesh_.transmittance.push_back(glm::dvec3(0.0));
   }

@@ -127,7 +127,8 @@ void check_scene(const Scene& scene) {
     }
   }
   for (const Material& material : scene.materials) {
-    for (int texture : {material.base_color_texture, material.emissive_texture}) {
+    for (int texture :
+         {material.base_color_texture, material.emissive_texture, material.coverage_texture}) {
       if (texture >= static_cast<int>(scene.textures.size())) {
         throw InputError("material '" + material.name + "' uses texture " +
                          std::to_string(texture) + " but the scene has only " +

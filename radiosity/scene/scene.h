@@ -37,13 +37,20 @@ struct Material {
   // glTF's doubleSided: the back of the surface shows too. The solver still lights the front
   // only; the framing (view.h) counts such a surface as a wall from either side.
   bool double_sided = false;
-  // The share of the light arriving that passes through, going on in its direction (thin-walled
-  // glazing: no refraction): KHR_materials_transmission's transmissionFactor, or 1 - alpha for
-  // alphaMode BLEND, read as coverage. The diffuse part reflects the rest, (1 - t) x the base
-  // colour. What passes is tinted by the base colour for transmission, and not for coverage
-  // (the uncovered part of a surface is not there).
+  // Light passing through, going on in its direction (thin-walled glazing: no refraction).
+  // KHR_materials_transmission's transmissionFactor t: the surface passes t x the base colour
+  // of the light that arrives, and its diffuse part reflects (1 - t) x the base colour.
   double transmission = 0.0;
-  bool transmission_tinted = true;
+  // alphaMode BLEND's alpha, read as coverage: the part 1 - alpha of the surface is not there
+  // and passes the light as it is; the covered part alpha is as above. `coverage` is
+  // baseColorFactor's alpha, `coverage_texture` (index into Scene::textures, or -1) the base
+  // colour texture's alpha as a grey texture, read through the base colour's coordinates.
+  double coverage = 1.0;
+  int coverage_texture = -1;
+
+  bool transmissive() const {
+    return transmission > 0.0 || coverage < 1.0 || coverage_texture >= 0;
+  }
 };
 
 // A perspective or orthographic camera placed in the world (glTF cameras look down their local

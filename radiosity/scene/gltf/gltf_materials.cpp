@@ -208,17 +208,18 @@ std::string extension_names(const tinygltf::Texture& texture) {
 
 // Converts each glTF texture on first use; textures with the same image and wrap modes (glTF
 // textures differing only in filtering, or listed twice) share one entry in Scene::textures.
-// Each image is decoded once: its pixels become linear texels (and, where a MASK material needs
-// them, alpha texels) at once, and the decoded pixels are let go before the next image.
+// Each image is decoded once: its pixels become linear texels (and, where a MASK or BLEND
+// material needs them, alpha texels) at once, and the decoded pixels are let go before the next
+// image.
 class TextureTable {
  public:
   TextureTable(GltfFile& file, Scene& scene)
       : file_(file), scene_(scene), images_(file.model.images.size()) {
-    // Which images a MASK material reads alpha from, known before any is decoded.
+    // Which images a MASK or BLEND material reads alpha from, known before any is decoded.
     const auto& model = file_.model;
     for (const tinygltf::Material& material : model.materials) {
       const int texture = material.pbrMetallicRoughness.baseColorTexture.index;
-      if (material.alphaMode != "MASK" || texture < 0 ||
+      if ((material.alphaMode != "MASK" && material.alphaMode != "BLEND") || texture < 0 ||
           static_cast<std::size_t>(texture) >= model.textures.size()) {
         continue;
       }
@@ -316,6 +317,16 @@ class TextureTable {
     return alpha;
   }
 
+  // The alpha of scene texture `index` as a scene texture of its own (a BLEND material's
+  // coverage), or -1 where its image has no alpha.
+  int add_alpha_texture(int index) {
+    Texture alpha = alpha_of(index);
+    if (alpha.texels.empty()) return -1;
+    scene_.textures.push_back(std::move(alpha));
+    image_of_.push_back(image_of_[static_cast<std::size_t>(index)]);
+    return static_cast<int>(scene_.textures.size() - 1);
+  }
+
  private:
   struct Key {
     int image;
@@ -372,27 +383,16 @@ MaterialTable::MaterialTable(GltfFile& file, Scene& scene)
                     ", which must be a number >= 0; fix the material and re-export");
       }
     } else if (source.alphaMode == "BLEND") {
-      // Alpha is coverage: the light passes the part of the surface that is not there, as it
-      // is. Only the factor's alpha counts so far (not the texture's or COLOR_0's).
+      // Alpha is coverage: the light passes the part of the surface that is not there.
       const double alpha = pbr.baseColorFactor.size() == 4 ? pbr.baseColorFactor[3] : 1.0;
       if (!std::isfinite(alpha) || alpha < 0.0 || alpha > 1.0 + 1e-6) {
         file.refuse(what + " has a baseColorFactor alpha of " + std::to_string(alpha) +
                     " outside [0, 1]; fix the material and re-export");
       }
-      material.transmission = 1.0 - std::min(alpha, 1.0);
-      material.transmission_tinted = false;
-      if (pbr.baseColorTexture.index >= 0) {
-        scene.warnings.push_back(what + " is alphaMode BLEND with a base colour texture, " +
-                                 "whose alpha is not read yet; its baseColorFactor alpha is used");
-      }
+      material.coverage = std::min(alpha, 1.0);
+      reading.blend = true;
     }
-    if (const double t = transmission_factor(file, source, what, scene.warnings); t > 0.0) {
-      // Glazing that covers part of the surface passes t of what meets it; one tint serves
-      // both parts, the glass's where there is any.
-      const double covered = 1.0 - material.transmission;
-      material.transmission += covered * t;
-      material.transmission_tinted = covered > 0.0;
-    }
+    material.transmission = transmission_factor(file, source, what, scene.warnings);
     scene.materials.push_back(std::move(material));
     readings_.push_back(reading);
   }
@@ -417,6 +417,9 @@ const MaterialReading& MaterialTable::use(std::size_t index) {
     material.emissive_texture =
         textures_->scene_texture(source.emissiveTexture, what + " as emission");
     if (material.emissive_texture < 0) reading.emissive = {};
+  }
+  if (reading.blend && material.base_color_texture >= 0) {
+    material.coverage_texture = textures_->add_alpha_texture(material.base_color_texture);
   }
   if (reading.mask && material.base_color_texture >= 0) {
     Texture alpha = textures_->alpha_of(material.base_color_texture);

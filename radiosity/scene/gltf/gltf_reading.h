@@ -166,6 +166,9 @@ struct MaterialReading {
   double alpha_cutoff = 0.5;
   double alpha_factor = 1.0;
   int alpha_texture = -1;  // for MaterialTable::alpha_texture, or -1
+  // alphaMode BLEND: alpha is coverage (Material::coverage), its texture's alpha a scene
+  // texture of its own.
+  bool blend = false;
 };
 
 class TextureTable;  // gltf_materials.cpp

@@ -304,12 +304,48 @@ TEST(GltfAlphaModes, MaskLeavesOutTrianglesBelowTheCutoffBlendPassesOneMinusAlph
   EXPECT_DOUBLE_EQ(scene.corner_position[6].x, 8.0);
   EXPECT_TRUE(any_warning_mentions(scene, "left out 3 triangle(s)"));
   EXPECT_EQ(scene.warnings.size(), 1u);
-  // BLEND's alpha is coverage: "Glass" (alpha 0.2) lets 0.8 of the light through, untinted.
+  // BLEND's alpha is coverage: "Glass" (alpha 0.2) lets 0.8 of the light through as it is and
+  // reflects 0.2 of its white.
   const Material& glass = scene.materials[scene.triangle_material[2]];
   EXPECT_EQ(glass.name, "Glass");
-  EXPECT_DOUBLE_EQ(glass.transmission, 0.8);
-  EXPECT_FALSE(glass.transmission_tinted);
-  EXPECT_EQ(scene.materials[scene.triangle_material[1]].transmission, 0.0);
+  EXPECT_EQ(glass.coverage, 0.2);
+  EXPECT_EQ(scene.materials[scene.triangle_material[1]].coverage, 1.0);
+  const ElementMesh mesh = mesh_scene(scene);
+  ASSERT_EQ(mesh.transmittance.size(), mesh.element_count());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const bool blended = mesh.element_material[e] == scene.triangle_material[2];
+    EXPECT_EQ(mesh.transmittance[e], glm::dvec3(blended ? 0.8 : 0.0));
+    if (blended) {
+      EXPECT_EQ(mesh.reflectance[e], glm::dvec3(0.2));
+    }
+  }
+}
+
+TEST(GltfAlphaModes, BlendReadsItsTexturesAlphaAsCoverage) {
+  // alpha_modes.gltf's cutout under BLEND: its texture is transparent on the left, opaque on the
+  // right; the triangle that MASK keeps (mean alpha above 0.5, at x = 2) passes less than half
+  // of the light, the one it leaves out more, and each element of white passes what it does not
+  // reflect.
+  const Scene scene =
+      load_gltf(std::filesystem::path(RADIOSITY_TEST_DATA_DIR) / "glass" / "blend_texture.gltf");
+  const Material& cutout = scene.materials[0];
+  ASSERT_GE(cutout.coverage_texture, 0);
+  const Texture& alpha = scene.textures[static_cast<std::size_t>(cutout.coverage_texture)];
+  ASSERT_EQ(alpha.texels.size(), 2u);
+  EXPECT_EQ(alpha.texels[0], glm::vec3(0.0f));
+  EXPECT_EQ(alpha.texels[1], glm::vec3(1.0f));
+  const ElementMesh mesh = mesh_scene(scene);
+  std::size_t kept = 0, left_out = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] != 0) continue;
+    const double passed = mesh.transmittance[e].x;
+    EXPECT_NEAR(passed + mesh.reflectance[e].x, 1.0, 1e-12);
+    const bool masked_in = scene.corner_position[3 * mesh.element_source_triangle[e]].x == 2.0;
+    EXPECT_EQ(passed < 0.5, masked_in) << "element " << e;
+    ++(masked_in ? kept : left_out);
+  }
+  EXPECT_GT(kept, 0u);
+  EXPECT_GT(left_out, 0u);
 }
 
 TEST(GltfTransmission, GlassPassesTTimesItsBaseColourAndReflectsTheRest) {
@@ -318,15 +354,20 @@ TEST(GltfTransmission, GlassPassesTTimesItsBaseColourAndReflectsTheRest) {
   EXPECT_TRUE(scene.warnings.empty());
   ASSERT_EQ(scene.materials.size(), 2u);
   EXPECT_EQ(scene.materials[0].transmission, 0.75);
-  EXPECT_TRUE(scene.materials[0].transmission_tinted);
-  // BLEND's alpha 0.5 uncovers half; the glass covering the other half passes half of its light.
-  EXPECT_EQ(scene.materials[1].transmission, 0.75);
+  EXPECT_EQ(scene.materials[1].transmission, 0.5);
+  EXPECT_EQ(scene.materials[1].coverage, 0.5);
   const ElementMesh mesh = mesh_scene(scene);
   ASSERT_EQ(mesh.transmittance.size(), mesh.element_count());
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    if (mesh.element_material[e] != 0) continue;
-    EXPECT_EQ(mesh.transmittance[e], glm::dvec3(0.375, 0.75, 0.75));
-    EXPECT_EQ(mesh.reflectance[e], glm::dvec3(0.125, 0.25, 0.25));
+    if (mesh.element_material[e] == 0) {
+      // t x the base colour (0.5, 1, 1) passes, (1 - t) x it reflects.
+      EXPECT_EQ(mesh.transmittance[e], glm::dvec3(0.375, 0.75, 0.75));
+      EXPECT_EQ(mesh.reflectance[e], glm::dvec3(0.125, 0.25, 0.25));
+    } else {
+      // Half uncovered passes all; the glass covering the other half passes half of it.
+      EXPECT_EQ(mesh.transmittance[e], glm::dvec3(0.75));
+      EXPECT_EQ(mesh.reflectance[e], glm::dvec3(0.25));
+    }
   }
   // Without such materials the mesh carries no transmittance at all.
   EXPECT_TRUE(mesh_scene(load_gltf(kCoverage / "two_scenes.gltf")).transmittance.empty());
