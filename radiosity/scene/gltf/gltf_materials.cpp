@@ -97,6 +97,25 @@ double emissive_strength(const GltfFile& file, const tinygltf::Material& materia
   return value;
 }
 
+// KHR_materials_transmission's transmissionFactor (0 without the extension). Its texture's mean
+// is not read yet: the factor alone is used, with a warning.
+double transmission_factor(const GltfFile& file, const tinygltf::Material& material,
+                           const std::string& what, std::vector<std::string>& warnings) {
+  const auto extension = material.extensions.find("KHR_materials_transmission");
+  if (extension == material.extensions.end() || !extension->second.IsObject()) return 0.0;
+  const tinygltf::Value& factor = extension->second.Get("transmissionFactor");
+  const double value = factor.IsNumber() ? factor.GetNumberAsDouble() : 0.0;
+  if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
+    file.refuse(what + " has transmissionFactor " + std::to_string(value) +
+                ", which must be a number in [0, 1]; fix the material and re-export");
+  }
+  if (extension->second.Has("transmissionTexture")) {
+    warnings.push_back(what + " has a transmissionTexture, which is not read yet; its " +
+                       "transmissionFactor is used alone");
+  }
+  return value;
+}
+
 // The numbers of a JSON array of `length` numbers in an extension, or `if_absent` when missing.
 std::vector<double> numbers(const GltfFile& file, const tinygltf::Value& object, const char* key,
                             std::vector<double> if_absent, const std::string& what) {
@@ -189,17 +208,18 @@ std::string extension_names(const tinygltf::Texture& texture) {
 
 // Converts each glTF texture on first use; textures with the same image and wrap modes (glTF
 // textures differing only in filtering, or listed twice) share one entry in Scene::textures.
-// Each image is decoded once: its pixels become linear texels (and, where a MASK material needs
-// them, alpha texels) at once, and the decoded pixels are let go before the next image.
+// Each image is decoded once: its pixels become linear texels (and, where a MASK or BLEND
+// material needs them, alpha texels) at once, and the decoded pixels are let go before the next
+// image.
 class TextureTable {
  public:
   TextureTable(GltfFile& file, Scene& scene)
       : file_(file), scene_(scene), images_(file.model.images.size()) {
-    // Which images a MASK material reads alpha from, known before any is decoded.
+    // Which images a MASK or BLEND material reads alpha from, known before any is decoded.
     const auto& model = file_.model;
     for (const tinygltf::Material& material : model.materials) {
       const int texture = material.pbrMetallicRoughness.baseColorTexture.index;
-      if (material.alphaMode != "MASK" || texture < 0 ||
+      if ((material.alphaMode != "MASK" && material.alphaMode != "BLEND") || texture < 0 ||
           static_cast<std::size_t>(texture) >= model.textures.size()) {
         continue;
       }
@@ -297,6 +317,16 @@ class TextureTable {
     return alpha;
   }
 
+  // The alpha of scene texture `index` as a scene texture of its own (a BLEND material's
+  // coverage), or -1 where its image has no alpha.
+  int add_alpha_texture(int index) {
+    Texture alpha = alpha_of(index);
+    if (alpha.texels.empty()) return -1;
+    scene_.textures.push_back(std::move(alpha));
+    image_of_.push_back(image_of_[static_cast<std::size_t>(index)]);
+    return static_cast<int>(scene_.textures.size() - 1);
+  }
+
  private:
   struct Key {
     int image;
@@ -353,8 +383,16 @@ MaterialTable::MaterialTable(GltfFile& file, Scene& scene)
                     ", which must be a number >= 0; fix the material and re-export");
       }
     } else if (source.alphaMode == "BLEND") {
-      scene.warnings.push_back(what + " is alphaMode BLEND; it is treated as opaque");
+      // Alpha is coverage: the light passes the part of the surface that is not there.
+      const double alpha = pbr.baseColorFactor.size() == 4 ? pbr.baseColorFactor[3] : 1.0;
+      if (!std::isfinite(alpha) || alpha < 0.0 || alpha > 1.0 + 1e-6) {
+        file.refuse(what + " has a baseColorFactor alpha of " + std::to_string(alpha) +
+                    " outside [0, 1]; fix the material and re-export");
+      }
+      material.coverage = std::min(alpha, 1.0);
+      reading.blend = true;
     }
+    material.transmission = transmission_factor(file, source, what, scene.warnings);
     scene.materials.push_back(std::move(material));
     readings_.push_back(reading);
   }
@@ -379,6 +417,9 @@ const MaterialReading& MaterialTable::use(std::size_t index) {
     material.emissive_texture =
         textures_->scene_texture(source.emissiveTexture, what + " as emission");
     if (material.emissive_texture < 0) reading.emissive = {};
+  }
+  if (reading.blend && material.base_color_texture >= 0) {
+    material.coverage_texture = textures_->add_alpha_texture(material.base_color_texture);
   }
   if (reading.mask && material.base_color_texture >= 0) {
     Texture alpha = textures_->alpha_of(material.base_color_texture);
