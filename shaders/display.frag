@@ -2,6 +2,7 @@
 // Linear radiosity in, display sRGB out: exposure, a tone curve, then the transfer function.
 
 in vec3 radiosity;
+in vec3 back_radiosity;
 in vec3 view_offset;
 flat in float culled_from_behind;
 
@@ -36,7 +37,8 @@ void main() {
     fragment_color = overlay;
     return;
   }
-  vec3 color = radiosity * exposure;
+  // A two-sided surface shows each side its own radiosity.
+  vec3 color = (gl_FrontFacing ? radiosity : back_radiosity) * exposure;
   if (headlight > 0.0) {
     // Flat facet normal from screen-space derivatives: the mesh carries no normals.
     vec3 facet = normalize(cross(dFdx(view_offset), dFdy(view_offset)));

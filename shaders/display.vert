@@ -4,10 +4,12 @@
 layout(location = 0) in vec3 position;  // relative to the mesh origin
 layout(location = 1) in vec3 color;
 layout(location = 2) in float one_sided;  // 1: a one-sided material's, whose back is culled
+layout(location = 3) in vec3 back_color;  // a two-sided material's back (else the front's)
 
 uniform mat4 view_projection;
 
 out vec3 radiosity;
+out vec3 back_radiosity;
 flat out float culled_from_behind;
 out vec3 view_offset;  // from the eye, for the optional headlight shading
 
@@ -15,6 +17,7 @@ uniform vec3 eye;  // relative to the mesh origin
 
 void main() {
   radiosity = color;
+  back_radiosity = back_color;
   culled_from_behind = one_sided;
   view_offset = position - eye;
   gl_Position = view_projection * vec4(position, 1.0);

@@ -88,6 +88,8 @@ radiosity_test(test_furnace LABEL gl
   SOURCES renderer/hemicube/test_furnace.cpp LIBS radiosity_hemicube radiosity_solve)
 radiosity_test(test_lights LABEL gl
   SOURCES renderer/lights/test_lights.cpp LIBS radiosity_light_buffers radiosity_gltf)
+radiosity_test(test_two_sided LABEL gl
+  SOURCES renderer/hemicube/test_two_sided.cpp LIBS radiosity_light_buffers radiosity_output)
 radiosity_test(test_snapshot LABEL snapshot
   SOURCES renderer/display/test_snapshot.cpp LIBS radiosity_display radiosity_gltf)
 

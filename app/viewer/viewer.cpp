@@ -97,7 +97,10 @@ void Viewer::upload_colors() {
       colors = &scaled;
       break;
   }
-  if (colors->size() == gpu_mesh_->vertex_count()) gpu_mesh_->set_colors(*colors);
+  if (colors->size() == gpu_mesh_->vertex_count() ||
+      colors->size() == 2 * gpu_mesh_->vertex_count()) {
+    gpu_mesh_->set_colors(*colors);
+  }
   uploaded_generation_ = snapshot_->generation;
   uploaded_mode_ = mode_;
 }
@@ -254,10 +257,12 @@ void Viewer::render_scene(const SceneKey& key) {
   if (wireframe_) display_.draw_wireframe(*gpu_mesh_, view, aspect, {0.0f, 0.0f, 0.0f, 0.35f});
   const std::int64_t shooter = snapshot_->last_shooter;
   if (highlight_shooter_ && shooter >= 0 && snapshot_->state == WorkerState::Running &&
-      static_cast<std::size_t>(shooter) < snapshot_->mesh->patch_count()) {
+      static_cast<std::size_t>(shooter) < snapshot_->mesh->shooter_count()) {
+    // A shooter is a patch's front or back (element_mesh.h): the patch lights up either way.
+    const std::uint32_t patch = snapshot_->mesh->shooter_patch(static_cast<std::size_t>(shooter));
     const auto& first_element = snapshot_->mesh->patch_first_element;
-    display_.draw_elements(*gpu_mesh_, first_element[shooter],
-                           first_element[shooter + 1] - first_element[shooter], view, aspect,
+    display_.draw_elements(*gpu_mesh_, first_element[patch],
+                           first_element[patch + 1] - first_element[patch], view, aspect,
                            {1.0f, 0.1f, 0.9f, 1.0f});
   }
   shown_key_ = key;

@@ -108,7 +108,8 @@ std::vector<glm::dvec3> Solve::irradiance_under(std::optional<glm::dvec3> sky,
     // A row for every patch: on a large mesh the longest phase of a load, so it reports its
     // progress and can be cancelled between batches. Rows left in the cache: the solve
     // renders hemicubes only for the rest.
-    const double patches = static_cast<double>(std::max<std::size_t>(geometry_->patch_count(), 1));
+    const double patches =
+        static_cast<double>(std::max<std::size_t>(geometry_->shooter_count(), 1));
     locked_rows_->set_between_batches(
         [&](std::size_t done) { progress.begin("sky", 0.6 + 0.3 * double(done) / patches); });
     try {

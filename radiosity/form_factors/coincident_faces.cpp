@@ -51,16 +51,18 @@ void subtract(const Polygon& piece, const std::array<glm::dvec2, 3>& cut,
   }
 }
 
-// Whether elements in the plane of `element` and facing it cover it wholly (`covered`), and
-// how much of its area elements in its plane facing its way overlap (`overlapped`).
+// Whether element sides in the plane of `side` and facing it cover it wholly (`covered`), and
+// how much of its area sides in its plane facing its way overlap (`overlapped`). A two-sided
+// element in the plane does both: one side faces it, the other its way.
 struct PlaneContacts {
   bool covered = false;
   double overlapped = 0.0;  // a fraction of its area
 };
 
-PlaneContacts contacts_in_plane(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t element) {
-  const Triangle own{mesh.corner(element, 0), mesh.corner(element, 1), mesh.corner(element, 2)};
-  const glm::dvec3 normal = mesh.normal[element];
+PlaneContacts contacts_in_plane(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t side) {
+  const std::uint32_t element = mesh.side_element(side);
+  const Triangle own = mesh.side_corners(side);
+  const glm::dvec3 normal = mesh.side_normal(side);
   const double size = std::max(
       {glm::length(own[1] - own[0]), glm::length(own[2] - own[1]), glm::length(own[0] - own[2])});
   // Pressed against: a gap this small lets through light of that order, far below the
@@ -79,41 +81,53 @@ PlaneContacts contacts_in_plane(const ElementMesh& mesh, const Bvh& bvh, std::ui
   const glm::dvec3 margin(tolerance);
   const glm::dvec3 low = glm::min(own[0], glm::min(own[1], own[2])) - margin;
   const glm::dvec3 high = glm::max(own[0], glm::max(own[1], own[2])) + margin;
-  bvh.any_element_in_box(low, high,
-                         [&](std::uint32_t other, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
-                           if (other == element) return false;
-                           for (glm::dvec3 p : {a, b, c}) {
-                             if (std::abs(glm::dot(p - own[0], normal)) > tolerance) return false;
-                           }
-                           const double facing = glm::dot(mesh.normal[other], normal);
-                           if (facing > 0.0) {
-                             // Neighbours in the plane touch along edges (no area); faces over it
-                             // overlap.
-                             Polygon common = own_flat;
-                             const std::array<glm::dvec2, 3> corners{flat(a), flat(b), flat(c)};
-                             for (int k = 0; k < 3 && common.size() >= 3; ++k) {
-                               common = clip(common, corners[k], corners[(k + 1) % 3], 1.0);
-                             }
-                             if (common.size() >= 3) overlapped += area(common);
-                           } else if (!uncovered.empty() && uncovered.size() <= 256) {
-                             // Facing the element, the other runs clockwise in its coordinates:
-                             // reverse it.
-                             const std::array<glm::dvec2, 3> cut{flat(a), flat(c), flat(b)};
-                             next.clear();
-                             for (const Polygon& piece : uncovered) subtract(piece, cut, next);
-                             uncovered.swap(next);
-                           }
-                           return false;
-                         });
+  bvh.any_element_in_box(
+      low, high, [&](std::uint32_t other, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+        if (other == element) return false;
+        for (glm::dvec3 p : {a, b, c}) {
+          if (std::abs(glm::dot(p - own[0], normal)) > tolerance) return false;
+        }
+        // A one-sided face in the plane either faces the element's way (over
+        // it) or faces it (against it); a two-sided one does both.
+        const bool same_way = glm::dot(mesh.normal[other], normal) > 0.0;
+        const bool two_sided = mesh.side_of(other, true) != ElementMesh::kNoBack;
+        // The other's corners counter-clockwise in the element's coordinates.
+        const std::array<glm::dvec2, 3> corners =
+            same_way ? std::array<glm::dvec2, 3>{flat(a), flat(b), flat(c)}
+                     : std::array<glm::dvec2, 3>{flat(a), flat(c), flat(b)};
+        double common_area = 0.0;
+        if (same_way || two_sided) {
+          // Neighbours in the plane touch along edges (no area); faces over it
+          // overlap.
+          Polygon common = own_flat;
+          for (int k = 0; k < 3 && common.size() >= 3; ++k) {
+            common = clip(common, corners[k], corners[(k + 1) % 3], 1.0);
+          }
+          if (common.size() >= 3) common_area = area(common);
+          overlapped += common_area;
+        }
+        // A two-sided neighbour in the element's own surface touches it along
+        // an edge only: cutting it out would only splinter the pieces.
+        const bool against = !same_way || (two_sided && common_area > 1e-9 * own_area);
+        if (against && !uncovered.empty() && uncovered.size() <= 256) {
+          next.clear();
+          for (const Polygon& piece : uncovered) subtract(piece, corners, next);
+          uncovered.swap(next);
+        }
+        return false;
+      });
   double left = 0.0;
   for (const Polygon& piece : uncovered) left += area(piece);
   // Past 256 pieces the subtraction gave up: count the element as not covered.
   return {uncovered.size() <= 256 && left <= 1e-9 * own_area, std::min(1.0, overlapped / own_area)};
 }
 
-// Whether rays straight out of the element's front all meet the back of some element.
-bool inside_a_solid(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t element) {
-  const glm::dvec3 normal = mesh.normal[element];
+// Whether rays straight out of the side all meet the back of some element: the inside of a
+// closed surface, one-sided or two-sided (a two-sided box on the floor seals the floor under it
+// as a one-sided one does; no light reaches its inside but through the contact's cracks).
+bool inside_a_solid(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t side) {
+  const std::uint32_t element = mesh.side_element(side);
+  const glm::dvec3 normal = mesh.side_normal(side);
   const double lift = 1e-5 * std::sqrt(mesh.area[element]);  // clear of the covering faces
   for (const TrianglePoint& point : kGauss7) {
     const glm::dvec3 origin = point.barycentric.x * mesh.corner(element, 0) +
@@ -129,16 +143,17 @@ bool inside_a_solid(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t eleme
 
 CoincidentFaces find_coincident_faces(const ElementMesh& mesh, const SetupProgress& progress) {
   CoincidentFaces faces;
-  faces.sealed.assign(mesh.element_count(), false);
-  faces.own_share.assign(mesh.element_count(), 1.0);
-  if (mesh.element_count() == 0) return faces;
+  const std::size_t count = mesh.side_count();
+  faces.sealed.assign(count, false);
+  faces.own_share.assign(count, 1.0);
+  if (count == 0) return faces;
   const Bvh bvh(mesh);
   constexpr std::uint32_t kProgressEvery = 4096;
-  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
-    if (progress && e % kProgressEvery == 0) progress(double(e) / mesh.element_count());
-    const PlaneContacts contacts = contacts_in_plane(mesh, bvh, e);
-    faces.sealed[e] = contacts.covered && inside_a_solid(mesh, bvh, e);
-    faces.own_share[e] = 1.0 - 0.5 * contacts.overlapped;
+  for (std::uint32_t s = 0; s < count; ++s) {
+    if (progress && s % kProgressEvery == 0) progress(double(s) / count);
+    const PlaneContacts contacts = contacts_in_plane(mesh, bvh, s);
+    faces.sealed[s] = contacts.covered && inside_a_solid(mesh, bvh, s);
+    faces.own_share[s] = 1.0 - 0.5 * contacts.overlapped;
   }
   return faces;
 }

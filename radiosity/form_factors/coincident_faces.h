@@ -28,8 +28,9 @@ namespace rad {
 // on the floor). The hemicube splits the overlap's pixels between the two, so together they
 // receive the overlap's light once; an exact factor given to each would count it twice.
 struct CoincidentFaces {
-  std::vector<bool> sealed;  // per element: it can receive no light
-  // Per element: the part of its area that it does not share with faces over or under it,
+  // Per side (element_mesh.h: the elements' fronts, then the two-sided ones' backs).
+  std::vector<bool> sealed;  // it can receive no light
+  // The part of its area that it does not share with faces over or under it,
   // plus half of what it shares (two layers share an overlap equally).
   std::vector<double> own_share;
 };

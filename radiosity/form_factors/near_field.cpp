@@ -14,7 +14,7 @@ NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSour
       traits_(inner.traits()),
       reach_(reach),
       coincident_(find_coincident_faces(mesh, progress)),
-      known_(mesh.patch_count()),
+      known_(mesh.shooter_count()),
       trees_(mesh.patch_count()) {
   auto longest = [](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
     return std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
@@ -62,17 +62,20 @@ void NearFieldCorrection::correct(std::uint32_t shooter, FormFactorRow& row) {
 
   // The source's row sum is what it measured of light leaving the shooter that lands anywhere;
   // near receivers get their exact share of it and the far ones share the rest as measured.
-  const glm::dvec3 centre = mesh_.patch_centroid[shooter];
+  // Receivers are sides, shooters a patch's front or back (element_mesh.h); nearness is the
+  // elements' and the patch's.
+  const std::uint32_t patch = mesh_.shooter_patch(shooter);
+  const glm::dvec3 centre = mesh_.patch_centroid[patch];
   double total = 0.0, near_measured = 0.0, near_exact = 0.0;
   near_.clear();
   for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-    const std::uint32_t receiver = row.receivers[k];
+    const std::uint32_t receiver = mesh_.side_element(row.receivers[k]);
     total += row.factors[k];
-    const double reach = reach_ * (patch_longest_edge_[shooter] + longest_edge_[receiver]);
+    const double reach = reach_ * (patch_longest_edge_[patch] + longest_edge_[receiver]);
     const glm::dvec3 offset = mesh_.centroid[receiver] - centre;
     if (glm::dot(offset, offset) < reach * reach) {
       near_measured += row.factors[k];
-      row.factors[k] = near_factor(shooter, receiver, row.factors[k]);
+      row.factors[k] = near_factor(shooter, row.receivers[k], row.factors[k]);
       near_exact += row.factors[k];
       near_.push_back(k);
     }
@@ -141,40 +144,45 @@ double point_to_facing_triangle(glm::dvec3 point, glm::dvec3 normal, const Trian
 
 double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& to,
                                          std::uint32_t receiver) {
-  if (!mesh_.gathered(shooter)) {
-    const auto& patch = mesh_.patch_corners[shooter];
-    return triangle_form_factor(Triangle{patch[0], patch[1], patch[2]}, mesh_.patch_normal[shooter],
-                                to, mesh_.normal[receiver]);
+  // A patch's back shoots from the same surface along the other normal.
+  const std::uint32_t patch = mesh_.shooter_patch(shooter);
+  const double facing = mesh_.is_back_shooter(shooter) ? -1.0 : 1.0;
+  const glm::dvec3 receiver_normal = mesh_.side_normal(receiver);
+  if (!mesh_.gathered(patch)) {
+    const auto& corners = mesh_.patch_corners[patch];
+    return triangle_form_factor(Triangle{corners[0], corners[1], corners[2]},
+                                mesh_.shooter_normal(shooter), to, receiver_normal);
   }
   // A gathered patch is the union of its elements: A_P F(P -> j) = sum over them of A_e F(e -> j).
   // Its elements are small, so each one's factor is its centre's, point to area, except where
   // the receiver is near enough for that to be off (the same reach as for a whole patch); far
   // clusters of them count as one point each (gathered_patch_tree.h).
-  if (!trees_[shooter]) trees_[shooter] = std::make_unique<GatheredPatchTree>(mesh_, shooter);
-  const glm::dvec3 receiver_centroid = mesh_.centroid[receiver];
-  const glm::dvec3 receiver_normal = mesh_.normal[receiver];
+  if (!trees_[patch]) trees_[patch] = std::make_unique<GatheredPatchTree>(mesh_, patch);
+  const std::uint32_t receiver_element = mesh_.side_element(receiver);
+  const glm::dvec3 receiver_centroid = mesh_.centroid[receiver_element];
+  const double receiver_edge = longest_edge_[receiver_element];
   auto from_point = [&](glm::dvec3 point, glm::dvec3 normal) {
-    return point_to_facing_triangle(point, normal, to, receiver_centroid, receiver_normal);
+    return point_to_facing_triangle(point, facing * normal, to, receiver_centroid, receiver_normal);
   };
   double weighted = 0.0;
-  trees_[shooter]->visit(
-      receiver_centroid, longest_edge_[receiver], kClusterReach * reach_,
+  trees_[patch]->visit(
+      receiver_centroid, receiver_edge, kClusterReach * reach_,
       [&](double area, glm::dvec3 centroid, glm::dvec3 normal) {
         weighted += area * from_point(centroid, normal);
       },
       [&](std::uint32_t e) {
-        if (e == receiver) return;  // a flat element does not see itself
+        if (e == receiver_element) return;  // a flat element does not see itself
         const glm::dvec3 offset = receiver_centroid - mesh_.centroid[e];
-        const double reach = reach_ * (longest_edge_[e] + longest_edge_[receiver]);
+        const double reach = reach_ * (longest_edge_[e] + receiver_edge);
         if (glm::dot(offset, offset) < reach * reach) {
           const Triangle from{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
-          weighted +=
-              mesh_.area[e] * triangle_form_factor(from, mesh_.normal[e], to, receiver_normal);
+          weighted += mesh_.area[e] *
+                      triangle_form_factor(from, facing * mesh_.normal[e], to, receiver_normal);
         } else {
           weighted += mesh_.area[e] * from_point(mesh_.centroid[e], mesh_.normal[e]);
         }
       });
-  return weighted / mesh_.patch_area[shooter];
+  return weighted / mesh_.patch_area[patch];
 }
 
 NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter,
@@ -184,14 +192,13 @@ NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter,
       std::lower_bound(known.begin(), known.end(), receiver,
                        [](const Known& pair, std::uint32_t id) { return pair.receiver < id; });
   if (found != known.end() && found->receiver == receiver) return *found;
-  const glm::dvec3 normal = mesh_.patch_normal[shooter];
-  const Triangle to{mesh_.corner(receiver, 0), mesh_.corner(receiver, 1),
-                    mesh_.corner(receiver, 2)};
+  const Triangle to = mesh_.side_corners(receiver);
   const double factor = exact_factor(shooter, to, receiver);
   // From the hemicube's eye (less its hair of lift), over the part of the receiver above the
   // shooter's plane, and only where the receiver faces it.
   const double from_point = point_to_facing_triangle(
-      mesh_.patch_centroid[shooter], normal, to, mesh_.centroid[receiver], mesh_.normal[receiver]);
+      mesh_.patch_centroid[mesh_.shooter_patch(shooter)], mesh_.shooter_normal(shooter), to,
+      mesh_.centroid[mesh_.side_element(receiver)], mesh_.side_normal(receiver));
   new_pairs_.push_back({receiver, factor, from_point});
   ++exact_pairs_;
   return new_pairs_.back();

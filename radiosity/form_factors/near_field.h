@@ -67,9 +67,10 @@ class NearFieldCorrection final : public FormFactorSource {
   FormFactorTraits traits_;  // the inner source's
   double reach_;
   std::vector<double> longest_edge_;        // per element
-  std::vector<double> patch_longest_edge_;  // per patch (the shooters)
-  CoincidentFaces coincident_;              // sealed and overlapping elements (coincident_faces.h)
-  // Per shooter, the exact factors found so far, by receiver (a gathered patch has thousands).
+  std::vector<double> patch_longest_edge_;  // per patch (a shooter is its front or back)
+  CoincidentFaces coincident_;              // sealed and overlapping sides (coincident_faces.h)
+  // Per shooter, the exact factors found so far, by receiving side (a gathered patch has
+  // thousands).
   std::vector<std::vector<Known>> known_;
   std::vector<Known> new_pairs_;  // scratch: those of the row being corrected
   // Per gathered patch, its elements' clusters, made at its first near receiver.

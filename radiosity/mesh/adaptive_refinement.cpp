@@ -216,16 +216,24 @@ double largest_channel(const glm::dvec3& v) {
 std::vector<std::uint32_t> elements_to_split(const ElementMesh& mesh,
                                              const std::vector<glm::dvec3>& radiosity,
                                              const AdaptiveOptions& options) {
-  if (radiosity.size() != mesh.element_count()) {
-    throw std::invalid_argument("elements_to_split: one radiosity per element expected");
+  if (radiosity.size() != mesh.element_count() && radiosity.size() != mesh.side_count()) {
+    throw std::invalid_argument("elements_to_split: one radiosity per element or side expected");
   }
+  // Each side is compared with the same side of its neighbours: the backs of two-sided
+  // elements (element_mesh.h) with the backs, where the radiosity has them.
+  const bool backs = mesh.two_sided() && radiosity.size() == mesh.side_count();
+  auto value = [&](std::uint32_t element, bool back) -> const glm::dvec3& {
+    const std::uint32_t side = back ? mesh.side_of(element, true) : element;
+    return radiosity[side == ElementMesh::kNoBack ? element : side];
+  };
   // The level differences are measured against: the larger of the two elements, but never
   // less than the scene's mean reflected radiosity, so that the smooth fall-off of a dim region
   // far from the lights (large relative steps of little light) is not chased.
   double reflected_power = 0.0, total_area = 0.0;
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+  for (std::size_t s = 0; s < radiosity.size(); ++s) {
+    const std::uint32_t e = mesh.side_element(s);
     reflected_power +=
-        mesh.area[e] * std::max(0.0, largest_channel(radiosity[e] - mesh.emission[e]));
+        mesh.area[e] * std::max(0.0, largest_channel(radiosity[s] - mesh.emission[e]));
     total_area += mesh.area[e];
   }
   if (!(reflected_power > 0.0)) return {};
@@ -234,17 +242,20 @@ std::vector<std::uint32_t> elements_to_split(const ElementMesh& mesh,
   // one vertex colour, where a jump shows as a smear (across a material or a crease nothing
   // blends, so a jump there is no artefact).
   std::vector<double> difference(mesh.element_count(), 0.0);
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    const std::uint32_t first = mesh.vertex_element_offset[v];
-    const std::uint32_t last = mesh.vertex_element_offset[v + 1];
-    for (std::uint32_t a = first; a < last; ++a) {
-      for (std::uint32_t b = a + 1; b < last; ++b) {
-        const std::uint32_t i = mesh.vertex_elements[a], j = mesh.vertex_elements[b];
-        const double scale =
-            std::max({largest_channel(radiosity[i]), largest_channel(radiosity[j]), floor});
-        const double relative = largest_channel(glm::abs(radiosity[i] - radiosity[j])) / scale;
-        difference[i] = std::max(difference[i], relative);
-        difference[j] = std::max(difference[j], relative);
+  for (int back = 0; back <= int(backs); ++back) {
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      const std::uint32_t first = mesh.vertex_element_offset[v];
+      const std::uint32_t last = mesh.vertex_element_offset[v + 1];
+      for (std::uint32_t a = first; a < last; ++a) {
+        for (std::uint32_t b = a + 1; b < last; ++b) {
+          const std::uint32_t i = mesh.vertex_elements[a], j = mesh.vertex_elements[b];
+          const glm::dvec3& bi = value(i, back);
+          const glm::dvec3& bj = value(j, back);
+          const double scale = std::max({largest_channel(bi), largest_channel(bj), floor});
+          const double relative = largest_channel(glm::abs(bi - bj)) / scale;
+          difference[i] = std::max(difference[i], relative);
+          difference[j] = std::max(difference[j], relative);
+        }
       }
     }
   }
@@ -301,6 +312,7 @@ RefinedMesh refine(const Scene& scene, const ElementMesh& mesh,
   }
   out.patch_first_element.push_back(static_cast<std::uint32_t>(out.area.size()));
   appender.finish();
+  assign_sides(out, scene.materials);
   return refined;
 }
 

@@ -247,6 +247,31 @@ void use_elements_as_patches(ElementMesh& mesh) {
   mesh.patch_max_edge = mesh.max_edge;
 }
 
+void assign_sides(ElementMesh& mesh, std::span<const Material> materials) {
+  auto two_sided = [&](std::uint32_t element) {
+    const std::uint32_t m = mesh.element_material[element];
+    return m < materials.size() && materials[m].double_sided;
+  };
+  mesh.back_element.clear();
+  mesh.element_back.clear();
+  mesh.back_patch.clear();
+  mesh.patch_back.clear();
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    if (two_sided(e)) mesh.back_element.push_back(e);
+  }
+  if (mesh.back_element.empty()) return;
+  mesh.element_back.assign(mesh.element_count(), ElementMesh::kNoBack);
+  for (std::uint32_t k = 0; k < mesh.back_element.size(); ++k) {
+    mesh.element_back[mesh.back_element[k]] = k;
+  }
+  mesh.patch_back.assign(mesh.patch_count(), ElementMesh::kNoBack);
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    if (!two_sided(mesh.patch_first_element[p])) continue;
+    mesh.patch_back[p] = static_cast<std::uint32_t>(mesh.back_patch.size());
+    mesh.back_patch.push_back(p);
+  }
+}
+
 std::uint64_t physical_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long page_size = sysconf(_SC_PAGESIZE);
@@ -308,6 +333,7 @@ ElementMesh mesh_scene(const Scene& scene, const MeshingOptions& options) {
   mesh.patch_first_element.push_back(static_cast<std::uint32_t>(mesh.area.size()));
   appender.finish();
   if (options.gather_patches) gather_patches(mesh);
+  assign_sides(mesh, scene.materials);
   return mesh;
 }
 

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -67,6 +68,19 @@ struct ElementMesh {
   std::vector<std::uint32_t> patch_first_element;  // patch_count() + 1 entries
   std::vector<std::uint32_t> element_patch;
 
+  // Two-sided elements (glTF's doubleSided): the back of such an element receives and reflects
+  // on its own, with its own radiosity. Sides are numbered after the elements: side e is the
+  // front of element e, side element_count() + k the back of element back_element[k]. Shooters
+  // likewise: shooter p is the front of patch p, shooter patch_count() + k the back of patch
+  // back_patch[k], which shoots its own hemicube. All four are empty when no element has a
+  // back, so a one-sided mesh costs nothing more. A patch is one material (patch_gathering.h),
+  // so it has a back exactly when its elements do; their backs are then one contiguous run.
+  std::vector<std::uint32_t> back_element;  // ascending
+  std::vector<std::uint32_t> element_back;  // per element: k, or kNoBack
+  std::vector<std::uint32_t> back_patch;    // ascending
+  std::vector<std::uint32_t> patch_back;    // per patch: k, or kNoBack
+  static constexpr std::uint32_t kNoBack = 0xffffffffu;
+
   double max_edge = 0.0;               // the bound the mesh was built with
   double patch_max_edge = 0.0;         // and that of its patches (max_edge when single-level)
   double crease_angle_degrees = 60.0;  // the welding's, which refinement welds with again
@@ -80,6 +94,53 @@ struct ElementMesh {
   }
   bool gathered(std::size_t patch) const {
     return !patch_gathered.empty() && patch_gathered[patch] != 0;
+  }
+
+  // Sides (receivers) and shooters, as numbered above.
+  bool two_sided() const { return !back_element.empty(); }
+  std::size_t side_count() const { return element_count() + back_element.size(); }
+  bool is_back(std::size_t side) const { return side >= element_count(); }
+  std::uint32_t side_element(std::size_t side) const {
+    return is_back(side) ? back_element[side - element_count()] : static_cast<std::uint32_t>(side);
+  }
+  // The side of `element` that faces along `normal[element] * (back ? -1 : 1)`, or kNoBack.
+  std::uint32_t side_of(std::uint32_t element, bool back) const {
+    if (!back) return element;
+    if (element_back.empty() || element_back[element] == kNoBack) return kNoBack;
+    return static_cast<std::uint32_t>(element_count()) + element_back[element];
+  }
+  glm::dvec3 side_normal(std::size_t side) const {
+    const glm::dvec3 n = normal[side_element(side)];
+    return is_back(side) ? -n : n;
+  }
+  std::size_t shooter_count() const { return patch_count() + back_patch.size(); }
+  bool is_back_shooter(std::size_t shooter) const { return shooter >= patch_count(); }
+  std::uint32_t shooter_patch(std::size_t shooter) const {
+    return is_back_shooter(shooter) ? back_patch[shooter - patch_count()]
+                                    : static_cast<std::uint32_t>(shooter);
+  }
+  glm::dvec3 shooter_normal(std::size_t shooter) const {
+    const glm::dvec3 n = patch_normal[shooter_patch(shooter)];
+    return is_back_shooter(shooter) ? -n : n;
+  }
+  // The shooter whose sides include `side`: the front or back of the side's element's patch.
+  std::uint32_t side_shooter(std::size_t side) const {
+    const std::uint32_t patch = element_patch[side_element(side)];
+    return is_back(side) ? static_cast<std::uint32_t>(patch_count()) + patch_back[patch] : patch;
+  }
+  // The shooter's sides, [first, last): its patch's elements' fronts or backs.
+  std::array<std::uint32_t, 2> shooter_sides(std::size_t shooter) const {
+    const std::uint32_t patch = shooter_patch(shooter);
+    const std::uint32_t first = patch_first_element[patch], last = patch_first_element[patch + 1];
+    if (!is_back_shooter(shooter)) return {first, last};
+    const auto base = static_cast<std::uint32_t>(element_count());
+    return {base + element_back[first], base + element_back[last - 1] + 1};
+  }
+  // An element's corners as seen from the side: counter-clockwise about side_normal().
+  std::array<glm::dvec3, 3> side_corners(std::size_t side) const {
+    const std::uint32_t e = side_element(side);
+    if (is_back(side)) return {corner(e, 0), corner(e, 2), corner(e, 1)};
+    return {corner(e, 0), corner(e, 1), corner(e, 2)};
   }
 };
 
@@ -100,6 +161,11 @@ double default_max_edge(const Scene& scene);
 // Makes every element its own patch, for meshes built by hand (tests); mesh_scene does this
 // itself when the mesh is single-level.
 void use_elements_as_patches(ElementMesh& mesh);
+
+// Gives a back side to every element whose material is double-sided, and to its patch (the
+// side tables above); clears them when none is. mesh_scene and refinement call it; a mesh built
+// by hand with element_material set may too.
+void assign_sides(ElementMesh& mesh, std::span<const Material> materials);
 
 // Splits every triangle by longest-edge bisection until no edge exceeds the bound. Since an edge is
 // split only at its midpoint and only by its own length, two triangles sharing an edge split it at

@@ -50,7 +50,8 @@ double exposure_for(std::vector<LuminanceSample> samples) {
 std::vector<LuminanceSample> visible_samples(const ElementMesh& mesh,
                                              std::span<const glm::vec3> vertex_colors,
                                              const View& view, double aspect) {
-  if (vertex_colors.size() != mesh.vertex_count()) return {};
+  // The fronts' colours (a two-sided mesh's backs' follow them: vertex_colors.h).
+  if (vertex_colors.size() < mesh.vertex_count()) return {};
   // Relative to the eye, for float precision far from the origin.
   const glm::dmat4 to_clip(view_projection(view, aspect, view.position));
   const glm::dvec3 forward = glm::normalize(view.forward);

@@ -92,6 +92,8 @@ std::string glb_container(const std::string& json_text, const std::string& binar
 std::string encode_baked_gltf(const std::filesystem::path& path, const Scene& scene,
                               const ElementMesh& mesh, std::span<const glm::vec3> vertex_radiosity,
                               float exposure) {
+  // A vertex carries one colour in glTF: a two-sided mesh's backs (vertex_colors.h) stay behind.
+  vertex_radiosity = vertex_radiosity.first(std::min(vertex_radiosity.size(), mesh.vertex_count()));
   // Positions are stored as float in world units; for scenes far from the origin a node
   // translation keeps them precise.
   glm::dvec3 low(std::numeric_limits<double>::max()), high(std::numeric_limits<double>::lowest());

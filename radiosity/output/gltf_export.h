@@ -5,7 +5,9 @@
 //   COLOR_0     radiosity times `exposure`, clamped to 0..1 as glTF requires of colours: what
 //               the PNG shows before tone mapping and sRGB encoding;
 //   _RADIOSITY  the radiosity itself, unclamped (glTF's prefix for application attributes).
-// The source reflectance and emission ride along in each material's extras. A .glb path gets
+// A glTF vertex has one colour: a double-sided surface exports its front's radiosity, and the
+// backs' colours (vertex_colors.h) are left out. The source reflectance and emission ride along
+// in each material's extras. A .glb path gets
 // the binary container, anything else a .gltf with the buffer embedded. Written atomically.
 
 #include <filesystem>

@@ -26,16 +26,17 @@ std::string elements_csv(const ElementMesh& mesh, const std::vector<glm::dvec3>&
   std::string out =
       "id,cx,cy,cz,nx,ny,nz,area,rho_r,rho_g,rho_b,emit_r,emit_g,emit_b,b_r,b_g,b_b,"
       "unshot_r,unshot_g,unshot_b\n";
-  out.reserve(out.size() + mesh.element_count() * 200);
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    out += std::to_string(e);
+  out.reserve(out.size() + radiosity.size() * 200);
+  for (std::size_t s = 0; s < radiosity.size(); ++s) {
+    const std::uint32_t e = mesh.side_element(s);
+    out += std::to_string(s);
     append_vector(out, mesh.centroid[e]);
-    append_vector(out, mesh.normal[e]);
+    append_vector(out, mesh.side_normal(s));
     append_values(out, {mesh.area[e]});
     append_vector(out, mesh.reflectance[e]);
     append_vector(out, mesh.emission[e]);
-    append_vector(out, radiosity[e]);
-    append_vector(out, unshot[e]);
+    append_vector(out, radiosity[s]);
+    append_vector(out, unshot[s]);
     out += '\n';
   }
   return out;

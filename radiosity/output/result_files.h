@@ -13,7 +13,9 @@
 namespace rad {
 
 // Header: id,cx,cy,cz,nx,ny,nz,area,rho_r,rho_g,rho_b,emit_r,emit_g,emit_b,b_r,b_g,b_b,
-// unshot_r,unshot_g,unshot_b. `radiosity` is the accumulated B without the ambient term.
+// unshot_r,unshot_g,unshot_b, a row per side (element_mesh.h: the elements' fronts, then the
+// backs of two-sided ones, with the normal they face along). `radiosity` is the accumulated B
+// without the ambient term.
 std::string elements_csv(const ElementMesh& mesh, const std::vector<glm::dvec3>& radiosity,
                          const std::vector<glm::dvec3>& unshot);
 

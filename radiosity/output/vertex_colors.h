@@ -12,10 +12,19 @@
 
 namespace rad {
 
+//
+// `values` are per element, or per side (element_mesh.h): then a mesh with two-sided elements
+// gets two colours per vertex, all the fronts' and then all the backs' (a vertex of a one-sided
+// material repeats its front there), and the display shows each side its own.
 std::vector<glm::vec3> element_to_vertex_colors(const ElementMesh& mesh,
-                                                std::span<const glm::dvec3> element_values);
+                                                std::span<const glm::dvec3> values);
 
-// Emission plus reflectance per element: the picture before any light has been solved.
+// How many colours element_to_vertex_colors() gives for values per side.
+inline std::size_t vertex_color_count(const ElementMesh& mesh) {
+  return mesh.two_sided() ? 2 * mesh.vertex_count() : mesh.vertex_count();
+}
+
+// Emission plus reflectance per side: the picture before any light has been solved.
 std::vector<glm::dvec3> emission_plus_reflectance(const ElementMesh& mesh);
 
 }  // namespace rad

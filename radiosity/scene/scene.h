@@ -34,8 +34,9 @@ struct Material {
   glm::dvec3 emission{0.0};    // emissiveFactor x KHR_materials_emissive_strength (radiosity units)
   int base_color_texture = -1;  // index into Scene::textures, or -1
   int emissive_texture = -1;    // index into Scene::textures, or -1
-  // glTF's doubleSided: the back of the surface shows too. The solver still lights the front
-  // only; the framing (view.h) counts such a surface as a wall from either side.
+  // glTF's doubleSided: the back of the surface shows too, and receives and reflects light of
+  // its own (element_mesh.h's sides); the framing (view.h) counts such a surface as a wall from
+  // either side.
   bool double_sided = false;
 };
 

@@ -66,8 +66,9 @@ LightRays::LightRays(const ElementMesh& mesh, const LightRayOptions& options)
   reach_ = mesh.vertex_count() ? 2.0 * glm::length(high - low) + 1.0 : 1.0;
 }
 
-template <typename PieceFlux>
-void LightRays::add_over_pieces(PieceFlux&& piece_flux, std::vector<glm::dvec3>& flux) {
+template <typename FacingSide, typename PieceFlux>
+void LightRays::add_over_pieces(FacingSide&& facing_side, PieceFlux&& piece_flux,
+                                std::vector<glm::dvec3>& flux) {
   const auto count = static_cast<std::uint32_t>(mesh_.element_count());
   const unsigned threads = std::clamp<unsigned>(count / kBlock, 1u, threads_);
   std::atomic<std::uint64_t> rays{0};
@@ -75,12 +76,17 @@ void LightRays::add_over_pieces(PieceFlux&& piece_flux, std::vector<glm::dvec3>&
     std::uint64_t cast = 0;
     for (std::uint32_t first = share * kBlock; first < count; first += threads * kBlock) {
       for (std::uint32_t e = first; e < std::min(count, first + kBlock); ++e) {
+        const std::uint32_t side = facing_side(e);
+        if (side == ElementMesh::kNoBack) continue;
+        const glm::dvec3 normal = mesh_.side_normal(side);
         const glm::dvec3 origin = mesh_.corner(e, 0);
         const glm::dvec3 edge1 = mesh_.corner(e, 1) - origin, edge2 = mesh_.corner(e, 2) - origin;
         auto at = [&](glm::dvec2 w) { return origin + w.x * edge1 + w.y * edge2; };
         glm::dvec3 sum(0.0);
-        for (const auto& [a, b, c] : pieces_) sum += piece_flux(e, at(a), at(b), at(c), cast);
-        flux[e] += sum;
+        for (const auto& [a, b, c] : pieces_) {
+          sum += piece_flux(e, normal, at(a), at(b), at(c), cast);
+        }
+        flux[side] += sum;
       }
     }
     rays += cast;
@@ -98,10 +104,13 @@ void LightRays::add_over_pieces(PieceFlux&& piece_flux, std::vector<glm::dvec3>&
 void LightRays::add_point_flux(glm::dvec3 position, const Intensity& intensity,
                                std::vector<glm::dvec3>& flux) {
   add_over_pieces(
-      [&](std::uint32_t e, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c,
+      // A plane triangle turns one side to the light, all of it: its front, or its back.
+      [&](std::uint32_t e) {
+        const double height = glm::dot(mesh_.normal[e], position - mesh_.corner(e, 0));
+        return height > 0.0 ? e : height < 0.0 ? mesh_.side_of(e, true) : ElementMesh::kNoBack;
+      },
+      [&](std::uint32_t e, glm::dvec3, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c,
           std::uint64_t& rays) -> glm::dvec3 {
-        // A plane triangle faces the light with all of itself or none.
-        if (!(glm::dot(mesh_.normal[e], position - a) > 0.0)) return glm::dvec3(0.0);
         const glm::dvec3 centre = (a + b + c) / 3.0;
         const glm::dvec3 to_centre = centre - position;
         const double distance = glm::length(to_centre);
@@ -119,10 +128,15 @@ void LightRays::add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminance,
   const glm::dvec3 forward = glm::normalize(direction);
   const double share = 1.0 / static_cast<double>(pieces_.size());  // the pieces are congruent
   add_over_pieces(
-      [&](std::uint32_t e, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c,
-          std::uint64_t& rays) -> glm::dvec3 {
+      [&](std::uint32_t e) {
         const double cos_incidence = -glm::dot(mesh_.normal[e], forward);
-        if (!(cos_incidence > 0.0)) return glm::dvec3(0.0);
+        return cos_incidence > 0.0   ? e
+               : cos_incidence < 0.0 ? mesh_.side_of(e, true)
+                                     : ElementMesh::kNoBack;
+      },
+      [&](std::uint32_t e, glm::dvec3 normal, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c,
+          std::uint64_t& rays) -> glm::dvec3 {
+        const double cos_incidence = -glm::dot(normal, forward);
         const glm::dvec3 centre = (a + b + c) / 3.0;
         ++rays;
         if (bvh_.occluded(centre, centre - reach_ * forward, e)) return glm::dvec3(0.0);

@@ -10,8 +10,9 @@
 // spot's falloff, the range window, shadows). Visibility comes from shadow rays through a BVH:
 // for a point light they cost about what rendering a depth cube of the same scene costs on
 // llvmpipe (BENCHMARKS.md, "Direct light by closed form"), they need no GL context and no depth
-// bias, and a shadow edge is as sharp as the pieces are, not a depth map's pixels. Only the
-// front of an element receives; any surface, front or back, blocks.
+// bias, and a shadow edge is as sharp as the pieces are, not a depth map's pixels. The side of an
+// element turned to the light receives: its front, or the back of a two-sided element (fluxes
+// are per side, element_mesh.h); any surface, front or back, blocks.
 
 #include <array>
 #include <cstdint>
@@ -50,10 +51,12 @@ class LightRays final : public LightTransport {
   std::uint64_t rays_cast() const { return rays_cast_; }
 
  private:
-  // Calls add(element, piece corners) -> flux for every element, on several threads; each
-  // element's sum is written by one thread only.
-  template <typename PieceFlux>
-  void add_over_pieces(PieceFlux&& piece_flux, std::vector<glm::dvec3>& flux);
+  // For every element, on several threads, the side facing_side(element) (kNoBack: none) gets
+  // the sum of piece_flux(element, the side's normal, piece corners, rays) over the pieces; each
+  // side's sum is written by one thread only.
+  template <typename FacingSide, typename PieceFlux>
+  void add_over_pieces(FacingSide&& facing_side, PieceFlux&& piece_flux,
+                       std::vector<glm::dvec3>& flux);
 
   const ElementMesh& mesh_;
   Bvh bvh_;

@@ -30,7 +30,7 @@ glm::dvec3 intensity_towards(const PunctualLight& light, glm::dvec3 direction, d
 std::vector<glm::dvec3> light_irradiance(const ElementMesh& mesh,
                                          const std::vector<PunctualLight>& lights,
                                          LightTransport& transport) {
-  std::vector<glm::dvec3> flux(mesh.element_count(), glm::dvec3(0.0));  // lumens per element
+  std::vector<glm::dvec3> flux(mesh.side_count(), glm::dvec3(0.0));  // lumens per side
   for (const PunctualLight& light : lights) {
     const glm::dvec3 power = light.color * light.intensity;
     if (power == glm::dvec3(0.0)) continue;
@@ -45,8 +45,8 @@ std::vector<glm::dvec3> light_irradiance(const ElementMesh& mesh,
           flux);
     }
   }
-  for (std::size_t e = 0; e < flux.size(); ++e) {
-    flux[e] /= mesh.area[e] * kLuxPerRadiosityUnit;  // lumens -> lux -> program units
+  for (std::size_t s = 0; s < flux.size(); ++s) {
+    flux[s] /= mesh.area[mesh.side_element(s)] * kLuxPerRadiosityUnit;  // lumens -> lux -> units
   }
   return flux;
 }
@@ -54,8 +54,8 @@ std::vector<glm::dvec3> light_irradiance(const ElementMesh& mesh,
 void add_sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky, FormFactorSource& rows,
                         std::vector<glm::dvec3>& irradiance) {
   if (sky == glm::dvec3(0.0)) return;
-  // Rows are per patch: every element of a patch gets the sky its patch's centre sees.
-  const std::size_t count = mesh.patch_count();
+  // Rows are per shooter: every side of a patch's front or back gets the sky its centre sees.
+  const std::size_t count = mesh.shooter_count();
   const std::size_t batch = std::max<std::size_t>(1, rows.traits().preferred_batch);
   std::vector<std::uint32_t> shooters;
   std::vector<FormFactorRow> batch_rows(batch);
@@ -69,10 +69,8 @@ void add_sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky, FormFactorSourc
       // What sees neither a surface nor a surface's back sees the sky; a row may sum a hair
       // above 1 from round-off in a closed scene: no sky there.
       const double open = std::max(0.0, 1.0 - batch_rows[k].sum() - batch_rows[k].blocked);
-      for (std::uint32_t e = mesh.patch_first_element[shooters[k]];
-           e < mesh.patch_first_element[shooters[k] + 1]; ++e) {
-        irradiance[e] += sky * open;
-      }
+      const auto [first, last] = mesh.shooter_sides(shooters[k]);
+      for (std::uint32_t s = first; s < last; ++s) irradiance[s] += sky * open;
     }
   }
 }

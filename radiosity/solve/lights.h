@@ -47,26 +47,26 @@ class LightTransport {
  public:
   virtual ~LightTransport() = default;
   // For a point source at `position`: adds to flux[j] the integral of intensity(direction,
-  // distance) over the solid angle in which the light sees the front of element j unblocked
-  // (candela x steradian = lumen). Backs of elements block but receive nothing. `intensity` may
-  // be called from several threads at once.
+  // distance) over the solid angle in which the light sees side j unblocked (candela x
+  // steradian = lumen): flux has one entry per side (element_mesh.h), and the back of a
+  // one-sided element blocks but receives nothing. `intensity` may be called from several
+  // threads at once.
   using Intensity = std::function<glm::dvec3(glm::dvec3 direction, double distance)>;
   virtual void add_point_flux(glm::dvec3 position, const Intensity& intensity,
                               std::vector<glm::dvec3>& flux) = 0;
   // For parallel light travelling along unit `direction` with `illuminance` (lux) across the
-  // beam: adds illuminance x the beam's cross-section that lands unblocked on the front of
-  // element j.
+  // beam: adds illuminance x the beam's cross-section that lands unblocked on side j.
   virtual void add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminance,
                                  std::vector<glm::dvec3>& flux) = 0;
 };
 
-// Irradiance in program units on every element from the lights.
+// Irradiance in program units on every side from the lights.
 std::vector<glm::dvec3> light_irradiance(const ElementMesh& mesh,
                                          const std::vector<PunctualLight>& lights,
                                          LightTransport& transport);
 
-// Adds a uniform sky of radiosity `sky` to every element's irradiance: sky x (1 - the sum of the
-// element's own form factor row, or its patch's), the part of its hemisphere that sees no element.
+// Adds a uniform sky of radiosity `sky` to every side's irradiance: sky x (1 - the sum of the
+// row of its patch's front or back), the part of its hemisphere that sees no element.
 // The rows come from `rows` (the solver's source, whose cache then keeps them for the solve).
 void add_sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky, FormFactorSource& rows,
                         std::vector<glm::dvec3>& irradiance);

@@ -50,11 +50,12 @@ ProgressiveSolver::ProgressiveSolver(const ElementMesh& mesh, FormFactorSource& 
         "ProgressiveSolver: the mesh has no patches (mesh_scene makes them; a mesh built by "
         "hand needs use_elements_as_patches)");
   }
-  if (!direct_irradiance_.empty() && direct_irradiance_.size() != mesh.element_count()) {
-    throw std::invalid_argument("ProgressiveSolver: one direct irradiance per element expected");
+  if (!direct_irradiance_.empty() && direct_irradiance_.size() != mesh.side_count()) {
+    throw std::invalid_argument("ProgressiveSolver: one direct irradiance per side expected");
   }
   glm::dvec3 weighted_reflectance{0.0};
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+  for (std::size_t s = 0; s < mesh.side_count(); ++s) {
+    const std::uint32_t e = mesh.side_element(s);
     total_area_ += mesh.area[e];
     weighted_reflectance += mesh.area[e] * mesh.reflectance[e];
   }
@@ -69,31 +70,39 @@ ProgressiveSolver::ProgressiveSolver(const ElementMesh& mesh, FormFactorSource& 
 }
 
 void ProgressiveSolver::reset() {
-  const std::size_t count = mesh_.element_count();
+  const std::size_t count = mesh_.side_count();
+  // The back of a two-sided element emits as its front does (glTF shows the emissive colour on
+  // both sides of a double-sided material).
   radiosity_ = mesh_.emission;
+  for (std::size_t s = mesh_.element_count(); s < count; ++s) {
+    radiosity_.push_back(mesh_.emission[mesh_.side_element(s)]);
+  }
   if (!direct_irradiance_.empty()) {
-    // The lights' and the sky's first bounce: to the solver, light these elements emit.
-    for (std::size_t e = 0; e < count; ++e) {
-      radiosity_[e] += mesh_.reflectance[e] * direct_irradiance_[e];
+    // The lights' and the sky's first bounce: to the solver, light these sides emit.
+    for (std::size_t s = 0; s < count; ++s) {
+      radiosity_[s] += mesh_.reflectance[mesh_.side_element(s)] * direct_irradiance_[s];
     }
   }
   unshot_ = radiosity_;
   ledger_ = EnergyLedger{};
-  for (std::size_t e = 0; e < count; ++e) ledger_.emitted += mesh_.area[e] * radiosity_[e];
-  const std::size_t patches = mesh_.patch_count();
-  queue_ = ShooterQueue(patches);
-  patch_touched_.assign(patches, 0);
-  patch_unshot_power_.resize(patches);
-  patch_reflectance_.resize(patches);
-  for (std::uint32_t p = 0; p < patches; ++p) {
+  for (std::size_t s = 0; s < count; ++s) {
+    ledger_.emitted += mesh_.area[mesh_.side_element(s)] * radiosity_[s];
+  }
+  const std::size_t shooters = mesh_.shooter_count();
+  queue_ = ShooterQueue(shooters);
+  patch_touched_.assign(shooters, 0);
+  patch_unshot_power_.resize(shooters);
+  patch_reflectance_.resize(shooters);
+  for (std::uint32_t p = 0; p < shooters; ++p) {
     patch_unshot_power_[p] = patch_unshot_sum(p);
     queue_.set(p, unshot_power(p));
+    const std::uint32_t patch = mesh_.shooter_patch(p);
     glm::dvec3 reflected_area{0.0};
-    for (std::uint32_t e = mesh_.patch_first_element[p]; e < mesh_.patch_first_element[p + 1];
-         ++e) {
+    for (std::uint32_t e = mesh_.patch_first_element[patch];
+         e < mesh_.patch_first_element[patch + 1]; ++e) {
       reflected_area += mesh_.area[e] * mesh_.reflectance[e];
     }
-    patch_reflectance_[p] = reflected_area / mesh_.patch_area[p];
+    patch_reflectance_[p] = reflected_area / mesh_.patch_area[patch];
   }
   emitted_power_ = channel_sum(ledger_.emitted);
   shots_ = 0;
@@ -105,12 +114,11 @@ double ProgressiveSolver::unshot_power(std::size_t patch) const {
   return abs_channel_sum(patch_unshot_power_[patch]);
 }
 
-glm::dvec3 ProgressiveSolver::patch_unshot_sum(std::uint32_t patch) const {
+glm::dvec3 ProgressiveSolver::patch_unshot_sum(std::uint32_t shooter) const {
   glm::dvec3 sum{0.0};
-  for (std::uint32_t e = mesh_.patch_first_element[patch]; e < mesh_.patch_first_element[patch + 1];
-       ++e) {
-    sum += unshot_[e] * mesh_.area[e];
-  }
+  const auto [first, last] = mesh_.shooter_sides(shooter);
+  for (std::uint32_t s = first; s < last; ++s)
+    sum += unshot_[s] * mesh_.area[mesh_.side_element(s)];
   return sum;
 }
 
@@ -147,9 +155,8 @@ std::size_t ProgressiveSolver::shoot(std::size_t limit) {
 }
 
 void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
-  const std::uint32_t first = mesh_.patch_first_element[shooter];
-  const std::uint32_t last = mesh_.patch_first_element[shooter + 1];
-  const double shooter_area = mesh_.patch_area[shooter];
+  const auto [first, last] = mesh_.shooter_sides(shooter);
+  const double shooter_area = mesh_.patch_area[mesh_.shooter_patch(shooter)];
   // A patch of one element shoots exactly its dB, not dB rounded through its power.
   glm::dvec3 shot_radiosity =
       last - first == 1 ? unshot_[first] : patch_unshot_sum(shooter) / shooter_area;
@@ -181,11 +188,12 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     const double factor = row.factors[k];
     row_sum += factor;
     const glm::dvec3 arriving_power = shot_power * factor;
-    const glm::dvec3 reflected_power = mesh_.reflectance[receiver] * arriving_power;
-    const glm::dvec3 added = reflected_power / mesh_.area[receiver];
+    const std::uint32_t element = mesh_.side_element(receiver);
+    const glm::dvec3 reflected_power = mesh_.reflectance[element] * arriving_power;
+    const glm::dvec3 added = reflected_power / mesh_.area[element];
     radiosity_[receiver] += added;
     unshot_[receiver] += added;
-    const std::uint32_t patch = mesh_.element_patch[receiver];
+    const std::uint32_t patch = mesh_.side_shooter(receiver);
     patch_unshot_power_[patch] += reflected_power;
     if (!patch_touched_[patch]) {
       patch_touched_[patch] = 1;
@@ -204,7 +212,7 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
   ledger_.shot += shot_power;
   ledger_.escaped += shot_power * (1.0 - row_sum);
 
-  for (std::uint32_t e = first; e < last; ++e) unshot_[e] -= shot_radiosity;
+  for (std::uint32_t s = first; s < last; ++s) unshot_[s] -= shot_radiosity;
   // Summed afresh, so that a patch that shot all it had is exactly zero, not a rounding residue.
   patch_unshot_power_[shooter] = patch_unshot_sum(shooter);
   queue_.set(shooter, unshot_power(shooter));
@@ -236,8 +244,8 @@ StopReason ProgressiveSolver::run(const SolverOptions& options,
 glm::dvec3 ProgressiveSolver::ambient() const {
   if (!(total_area_ > 0.0)) return glm::dvec3(0.0);
   glm::dvec3 unshot_power{0.0};
-  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
-    unshot_power += unshot_[e] * mesh_.area[e];
+  for (std::size_t s = 0; s < mesh_.side_count(); ++s) {
+    unshot_power += unshot_[s] * mesh_.area[mesh_.side_element(s)];
   }
   const glm::dvec3 interreflection = 1.0 / (1.0 - glm::min(mean_reflectance_, glm::dvec3(0.999)));
   return glm::max(interreflection * unshot_power / total_area_, glm::dvec3(0.0));
@@ -246,8 +254,8 @@ glm::dvec3 ProgressiveSolver::ambient() const {
 std::vector<glm::dvec3> ProgressiveSolver::radiosity_with_ambient() const {
   const glm::dvec3 ambient_radiosity = ambient();
   std::vector<glm::dvec3> values(radiosity_.size());
-  for (std::size_t e = 0; e < values.size(); ++e) {
-    values[e] = radiosity_[e] + mesh_.reflectance[e] * ambient_radiosity;
+  for (std::size_t s = 0; s < values.size(); ++s) {
+    values[s] = radiosity_[s] + mesh_.reflectance[mesh_.side_element(s)] * ambient_radiosity;
   }
   return values;
 }

@@ -1,8 +1,10 @@
 #pragma once
 // Progressive refinement radiosity (Cohen, Chen, Wallace & Greenberg 1988), in RGB.
 //
-// Every element keeps its accumulated radiosity B and its unshot radiosity dB. Patches shoot and
-// elements receive (element_mesh.h; a single-level mesh has one element per patch). Each shot
+// Every element side keeps its accumulated radiosity B and its unshot radiosity dB: an element
+// has one side, its front, or two where its material is double-sided (element_mesh.h numbers the
+// sides, and the shooters: a patch's front, and its back where it has one). Patches shoot and
+// elements receive (a single-level mesh has one element per patch). Each shot
 // takes the patch i with the most unshot power (the sum of dB x area over its elements), asks
 // the form-factor source for its row F(i -> j) to the elements j, and hands every receiver
 //     dB_j += rho_j * S_i * F_ij * A_i / A_j,   B_j += the same,
@@ -50,7 +52,7 @@ struct EnergyLedger {
 
 class ProgressiveSolver {
  public:
-  // `direct_irradiance` (empty, or one per element) is the light each element receives from
+  // `direct_irradiance` (empty, or one per side) is the light each side receives from
   // outside the mesh, lights and sky (radiosity/solve/lights.h): its first bounce rho H starts out
   // as radiosity and unshot radiosity next to the emission, and counts as emitted power. Throws
   // InputError when nothing emits and nothing is lit. The mesh (with its patches) and the source
@@ -74,10 +76,11 @@ class ProgressiveSolver {
 
   const ElementMesh& mesh() const { return mesh_; }
   std::uint64_t shots() const { return shots_; }
-  // The patch that shot last.
+  // The shooter (a patch's front or back, element_mesh.h) that shot last.
   std::optional<std::uint32_t> last_shooter() const { return last_shooter_; }
   double unshot_fraction() const;
   double elapsed_seconds() const { return elapsed_seconds_; }
+  // Per side: the elements' fronts, then the backs of the two-sided ones.
   const std::vector<glm::dvec3>& radiosity() const { return radiosity_; }
   const std::vector<glm::dvec3>& unshot() const { return unshot_; }
   const std::vector<glm::dvec3>& direct_irradiance() const { return direct_irradiance_; }
@@ -100,14 +103,14 @@ class ProgressiveSolver {
   std::vector<glm::dvec3> direct_irradiance_;  // empty: none
   std::vector<glm::dvec3> radiosity_;
   std::vector<glm::dvec3> unshot_;
-  std::vector<glm::dvec3> patch_unshot_power_;  // per patch: sum of dB x area of its elements
+  std::vector<glm::dvec3> patch_unshot_power_;  // per shooter: sum of dB x area of its sides
   // Scratch of apply(): the patches a row reached, each once (patch_touched_ is 1 for those).
   std::vector<std::uint32_t> touched_patches_;
   std::vector<std::uint8_t> patch_touched_;
   // Per patch, the area-weighted mean of its elements' reflectance, as reset() found it (a
   // material edit changes the mesh's reflectance and then resets).
   std::vector<glm::dvec3> patch_reflectance_;
-  ShooterQueue queue_;  // of patches
+  ShooterQueue queue_;  // of shooters
   EnergyLedger ledger_;
   double emitted_power_ = 0.0;  // all channels together, for the unshot fraction
   glm::dvec3 mean_reflectance_{0.0};

@@ -1,5 +1,6 @@
 #include "renderer/display/gpu_mesh.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -8,10 +9,11 @@ namespace {
 constexpr GLuint kPositionAttribute = 0;
 constexpr GLuint kColorAttribute = 1;
 constexpr GLuint kOneSidedAttribute = 2;
+constexpr GLuint kBackColorAttribute = 3;
 }  // namespace
 
 GpuMesh::GpuMesh(const ElementMesh& mesh, glm::dvec3 origin, std::span<const Material> materials)
-    : origin_(origin), vertex_count_(mesh.vertex_count()) {
+    : origin_(origin), vertex_count_(mesh.vertex_count()), two_sided_(mesh.two_sided()) {
   std::vector<glm::vec3> positions(mesh.vertex_count());
   for (std::size_t v = 0; v < positions.size(); ++v) {
     positions[v] = glm::vec3(mesh.vertex_position[v] - origin);
@@ -21,17 +23,22 @@ GpuMesh::GpuMesh(const ElementMesh& mesh, glm::dvec3 origin, std::span<const Mat
 
   glCreateBuffers(1, &positions_);
   glNamedBufferStorage(positions_, positions.size() * sizeof(glm::vec3), positions.data(), 0);
+  // The backs' colours follow the fronts' in one buffer where there are any; else the backs
+  // read the fronts'.
+  const std::size_t color_bytes = positions.size() * sizeof(glm::vec3);
   glCreateBuffers(1, &colors_);
-  glNamedBufferStorage(colors_, positions.size() * sizeof(glm::vec3), nullptr,
-                       GL_DYNAMIC_STORAGE_BIT);
+  glNamedBufferStorage(colors_, std::max<std::size_t>(1, (two_sided_ ? 2 : 1) * color_bytes),
+                       nullptr, GL_DYNAMIC_STORAGE_BIT);
   glCreateBuffers(1, &indices_);
   glNamedBufferStorage(indices_, index_count_ * sizeof(GLuint), mesh.element_vertices.data(), 0);
 
   glCreateVertexArrays(1, &vao_);
   glVertexArrayVertexBuffer(vao_, 0, positions_, 0, sizeof(glm::vec3));
   glVertexArrayVertexBuffer(vao_, 1, colors_, 0, sizeof(glm::vec3));
+  glVertexArrayVertexBuffer(vao_, kBackColorAttribute, colors_,
+                            static_cast<GLintptr>(two_sided_ ? color_bytes : 0), sizeof(glm::vec3));
   glVertexArrayElementBuffer(vao_, indices_);
-  for (GLuint attribute : {kPositionAttribute, kColorAttribute}) {
+  for (GLuint attribute : {kPositionAttribute, kColorAttribute, kBackColorAttribute}) {
     glEnableVertexArrayAttrib(vao_, attribute);
     glVertexArrayAttribFormat(vao_, attribute, 3, GL_FLOAT, GL_FALSE, 0);
     glVertexArrayAttribBinding(vao_, attribute, attribute);
@@ -61,10 +68,17 @@ GpuMesh::~GpuMesh() {
 }
 
 void GpuMesh::set_colors(std::span<const glm::vec3> colors) {
-  if (colors.size() != vertex_count_) {
-    throw std::invalid_argument("GpuMesh::set_colors: one colour per vertex expected");
+  const bool both = two_sided_ && colors.size() == 2 * vertex_count_;
+  if (colors.size() != vertex_count_ && !both) {
+    throw std::invalid_argument(
+        "GpuMesh::set_colors: one colour per vertex expected (or two, front and back)");
   }
   glNamedBufferSubData(colors_, 0, colors.size_bytes(), colors.data());
+  // One colour per vertex on a two-sided mesh: the backs show the fronts'.
+  if (two_sided_ && !both) {
+    glNamedBufferSubData(colors_, static_cast<GLintptr>(colors.size_bytes()), colors.size_bytes(),
+                         colors.data());
+  }
 }
 
 void GpuMesh::draw() const {

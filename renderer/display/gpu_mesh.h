@@ -1,6 +1,7 @@
 #pragma once
 // The element mesh on the GPU for display: welded vertex positions (relative to an origin), one
-// colour per vertex that the solver's results stream into, and the element triangles; with the
+// colour per vertex that the solver's results stream into (two on a mesh with two-sided
+// elements: the front's and the back's, vertex_colors.h), and the element triangles; with the
 // scene's materials, also which vertices belong to one-sided ones (glTF's doubleSided false),
 // whose backs the display pass culls.
 
@@ -22,7 +23,8 @@ class GpuMesh {
   GpuMesh(const GpuMesh&) = delete;
   GpuMesh& operator=(const GpuMesh&) = delete;
 
-  // One colour per welded vertex, in linear radiosity units; a single buffer update.
+  // One colour per welded vertex, in linear radiosity units; a single buffer update. On a
+  // two-sided mesh also all the fronts' then all the backs' (2 x vertex_count()).
   void set_colors(std::span<const glm::vec3> colors);
   void draw() const;
   // Only elements [first, first + count), in the mesh's element order.
@@ -34,6 +36,7 @@ class GpuMesh {
  private:
   glm::dvec3 origin_;
   std::size_t vertex_count_ = 0;
+  bool two_sided_ = false;
   GLsizei index_count_ = 0;
   GLuint vao_ = 0;
   GLuint positions_ = 0;

@@ -134,7 +134,7 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options)
   face_ends_.resize(batch_);
   for (auto& elements : drawn_elements_) elements.reserve(count);
   drawn_indices_.reserve(3 * count);
-  factor_by_element_.assign(count, 0.0);
+  factor_by_element_.assign(mesh.side_count(), 0.0);
   const HemicubeLayout& layout = layouts_.front();
   const int atlas_width = layout.width() * static_cast<int>(batch_);
   items_.resize(static_cast<std::size_t>(atlas_width) * layout.height());
@@ -229,8 +229,10 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
 
 void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int slot,
                       PhaseClock& clock) {
-  // The shooter is a patch (the elements' own in a single-level mesh).
-  const glm::dvec3 normal = mesh_.patch_normal[shooter];
+  // The shooter is a patch (the elements' own in a single-level mesh), or a two-sided patch's
+  // back: the same hemicube turned over, its eye a hair behind the patch.
+  const std::uint32_t patch = mesh_.shooter_patch(shooter);
+  const glm::dvec3 normal = mesh_.shooter_normal(shooter);
   const double angle = options_.random_rotation ? std::uniform_real_distribution<double>(
                                                       0.0, 2.0 * std::numbers::pi)(random_)
                                                 : 0.0;
@@ -239,8 +241,8 @@ void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int s
   // The eye sits a hair above the shooter so that coplanar neighbours fall below its horizon
   // (no self-shadowing), and the near plane is closer than any neighbour sharing an edge. Both
   // scale with the shooter's own size, which keeps them right from millimetres to kilometres.
-  const double near = kNearFraction * std::sqrt(mesh_.patch_area[shooter]);
-  const glm::dvec3 eye = mesh_.patch_centroid[shooter] - origin_ + normal * (0.5 * near);
+  const double near = kNearFraction * std::sqrt(mesh_.patch_area[patch]);
+  const glm::dvec3 eye = mesh_.patch_centroid[patch] - origin_ + normal * (0.5 * near);
 
   cull(frame, eye, slot);
   if (options_.single_draw) merge_faces(slot);
@@ -308,13 +310,15 @@ void Hemicube::accumulate(int slot, int slots, const HemicubeLayout& layout, For
     for (std::size_t x = 0; x < width; ++x) {
       const std::uint32_t item = items[x];
       if (item == 0 || deltas[x] == 0.0) continue;
-      if (item == kBackFaceItem) {
+      // The side seen: the element's front, or the back of a two-sided one (element_mesh.h).
+      const std::uint32_t side =
+          mesh_.side_of(drawn[(item & ~kBackFaceBit) - 1], (item & kBackFaceBit) != 0);
+      if (side == ElementMesh::kNoBack) {
         row.blocked += deltas[x];
         continue;
       }
-      const std::uint32_t element = drawn[item - 1];
-      if (factor_by_element_[element] == 0.0) seen_elements_.push_back(element);
-      factor_by_element_[element] += deltas[x];
+      if (factor_by_element_[side] == 0.0) seen_elements_.push_back(side);
+      factor_by_element_[side] += deltas[x];
     }
   }
   row.receivers.reserve(seen_elements_.size());

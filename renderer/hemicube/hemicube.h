@@ -161,9 +161,9 @@ class Hemicube final : public FormFactorSource {
   std::vector<std::array<std::size_t, 5>> face_ends_;
   std::vector<std::uint32_t> drawn_indices_;  // scratch: the vertex indices of one slot
   std::size_t drawn_triangles_ = 0;
-  std::vector<std::uint32_t> items_;       // the read-back atlas: element id + 1, or 0
-  std::vector<double> factor_by_element_;  // scratch, all zero between shots
-  std::vector<std::uint32_t> seen_elements_;
+  std::vector<std::uint32_t> items_;          // the read-back atlas (shaders/hemicube.frag)
+  std::vector<double> factor_by_element_;     // scratch, per side, all zero between shots
+  std::vector<std::uint32_t> seen_elements_;  // the sides seen
   std::mt19937_64 random_;
   std::uint64_t rows_computed_ = 0;
 

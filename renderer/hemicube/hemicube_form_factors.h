@@ -20,7 +20,7 @@ class HemicubeFormFactors final : public FormFactorSource {
                       const SetupProgress& progress = {})
       : hemicube_(mesh, options),
         near_field_(mesh, hemicube_, NearFieldCorrection::kDefaultReach, progress),
-        cache_(near_field_, mesh.patch_count(), cache_budget_bytes) {}
+        cache_(near_field_, mesh.shooter_count(), cache_budget_bytes) {}
 
   FormFactorTraits traits() const override { return cache_.traits(); }
 

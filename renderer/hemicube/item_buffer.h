@@ -14,9 +14,10 @@
 
 namespace rad::gl {
 
-// The item a surface's back writes (shaders/hemicube.frag): it blocks what lies behind it and
-// receives nothing.
-constexpr std::uint32_t kBackFaceItem = 0xffffffffu;
+// The bit set in the item a surface's back writes (shaders/hemicube.frag): the item is otherwise
+// the front's. A back blocks what lies behind it; it receives only where its element is
+// two-sided (element_mesh.h).
+constexpr std::uint32_t kBackFaceBit = 0x80000000u;
 
 class ItemGeometry {
  public:

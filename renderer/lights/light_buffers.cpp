@@ -155,7 +155,7 @@ void LightBuffers::add_parallel_flux(glm::dvec3 direction, glm::dvec3 illuminanc
   const double pixel_side = 2.0 * view.half / options_.parallel_resolution;
   const glm::dvec3 per_pixel = illuminance * (pixel_side * pixel_side);
   for (const std::uint32_t item : items_) {
-    if (item != 0 && item != kBackFaceItem) flux[item - 1] += per_pixel;
+    if (item != 0 && (item & kBackFaceBit) == 0) flux[item - 1] += per_pixel;
   }
 }
 
@@ -164,7 +164,7 @@ std::vector<glm::dvec3> direct_irradiance(const ElementMesh& mesh,
                                           std::optional<glm::dvec3> sky, FormFactorSource& rows,
                                           const LightRayOptions& options,
                                           const SkyOptions& sky_options) {
-  std::vector<glm::dvec3> irradiance(mesh.element_count(), glm::dvec3(0.0));
+  std::vector<glm::dvec3> irradiance(mesh.side_count(), glm::dvec3(0.0));
   if (!lights.empty()) {
     LightRays rays(mesh, options);
     irradiance = light_irradiance(mesh, lights, rays);

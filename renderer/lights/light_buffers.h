@@ -88,7 +88,7 @@ class LightBuffers {
   GLint first_triangle_location_ = -1;
 };
 
-// The irradiance (program units, radiosity/solve/lights.h) every element receives directly from
+// The irradiance (program units, radiosity/solve/lights.h) every side receives directly from
 // `lights` (by closed form and shadow rays: radiosity/solve/light_rays.h) and, if given, a
 // uniform sky of that radiosity: from the patches' rows, computed by `rows`, on a mesh of few
 // patches, else by parallel passes (sky.h). GL context current when there is a sky.

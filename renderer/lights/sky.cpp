@@ -71,7 +71,7 @@ std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& opt
         "the number of directions " + std::to_string(options.directions) + " is outside 1..65536");
   check(options.samples == 1 || options.samples == 3,
         "samples per element must be 1 or 3, not " + std::to_string(options.samples));
-  const std::size_t count = mesh.element_count();
+  const std::size_t count = mesh.side_count();
   std::vector<double> seen(count, 0.0), weight(count, 0.0);
   if (count == 0) return seen;
   LightBufferOptions buffer_options;
@@ -91,11 +91,12 @@ std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& opt
     const double pixels_per_unit = m / (2.0 * view.half);
     const glm::dvec2 low = view.centre - view.half;
     const double bias = kDepthBias * view.depth_span;
-    for (std::size_t e = 0; e < count; ++e) {
-      const glm::dvec3& normal = mesh.normal[e];
+    for (std::size_t s = 0; s < count; ++s) {
+      const glm::dvec3 normal = mesh.side_normal(s);
       const double cosine = glm::dot(normal, w);
       if (!(cosine > 0.0)) continue;  // the sky is behind it (or edge on)
-      weight[e] += cosine;
+      weight[s] += cosine;
+      const std::uint32_t e = mesh.side_element(s);
       // The element's plane in the view's frame: depth (along forward) changes by
       // (n . right, n . up) / cos(theta) per unit across the beam.
       const glm::dvec2 slope(glm::dot(normal, view.right) / cosine,
@@ -124,20 +125,20 @@ std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& opt
         visible += depth == 0.0f || own <= map + margin;
       }
       // All points visible adds exactly cos, so that an unoccluded element's ratio is exactly 1.
-      seen[e] += visible == static_cast<int>(points.size()) ? cosine : cosine * (visible * share);
+      seen[s] += visible == static_cast<int>(points.size()) ? cosine : cosine * (visible * share);
     }
   }
 
   // A face pressed against another sees its neighbour at its own depth, and would pass for
   // unoccluded: sealed faces get no sky, and faces lying over one another share it.
   const CoincidentFaces coincident = find_coincident_faces(mesh);
-  for (std::size_t e = 0; e < count; ++e) {
-    if (coincident.sealed[e] || !(weight[e] > 0.0)) {
-      seen[e] = 0.0;
+  for (std::size_t s = 0; s < count; ++s) {
+    if (coincident.sealed[s] || !(weight[s] > 0.0)) {
+      seen[s] = 0.0;
       continue;
     }
-    const double fraction = seen[e] == weight[e] ? 1.0 : seen[e] / weight[e];
-    seen[e] = fraction * coincident.own_share[e];
+    const double fraction = seen[s] == weight[s] ? 1.0 : seen[s] / weight[s];
+    seen[s] = fraction * coincident.own_share[s];
   }
   return seen;
 }
@@ -149,7 +150,7 @@ void add_sky_fractions(glm::dvec3 sky, std::span<const double> fractions,
 
 std::vector<glm::dvec3> sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky,
                                        const SkyOptions& options) {
-  std::vector<glm::dvec3> irradiance(mesh.element_count(), glm::dvec3(0.0));
+  std::vector<glm::dvec3> irradiance(mesh.side_count(), glm::dvec3(0.0));
   if (sky != glm::dvec3(0.0)) add_sky_fractions(sky, sky_fractions(mesh, options), irradiance);
   return irradiance;
 }

@@ -50,27 +50,27 @@ struct SkyOptions {
 
 // Whether the sky on `mesh` comes from its patches' rows rather than from parallel passes.
 inline bool sky_from_rows(const ElementMesh& mesh, const SkyOptions& options = {}) {
-  return mesh.patch_count() <= options.row_patches &&
-         mesh.patch_count() * mesh.element_count() <= options.row_triangles;
+  return mesh.shooter_count() <= options.row_patches &&
+         mesh.shooter_count() * mesh.element_count() <= options.row_triangles;
 }
 
 // `count` unit directions, a spherical Fibonacci set turned by a random rotation from `seed`.
 std::vector<glm::dvec3> sky_directions(int count, std::uint64_t seed);
 
-// Per element, the fraction of its cosine-weighted hemisphere that sees the sky: in [0, 1],
-// exactly 1 where nothing is in the way, 0 for a sealed face (coincident_faces.h); a face lying
-// over another shares the overlap's sky with it. A sky of radiosity S gives irradiance S times
-// it. Renders options.directions passes, and adds them to `passes` if given. Throws InputError
-// for options out of range.
+// Per side (element_mesh.h), the fraction of its cosine-weighted hemisphere that sees the sky: in
+// [0, 1], exactly 1 where nothing is in the way, 0 for a sealed face (coincident_faces.h); a face
+// lying over another shares the overlap's sky with it. A sky of radiosity S gives irradiance S
+// times it. Renders options.directions passes, and adds them to `passes` if given. Throws
+// InputError for options out of range.
 std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& options = {},
                                   std::uint64_t* passes = nullptr);
 
-// Adds sky x fractions[e] to every element's irradiance: what sky_fractions() gives a sky of
+// Adds sky x fractions[s] to every side's irradiance: what sky_fractions() gives a sky of
 // radiosity `sky`, which a caller can keep and light again at any radiosity without a pass.
 void add_sky_fractions(glm::dvec3 sky, std::span<const double> fractions,
                        std::vector<glm::dvec3>& irradiance);
 
-// The irradiance (program units) a uniform sky of radiosity `sky` gives every element.
+// The irradiance (program units) a uniform sky of radiosity `sky` gives every side.
 std::vector<glm::dvec3> sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky,
                                        const SkyOptions& options = {});
 
