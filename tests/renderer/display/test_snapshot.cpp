@@ -120,4 +120,31 @@ TEST(Snapshot, OneSidedBacksAreCulledAndDoubleSidedOnesShow) {
   EXPECT_GT(centre(double_sided, 0), 2 * centre(double_sided, 1)) << "the near wall, red, hides it";
 }
 
+// A doubleSided box seen from outside with its sides' own colours (vertex_colors.h): the fronts
+// (inside) red, the backs (outside) blue. The near wall shows its back: blue.
+TEST(Snapshot, DoubleSidedSurfacesShowEachSideItsOwnColour) {
+  rad::Scene scene;
+  const auto white = rad::test::add_material(scene, "white", glm::dvec3(0.8));
+  scene.materials[white].double_sided = true;
+  rad::test::add_box_inside(scene, glm::dvec3(-1.0), glm::dvec3(1.0), {white});
+  const rad::ElementMesh mesh = rad::mesh_scene(scene);
+  ASSERT_EQ(mesh.side_count(), 2 * mesh.element_count());
+  std::vector<glm::dvec3> shown(mesh.side_count());
+  for (std::size_t s = 0; s < shown.size(); ++s) {
+    shown[s] = mesh.is_back(s) ? glm::dvec3(0.1, 0.1, 0.8) : glm::dvec3(0.8, 0.1, 0.1);
+  }
+  const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
+  rad::gl::GpuMesh gpu_mesh(mesh, glm::dvec3(0.0), scene.materials);
+  gpu_mesh.set_colors(rad::element_to_vertex_colors(mesh, shown));
+  rad::View view;
+  view.position = glm::dvec3(0.0, 0.0, 5.0);
+  view.forward = glm::dvec3(0.0, 0.0, -1.0);
+  view.znear = 0.1;
+  view.zfar = 20.0;
+  const rad::Image image =
+      rad::gl::render_snapshot(rad::gl::DisplayPass(), gpu_mesh, view, {}, 32, 32);
+  const std::uint8_t* centre = &image.rgba[4 * (16 * image.width + 16)];
+  EXPECT_GT(centre[2], 2 * centre[0]) << "the near wall's back, blue";
+}
+
 }  // namespace

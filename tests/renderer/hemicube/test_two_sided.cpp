@@ -149,7 +149,7 @@ TEST(TwoSided, APlateBetweenTwoPointLightsIsLitOnBothSides) {
   const double bottom = kRho * i_below * square_solid_angle(kSize, below) / (kPi * area);
   const double got_top = side_mean(mesh, solver.radiosity(), plate, false);
   const double got_bottom = side_mean(mesh, solver.radiosity(), plate, true);
-  // Measured: both to 1e-15 (exact solid angles; a flat plate sees nothing of itself).
+  // Measured: both to 7e-16 (exact solid angles; a flat plate sees nothing of itself).
   EXPECT_NEAR(got_top, top, 0.02 * top);
   EXPECT_NEAR(got_bottom, bottom, 0.02 * bottom);
   EXPECT_NEAR(got_top, top, 1e-9 * top);
@@ -182,7 +182,7 @@ TEST(TwoSided, APlateBetweenTwoEmittersIsLitOnBothSidesThroughTheHemicube) {
     const double factor = rad::test::parallel_opposed_rectangles(kSize, kSize, kGap);
     const double got_top = side_mean(mesh, solver.radiosity(), plate, false);
     const double got_bottom = side_mean(mesh, solver.radiosity(), plate, true);
-    // Measured: 0.03% and 0.03% off.
+    // Measured: 0.14% and 0.14% off, with either way of drawing.
     EXPECT_NEAR(got_top, kRho * kUpper * factor, 0.02 * kRho * kUpper * factor) << single_draw;
     EXPECT_NEAR(got_bottom, kRho * kLower * factor, 0.02 * kRho * kLower * factor) << single_draw;
   }
@@ -240,12 +240,12 @@ TEST(TwoSided, AClosedBoxWithADoubleSidedPaneIsAFurnaceAndItsLedgerBalances) {
   // emitted + reflected = shot + unshot, shot = received + escaped, and nothing escapes.
   EXPECT_NEAR(ledger.emitted.x + ledger.reflected.x, ledger.shot.x + unshot, 1e-9 * ledger.shot.x);
   EXPECT_NEAR(ledger.shot.x, ledger.received.x + ledger.escaped.x, 1e-9 * ledger.shot.x);
-  // Measured: 4e-16 of the shot power.
+  // Measured: 6e-18 of the shot power (round-off).
   EXPECT_LT(std::abs(ledger.escaped.x), 1e-6 * ledger.shot.x);
 
   const double expected = kEmission / (1.0 - kRho);
   const std::vector<dvec3> b = solver.radiosity_with_ambient();
-  // Measured: 0.2% and 0.3% off (the hemicube's reciprocity error).
+  // Measured: the pane's front 0.009% off, its back 0.07%, the walls 0.003%.
   EXPECT_NEAR(side_mean(mesh, b, pane, false), expected, 0.01 * expected);
   EXPECT_NEAR(side_mean(mesh, b, pane, true), expected, 0.01 * expected);
   EXPECT_NEAR(side_mean(mesh, b, walls, false), expected, 0.01 * expected);
