@@ -95,8 +95,9 @@ is written through, a device or a FIFO in place):
   --out-gltf FILE         the meshed scene with baked per-vertex radiosity, unlit materials:
                           COLOR_0 is radiosity x exposure clamped to 0..1 (linear float RGB),
                           _RADIOSITY the unclamped radiosity (.glb for the binary container)
-  --out-elements FILE     one CSV row per element: id,cx,cy,cz,nx,ny,nz,area,rho_r,rho_g,rho_b,
-                          emit_r,emit_g,emit_b,b_r,b_g,b_b,unshot_r,unshot_g,unshot_b
+  --out-elements FILE     one CSV row per element side (the fronts, then doubleSided backs):
+                          id,cx,cy,cz,nx,ny,nz,area,rho_r,rho_g,rho_b,emit_r,emit_g,emit_b,
+                          b_r,b_g,b_b,unshot_r,unshot_g,unshot_b
   --log FILE              convergence CSV: shot,seconds,shooter,unshot_fraction,hemicubes
 
 Meshing and form factors:
