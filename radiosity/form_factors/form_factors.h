@@ -75,8 +75,10 @@ class FormFactorSource {
  public:
   virtual ~FormFactorSource() = default;
 
-  // Fills rows[k] with F(shooters[k] -> j) for every element j that the shooter sees
-  // (rows.size() == shooters.size(), best at most traits().preferred_batch). A GPU source
+  // Fills rows[k] with F(shooters[k] -> j) for every element side j that the shooter sees
+  // (rows.size() == shooters.size(), best at most traits().preferred_batch). A shooter is a
+  // patch's front or a two-sided patch's back, a side an element's front or a two-sided
+  // element's back (element_mesh.h numbers both). A GPU source
   // overlaps the rendering of one with the set-up of the next; the answer is the same.
   // `importance` is empty (all 1) or one per shooter: a source may compute the rows of shooters
   // that carry little light less exactly (traits().precision says how exactly).

@@ -110,8 +110,8 @@ void ProgressiveSolver::reset() {
   last_shooter_.reset();
 }
 
-double ProgressiveSolver::unshot_power(std::size_t patch) const {
-  return abs_channel_sum(patch_unshot_power_[patch]);
+double ProgressiveSolver::unshot_power(std::size_t shooter) const {
+  return abs_channel_sum(patch_unshot_power_[shooter]);
 }
 
 glm::dvec3 ProgressiveSolver::patch_unshot_sum(std::uint32_t shooter) const {

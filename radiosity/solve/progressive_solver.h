@@ -93,9 +93,9 @@ class ProgressiveSolver {
   std::vector<glm::dvec3> radiosity_with_ambient() const;
 
  private:
-  double unshot_power(std::size_t patch) const;
+  double unshot_power(std::size_t shooter) const;
   void apply(std::uint32_t shooter, const FormFactorRow& row);
-  glm::dvec3 patch_unshot_sum(std::uint32_t patch) const;
+  glm::dvec3 patch_unshot_sum(std::uint32_t shooter) const;
 
   const ElementMesh& mesh_;
   FormFactorSource& form_factors_;

@@ -1,7 +1,8 @@
 #pragma once
 // Form factors by the GPU hemicube (Cohen & Greenberg 1985): the elements are rendered with a
 // z-buffer into the five faces of a hemicube on the shooter, as an item buffer of element ids,
-// and each pixel adds its delta form factor to the element it shows.
+// and each pixel adds its delta form factor to the element side it shows (a two-sided element's
+// back where it shows its back; element_mesh.h).
 //
 // Data flows one way: construct once per mesh (GL context current), then compute_rows() per
 // batch of shots. All GL objects are private; the solver sees only FormFactorSource. The caller
