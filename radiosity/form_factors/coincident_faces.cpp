@@ -87,8 +87,8 @@ PlaneContacts contacts_in_plane(const ElementMesh& mesh, const Bvh& bvh, std::ui
         for (glm::dvec3 p : {a, b, c}) {
           if (std::abs(glm::dot(p - own[0], normal)) > tolerance) return false;
         }
-        // A one-sided face in the plane either faces the element's way (over
-        // it) or faces it (against it); a two-sided one does both.
+        // A one-sided face in the plane either faces the element's way (over it) or faces it
+        // (against it); a two-sided one does both where it overlaps it.
         const bool same_way = glm::dot(mesh.normal[other], normal) > 0.0;
         const bool two_sided = mesh.side_of(other, true) != ElementMesh::kNoBack;
         // The other's corners counter-clockwise in the element's coordinates.
@@ -106,9 +106,9 @@ PlaneContacts contacts_in_plane(const ElementMesh& mesh, const Bvh& bvh, std::ui
           if (common.size() >= 3) common_area = area(common);
           overlapped += common_area;
         }
-        // A two-sided neighbour in the element's own surface touches it along
-        // an edge only: cutting it out would only splinter the pieces.
-        const bool against = !same_way || (two_sided && common_area > 1e-9 * own_area);
+        // A two-sided face's neighbours in its own surface touch it along edges only: cutting
+        // them out would only splinter the pieces.
+        const bool against = two_sided ? common_area > 1e-9 * own_area : !same_way;
         if (against && !uncovered.empty() && uncovered.size() <= 256) {
           next.clear();
           for (const Polygon& piece : uncovered) subtract(piece, corners, next);
