@@ -1,10 +1,12 @@
 // Two-sided surfaces (glTF's doubleSided; issue #12 item 1): each side of a double-sided
 // element receives and reflects on its own. A double-sided plate between a light above and one
 // below gets on each side rho x (what that side's light gives it), against closed forms: point
-// lights by exact solid angle (rho I Omega / (pi A)), emitting squares through the hemicube
-// (rho E F of parallel opposed squares), and the sky (rho S on both sides of a plate in the
-// open). In a closed box with a double-sided pane no light is lost on the pane's back: the
-// energy ledger balances and the box is a furnace, B = E / (1 - rho) on every side.
+// lights by exact solid angle (rho I Omega / (pi A)), a sun from below (E cos / pi on the back),
+// emitting squares through the hemicube (rho E F of parallel opposed squares), and the sky
+// (rho S on both sides of a plate in the open). In a closed box with a double-sided pane no
+// light is lost on the pane's back: the energy ledger balances and the box is a furnace,
+// B = E / (1 - rho) on every side. A block on a double-sided floor seals the floor's front
+// only, and vertex colours carry both sides.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -154,6 +156,25 @@ TEST(TwoSided, APlateBetweenTwoPointLightsIsLitOnBothSides) {
   EXPECT_NEAR(got_bottom, bottom, 0.02 * bottom);
   EXPECT_NEAR(got_top, top, 1e-9 * top);
   EXPECT_NEAR(got_bottom, bottom, 1e-9 * bottom);
+}
+
+// A sun shining up from below at 60 degrees off the normal lights the back alone, with
+// E cos(theta) / pi (radiosity/solve/lights.h's units).
+TEST(TwoSided, ASunFromBelowLightsTheBackOfAPlate) {
+  rad::test::shared_gl_context();
+  rad::Scene scene;
+  const auto plate = add_double_sided(scene, dvec3(0.5));
+  add_plate(scene, 1.0, 0.0, plate);
+  rad::PunctualLight sun;
+  sun.type = rad::PunctualLight::Type::Directional;
+  sun.intensity = 2.0;
+  sun.direction = glm::normalize(dvec3(std::sqrt(3.0), 0.0, 1.0));  // 60 degrees off +z
+  const rad::ElementMesh mesh = mesh_of(scene, 0.25);
+  rad::gl::HemicubeFormFactors rows(mesh, hemicube());
+  const std::vector<dvec3> irradiance = rad::gl::direct_irradiance(mesh, {sun}, std::nullopt, rows);
+  const double expected = sun.intensity * 0.5 / kPi;
+  EXPECT_NEAR(side_mean(mesh, irradiance, plate, true), expected, 1e-12);
+  EXPECT_EQ(side_mean(mesh, irradiance, plate, false), 0.0);
 }
 
 // The same with emitting squares, one above facing down and one below facing up, whose light
