@@ -2,7 +2,8 @@
 // One layer of the surfaces that let light through (glass), peeled front to back (Everitt's
 // depth peeling): of the fragments in front of the nearest opaque surface and behind the layer
 // before, the nearest wins. Writes the fragment's position in the shot's glass list, + 1, with
-// kBackSide set where it shows its back (which passes light but receives none).
+// kBackSide set where it shows its back (which passes light, and receives only on a two-sided
+// pane).
 
 uniform uint first_triangle;  // this draw's start in the batch's glass list
 uniform bool first_layer;     // no layer in front to peel

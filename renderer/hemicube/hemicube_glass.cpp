@@ -76,7 +76,7 @@ void Hemicube::make_glass(int atlas_width, int atlas_height) {
   glass_->elements.resize(batch_);
   glass_->face_ends.resize(batch_);
   for (auto& items : glass_->items) items.resize(items_.size());
-  glass_->tint_by_element.assign(mesh_.element_count(), glm::dvec3(0.0));
+  glass_->tint_by_element.assign(mesh_.side_count(), glm::dvec3(0.0));
 }
 
 void Hemicube::split_glass(int slot, const glm::dmat3& frame, glm::dvec3 eye, double near) {
@@ -198,7 +198,7 @@ void Hemicube::accumulate_through_glass(int slot, int slots, const HemicubeLayou
   const std::vector<std::uint32_t>& drawn = drawn_elements_[slot];
   std::vector<glm::dvec3>& tint_by_element = glass_->tint_by_element;
   seen_elements_.clear();
-  // Each element's factor as seen (its geometric share of the hemisphere) and as weighted.
+  // Each side's factor as seen (its geometric share of the hemisphere) and as weighted.
   auto credit = [&](std::uint32_t element, double factor, const glm::dvec3& weight) {
     if (factor_by_element_[element] == 0.0) seen_elements_.push_back(element);
     factor_by_element_[element] += factor;
@@ -215,17 +215,23 @@ void Hemicube::accumulate_through_glass(int slot, int slots, const HemicubeLayou
       for (int layer = 0; layer < glass.layers; ++layer) {
         const std::uint32_t item = glass.items[layer][row_start + x];
         if (item == 0) break;
+        // A pane's front receives its diffuse part, and so does the back of a two-sided one.
         const std::uint32_t pane = glass.drawn[(item & ~kBackSide) - 1];
-        if ((item & kBackSide) == 0) credit(pane, deltas[x], weight);
+        const std::uint32_t side = mesh_.side_of(pane, (item & kBackSide) != 0);
+        if (side != ElementMesh::kNoBack) credit(side, deltas[x], weight);
         weight *= mesh_.transmittance[pane];
       }
       const std::uint32_t item = items[x];
       if (item == 0) {
         open += deltas[x] * weight;
-      } else if (item == kBackFaceItem) {
+        continue;
+      }
+      const std::uint32_t side =
+          mesh_.side_of(drawn[(item & ~kBackFaceBit) - 1], (item & kBackFaceBit) != 0);
+      if (side == ElementMesh::kNoBack) {
         row.blocked += deltas[x];
       } else if (weight != glm::dvec3(0.0)) {
-        credit(drawn[item - 1], deltas[x], weight);
+        credit(side, deltas[x], weight);
       }
     }
   }

@@ -72,8 +72,8 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
   check(options.samples == 1 || options.samples == 3,
         "samples per element must be 1 or 3, not " + std::to_string(options.samples));
   directions_ = sky_directions(options.directions, options.seed);
-  seen_.assign(mesh.element_count(), 0.0);
-  weight_.assign(mesh.element_count(), 0.0);
+  seen_.assign(mesh.side_count(), 0.0);
+  weight_.assign(mesh.side_count(), 0.0);
   if (mesh.element_count() == 0) {
     directions_.clear();  // nothing to light: no pass to render
     return;
@@ -103,11 +103,12 @@ void SkyPasses::render_one(glm::dvec3 w) {
   const double pixels_per_unit = m / (2.0 * view.half);
   const glm::dvec2 low = view.centre - view.half;
   const double bias = kDepthBias * view.depth_span;
-  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
-    const glm::dvec3& normal = mesh_.normal[e];
+  for (std::size_t s = 0; s < mesh_.side_count(); ++s) {
+    const glm::dvec3 normal = mesh_.side_normal(s);
     const double cosine = glm::dot(normal, w);
     if (!(cosine > 0.0)) continue;  // the sky is behind it (or edge on)
-    weight_[e] += cosine;
+    weight_[s] += cosine;
+    const std::uint32_t e = mesh_.side_element(s);
     // The element's plane in the view's frame: depth (along forward) changes by
     // (n . right, n . up) / cos(theta) per unit across the beam.
     const glm::dvec2 slope(glm::dot(normal, view.right) / cosine,
@@ -135,8 +136,8 @@ void SkyPasses::render_one(glm::dvec3 w) {
       const double map = view.depth_low + (1.0 - depth) * view.depth_span;
       visible += depth == 0.0f || own <= map + margin;
     }
-    // All points visible adds exactly cos, so that an unoccluded element's ratio is exactly 1.
-    seen_[e] += visible == static_cast<int>(points.size()) ? cosine : cosine * (visible * share);
+    // All points visible adds exactly cos, so that an unoccluded side's ratio is exactly 1.
+    seen_[s] += visible == static_cast<int>(points.size()) ? cosine : cosine * (visible * share);
   }
 }
 
@@ -144,11 +145,11 @@ std::vector<double> SkyPasses::fractions() {
   // A face pressed against another sees its neighbour at its own depth, and would pass for
   // unoccluded: sealed faces get no sky, and faces lying over one another share it.
   if (!coincident_) coincident_ = std::make_unique<CoincidentFaces>(find_coincident_faces(mesh_));
-  std::vector<double> fractions(mesh_.element_count(), 0.0);
-  for (std::size_t e = 0; e < fractions.size(); ++e) {
-    if (coincident_->sealed[e] || !(weight_[e] > 0.0)) continue;
-    const double fraction = seen_[e] == weight_[e] ? 1.0 : seen_[e] / weight_[e];
-    fractions[e] = fraction * coincident_->own_share[e];
+  std::vector<double> fractions(mesh_.side_count(), 0.0);
+  for (std::size_t s = 0; s < fractions.size(); ++s) {
+    if (coincident_->sealed[s] || !(weight_[s] > 0.0)) continue;
+    const double fraction = seen_[s] == weight_[s] ? 1.0 : seen_[s] / weight_[s];
+    fractions[s] = fraction * coincident_->own_share[s];
   }
   return fractions;
 }
@@ -168,7 +169,7 @@ void add_sky_fractions(glm::dvec3 sky, std::span<const double> fractions,
 
 std::vector<glm::dvec3> sky_irradiance(const ElementMesh& mesh, glm::dvec3 sky,
                                        const SkyOptions& options) {
-  std::vector<glm::dvec3> irradiance(mesh.element_count(), glm::dvec3(0.0));
+  std::vector<glm::dvec3> irradiance(mesh.side_count(), glm::dvec3(0.0));
   if (sky != glm::dvec3(0.0)) add_sky_fractions(sky, sky_fractions(mesh, options), irradiance);
   return irradiance;
 }
