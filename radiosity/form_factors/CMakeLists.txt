@@ -6,6 +6,7 @@ radiosity_add_library(radiosity_form_factors
   element_form_factor.cpp
   gathered_patch_tree.cpp
   near_field.cpp
+  receiver_side.cpp
   coincident_faces.cpp
   form_factor_cache.cpp
   reference_form_factors.cpp

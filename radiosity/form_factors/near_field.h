@@ -34,6 +34,7 @@ class NearFieldCorrection final : public FormFactorSource {
   FormFactorTraits traits() const override { return traits_; }
 
   std::uint64_t exact_pairs_computed() const { return exact_pairs_; }
+  const CoincidentFaces& coincident_faces() const { return coincident_; }
 
  private:
   struct Known {

@@ -1,12 +1,14 @@
 #pragma once
 // The form factors the solver uses by default, assembled in one place: the GPU hemicube, its
-// near field made exact (radiosity/form_factors/near_field.h), and rows kept for repeated shooters
+// near field made exact (radiosity/form_factors/near_field.h), the factors taken at the
+// receivers (radiosity/form_factors/receiver_side.h) and rows kept for repeated shooters
 // (radiosity/form_factors/form_factor_cache.h). The GL context must be current while it is used.
 
 #include <cstddef>
 
 #include "radiosity/form_factors/form_factor_cache.h"
 #include "radiosity/form_factors/near_field.h"
+#include "radiosity/form_factors/receiver_side.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "renderer/hemicube/hemicube.h"
 
@@ -17,10 +19,12 @@ class HemicubeFormFactors final : public FormFactorSource {
   // `progress` follows the near field's set-up, the long part (coincident_faces.h).
   HemicubeFormFactors(const ElementMesh& mesh, const HemicubeOptions& options,
                       std::size_t cache_budget_bytes = FormFactorCache::kDefaultBudget,
-                      const SetupProgress& progress = {})
+                      const SetupProgress& progress = {},
+                      const ReceiverSideOptions& receiver_side = {})
       : hemicube_(mesh, options),
         near_field_(mesh, hemicube_, NearFieldCorrection::kDefaultReach, progress),
-        cache_(near_field_, mesh.patch_count(), cache_budget_bytes) {}
+        receiver_side_(mesh, near_field_, &near_field_.coincident_faces(), receiver_side),
+        cache_(receiver_side_, mesh.patch_count(), cache_budget_bytes) {}
 
   FormFactorTraits traits() const override { return cache_.traits(); }
 
@@ -28,6 +32,7 @@ class HemicubeFormFactors final : public FormFactorSource {
   std::uint64_t hemicubes_rendered() const { return hemicube_.rows_computed(); }
   const Hemicube& hemicube() const { return hemicube_; }
   const FormFactorCache& cache() const { return cache_; }
+  const ReceiverSideFormFactors& receiver_side() const { return receiver_side_; }
 
  private:
   void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
@@ -37,6 +42,7 @@ class HemicubeFormFactors final : public FormFactorSource {
 
   Hemicube hemicube_;
   NearFieldCorrection near_field_;
+  ReceiverSideFormFactors receiver_side_;
   FormFactorCache cache_;
 };
 

@@ -5,9 +5,11 @@
 // prints both, and the worst element. Results in BENCHMARKS.md ("The furnace per element").
 //
 //   bench_furnace [--cells 16,32] [--resolutions 64,128,256] [--patch-cells C] [--reach R]
-//                 [--rotation]
+//                 [--rotation] [--receiver-side off|hemicube|rays]
 // --cells: faces of C x C quads (12 C^2 elements); --patch-cells: gathered patches about 1/C
-// across (default: every element its own patch); --reach: the near field's (near_field.h).
+// across (default: every element its own patch); --reach: the near field's (near_field.h);
+// --receiver-side: the factors taken at the receivers (receiver_side.h) with the hemicube's
+// visibility, as weak shots have them, or with shadow rays, as strong shots have them.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "radiosity/form_factors/near_field.h"
+#include "radiosity/form_factors/receiver_side.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "renderer/gl/gl_context.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
@@ -42,6 +45,7 @@ int main(int argc, char** argv) {
   int patch_cells = 0;  // 0: every element its own patch
   bool rotation = false;
   double reach = 1.5;
+  std::string receiver_side = "off";
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--cells" && i + 1 < argc) {
@@ -52,12 +56,15 @@ int main(int argc, char** argv) {
       patch_cells = std::atoi(argv[++i]);
     } else if (arg == "--reach" && i + 1 < argc) {
       reach = std::atof(argv[++i]);
+    } else if (arg == "--receiver-side" && i + 1 < argc) {
+      receiver_side = argv[++i];
     } else if (arg == "--rotation") {
       rotation = true;
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_furnace [--cells C,...] [--resolutions N,...] "
-                   "[--patch-cells C] [--reach R] [--rotation]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_furnace [--cells C,...] [--resolutions N,...] "
+          "[--patch-cells C] [--reach R] [--rotation] [--receiver-side off|hemicube|rays]\n");
       return 2;
     }
   }
@@ -79,7 +86,17 @@ int main(int argc, char** argv) {
       options.resolution = n;
       options.random_rotation = rotation;
       rad::gl::Hemicube hemicube(mesh, options);
-      rad::NearFieldCorrection source(mesh, hemicube, reach);
+      rad::NearFieldCorrection near_field(mesh, hemicube, reach);
+      rad::ReceiverSideOptions receiver_options;
+      receiver_options.weak_rows = true;
+      rad::ReceiverSideFormFactors receiver(mesh, near_field, &near_field.coincident_faces(),
+                                            receiver_options);
+      rad::FormFactorSource& source =
+          receiver_side == "off" ? static_cast<rad::FormFactorSource&>(near_field) : receiver;
+      // Below the threshold for shadow rays, or at it.
+      const std::vector<double> importance(
+          std::max<std::size_t>(1, source.traits().preferred_batch),
+          receiver_side == "rays" ? 1.0 : 0.0);
       const std::size_t patches = mesh.patch_count(), elements = mesh.element_count();
       std::vector<rad::FormFactorRow> rows(patches);
       const std::size_t batch = std::max<std::size_t>(1, source.traits().preferred_batch);
@@ -89,7 +106,8 @@ int main(int argc, char** argv) {
         for (std::size_t p = first; p < std::min(patches, first + batch); ++p) {
           shooters.push_back(static_cast<std::uint32_t>(p));
         }
-        source.compute_rows(shooters, std::span(rows.data() + first, shooters.size()));
+        source.compute_rows(shooters, std::span(rows.data() + first, shooters.size()),
+                            std::span(importance.data(), shooters.size()));
       }
       double row_min = INFINITY, row_max = 0.0;
       std::vector<double> column(elements, 0.0);

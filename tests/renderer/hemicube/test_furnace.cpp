@@ -5,7 +5,8 @@
 // included: the rows are checked at both densities and N = 64, 128, 256, and the gathered
 // furnace on every element. A shooting solver needs each column, sum_i A_i F_ij / A_j, to be 1
 // too (reciprocity), which the hemicube's aliasing of small receivers breaks: bench_furnace
-// measures that (BENCHMARKS.md, "The furnace per element").
+// measures that (BENCHMARKS.md, "The furnace per element"). Factors taken at the receivers
+// (receiver_side.h) restore it: the last test shoots the furnace with them.
 #include <algorithm>
 #include <cmath>
 #include <span>
@@ -93,6 +94,57 @@ TEST(Furnace, GatheredWithHemicubeRowsEveryElementIsTen) {
   // The target is 0.5%; measured 4e-9 (the solve's tolerance). The same rows shot
   // progressively put the worst element 2.0% off (bench_furnace).
   EXPECT_LT(worst, 1e-6);
+}
+
+// What the progressive solver converges to with these rows (each patch one element):
+// B_j = E + rho sum_i A_i F_ij B_i / A_j, by iteration; the worst element against B = 10.
+double worst_shot_furnace_error(const rad::ElementMesh& mesh,
+                                const std::vector<rad::FormFactorRow>& rows) {
+  std::vector<double> b(mesh.element_count(), 1.0);
+  for (int sweep = 0; sweep < 300; ++sweep) {
+    std::vector<double> gathered(mesh.element_count(), 0.0);
+    for (std::uint32_t i = 0; i < rows.size(); ++i) {
+      for (std::size_t k = 0; k < rows[i].receivers.size(); ++k) {
+        gathered[rows[i].receivers[k]] += mesh.area[i] * rows[i].factors[k] * b[i];
+      }
+    }
+    for (std::size_t j = 0; j < b.size(); ++j) b[j] = 1.0 + 0.9 * gathered[j] / mesh.area[j];
+  }
+  double worst = 0.0;
+  for (const double value : b) worst = std::max(worst, std::abs(value / 10.0 - 1.0));
+  return worst;
+}
+
+TEST(Furnace, ShotWithReceiverSideFactorsEveryElementIsTen) {
+  // The 3,072-element furnace, every row at N = 64 and 256 through the hemicube and its near
+  // field, then taken at the receivers as weak shots have them with weak_rows on (each patch
+  // carries 1/3,072 of the light). Shot with the plain rows, the worst element is 2.0% off at
+  // N = 64 and 0.40% at 256 (bench_furnace); the 12,288-element furnace is in BENCHMARKS.md.
+  rad::test::shared_gl_context();
+  const rad::ElementMesh mesh = furnace(16);
+  std::vector<std::uint32_t> shooters(mesh.patch_count());
+  for (std::uint32_t p = 0; p < shooters.size(); ++p) shooters[p] = p;
+  rad::ReceiverSideOptions receiver_side;
+  receiver_side.weak_rows = true;
+  for (const int n : {64, 256}) {
+    rad::gl::HemicubeOptions options;
+    options.resolution = n;
+    options.random_rotation = true;
+    rad::gl::HemicubeFormFactors source(mesh, options, 0, {}, receiver_side);
+    std::vector<rad::FormFactorRow> rows(shooters.size());
+    const std::size_t batch = std::max<std::size_t>(1, source.traits().preferred_batch);
+    const std::vector<double> importance(batch, 1.0 / double(shooters.size()));
+    for (std::size_t first = 0; first < shooters.size(); first += batch) {
+      const std::size_t count = std::min(batch, shooters.size() - first);
+      source.compute_rows(std::span(shooters.data() + first, count),
+                          std::span(rows.data() + first, count),
+                          std::span(importance.data(), count));
+    }
+    EXPECT_EQ(source.receiver_side().rows_with_rays(), 0u);
+    for (const rad::FormFactorRow& row : rows) EXPECT_LE(row.sum(), 1.0 + 1e-12);
+    // The target is 0.5%; measured 0.20% at N = 64 and 0.18% at 256 (bench_furnace).
+    EXPECT_LT(worst_shot_furnace_error(mesh, rows), 5e-3) << "N = " << n;
+  }
 }
 
 }  // namespace

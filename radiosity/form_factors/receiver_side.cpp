@@ -1,0 +1,383 @@
+#include "radiosity/form_factors/receiver_side.h"
+
+#include <algorithm>
+#include <thread>
+
+#include "radiosity/form_factors/polygon_form_factor.h"
+#include "radiosity/mesh/box.h"
+
+namespace rad {
+
+namespace {
+
+// As the near field reads a hemicube's measure (near_field.h): seen this much, seen whole; and
+// below this many top-centre pixels' worth, too coarse to tell the part seen.
+constexpr double kSeenWhole = 0.75;
+constexpr double kResolvedPixels = 32.0;
+// A receiver of less than this many top-centre pixels' worth may fall between the pixels.
+constexpr double kMissablePixels = 4.0;
+constexpr int kMissedRings = 8;
+// Rings of such receivers added around those seen, at most: on the 3,072-element furnace at
+// N = 64, 1 ring left the worst element 0.71% off, 3 rings 0.24%, 8 rings 0.21% (rows then 0.9986
+// to 1); the rest is the point rule's.
+// A gathered patch of more elements than this is left to the inner source: integrating over
+// each of them at every receiver would cost more than the hemicube.
+constexpr std::size_t kMaxPieces = 64;
+// Shadow rays aim at the Gauss points of each piece while that makes at most this many targets,
+// else at the pieces' centroids.
+constexpr std::size_t kMaxGaussTargets = 32;
+// Heights above a plane below this fraction of the element's size count as in the plane, so
+// that coplanar neighbours never see each other by rounding.
+constexpr double kPlaneTolerance = 1e-9;
+// Rays from a receiver's corner start this far towards its centre, so as not to graze the
+// surfaces that meet it there.
+constexpr double kCornerInset = 0.05;
+
+glm::dvec3 gauss_point(const Triangle& t, const TrianglePoint& g) {
+  return g.barycentric.x * t[0] + g.barycentric.y * t[1] + g.barycentric.z * t[2];
+}
+
+double longest(const Triangle& t) {
+  return std::max({glm::length(t[1] - t[0]), glm::length(t[2] - t[1]), glm::length(t[0] - t[2])});
+}
+
+// F(dA at `point` -> the part of `to` above the point's plane), unoccluded.
+double point_to_triangle_above(glm::dvec3 point, glm::dvec3 normal, const Triangle& to) {
+  const bool above = glm::dot(to[0] - point, normal) >= 0.0 &&
+                     glm::dot(to[1] - point, normal) >= 0.0 &&
+                     glm::dot(to[2] - point, normal) >= 0.0;
+  if (above) return point_to_polygon_form_factor(point, normal, to);
+  const std::vector<glm::dvec3> clipped = clip_polygon_to_hemisphere(point, normal, to);
+  return clipped.size() >= 3 ? point_to_polygon_form_factor(point, normal, clipped) : 0.0;
+}
+
+}  // namespace
+
+ReceiverSideFormFactors::ReceiverSideFormFactors(const ElementMesh& mesh, FormFactorSource& inner,
+                                                 const CoincidentFaces* coincident,
+                                                 const ReceiverSideOptions& options)
+    : mesh_(mesh),
+      inner_(inner),
+      coincident_(coincident),
+      options_(options),
+      traits_(inner.traits()) {
+  longest_edge_.resize(mesh.element_count());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    longest_edge_[e] = longest({mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2)});
+  }
+  patch_longest_edge_.resize(mesh.patch_count());
+  for (std::size_t p = 0; p < mesh.patch_count(); ++p) {
+    const auto& corners = mesh.patch_corners[p];
+    double size = longest({corners[0], corners[1], corners[2]});
+    if (mesh.gathered(p)) {
+      // A gathered patch's size is its extent, as for the near field.
+      Box box;
+      for (std::uint32_t e = mesh.patch_first_element[p]; e < mesh.patch_first_element[p + 1];
+           ++e) {
+        for (int k = 0; k < 3; ++k) box.grow(mesh.corner(e, k));
+      }
+      size = box.diagonal();
+    }
+    patch_longest_edge_[p] = size;
+  }
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  thread_count_ = options_.threads > 0 ? static_cast<unsigned>(options_.threads) : hardware;
+  marks_.assign(mesh.element_count(), 0);
+}
+
+ReceiverSideFormFactors::~ReceiverSideFormFactors() = default;
+
+void ReceiverSideFormFactors::do_compute_rows(std::span<const std::uint32_t> shooters,
+                                              std::span<FormFactorRow> rows,
+                                              std::span<const double> importance) {
+  inner_.compute_rows(shooters, rows, importance);
+  for (std::size_t k = 0; k < shooters.size(); ++k) {
+    const double weight = importance.empty() ? 1.0 : importance[k];
+    if (weight >= options_.rays_from) {
+      with_rays(shooters[k], rows[k]);
+    } else if (options_.weak_rows) {
+      // A coarser hemicube for a weak shot has coarser pixels.
+      const RowPrecision& precision = traits_.precision;
+      const double coarser =
+          precision.levels[0] > 0 ? double(precision.levels[0]) / precision.at(weight) : 1.0;
+      receiver_side(shooters[k], rows[k], traits_.pixel_factor * coarser * coarser);
+    }
+  }
+}
+
+bool ReceiverSideFormFactors::shooter_pieces(std::uint32_t shooter) {
+  pieces_.clear();
+  piece_normals_.clear();
+  targets_.clear();
+  if (!mesh_.gathered(shooter)) {
+    const auto& corners = mesh_.patch_corners[shooter];
+    pieces_.push_back({corners[0], corners[1], corners[2]});
+    piece_normals_.push_back(mesh_.patch_normal[shooter]);
+  } else {
+    const std::uint32_t first = mesh_.patch_first_element[shooter];
+    const std::uint32_t last = mesh_.patch_first_element[shooter + 1];
+    if (last - first > kMaxPieces) return false;
+    for (std::uint32_t e = first; e < last; ++e) {
+      pieces_.push_back({mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)});
+      piece_normals_.push_back(mesh_.normal[e]);
+    }
+  }
+  probe_targets_.clear();
+  if (!mesh_.gathered(shooter)) {
+    const Triangle& piece = pieces_.front();
+    const glm::dvec3 centre = (piece[0] + piece[1] + piece[2]) / 3.0;
+    for (const glm::dvec3& corner : piece) {
+      probe_targets_.push_back(corner + kCornerInset * (centre - corner));
+    }
+    probe_targets_.push_back(centre);
+  } else {
+    // The centres of four pieces spread over the patch's list (neighbours lie near in it).
+    const std::size_t count = pieces_.size();
+    for (std::size_t k = 0; k < std::min<std::size_t>(count, 4); ++k) {
+      const Triangle& piece = pieces_[count <= 4 ? k : k * (count - 1) / 3];
+      probe_targets_.push_back((piece[0] + piece[1] + piece[2]) / 3.0);
+    }
+  }
+  const bool gauss = pieces_.size() * kGauss7.size() <= kMaxGaussTargets;
+  for (const Triangle& piece : pieces_) {
+    if (!gauss) {
+      targets_.push_back((piece[0] + piece[1] + piece[2]) / 3.0);
+      continue;
+    }
+    for (const TrianglePoint& g : kGauss7) targets_.push_back(gauss_point(piece, g));
+  }
+  return true;
+}
+
+bool ReceiverSideFormFactors::near(std::uint32_t shooter, std::uint32_t receiver) const {
+  const double reach =
+      options_.near_reach * (patch_longest_edge_[shooter] + longest_edge_[receiver]);
+  const glm::dvec3 offset = mesh_.centroid[receiver] - mesh_.patch_centroid[shooter];
+  return glm::dot(offset, offset) < reach * reach;
+}
+
+double ReceiverSideFormFactors::point_to_shooter(glm::dvec3 point, glm::dvec3 normal) const {
+  double factor = 0.0;
+  for (std::size_t k = 0; k < pieces_.size(); ++k) {
+    const Triangle& piece = pieces_[k];
+    // The shooter sends light from its front only.
+    const double height = glm::dot(point - piece[0], piece_normals_[k]);
+    if (height <= kPlaneTolerance * longest(piece)) continue;
+    factor += point_to_triangle_above(point, normal, piece);
+  }
+  return factor;
+}
+
+void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow& row,
+                                            double pixel_factor) {
+  if (!shooter_pieces(shooter)) return;
+  if (!bvh_) bvh_ = std::make_unique<Bvh>(mesh_);
+  const glm::dvec3 centre = mesh_.patch_centroid[shooter];
+  const glm::dvec3 normal = mesh_.patch_normal[shooter];
+  const double shooter_area = mesh_.patch_area[shooter];
+  auto own_share = [&](std::uint32_t e) { return coincident_ ? coincident_->own_share[e] : 1.0; };
+  // What the source would have measured of a receiver with nothing in the way: the point factor
+  // from the hemicube's eye.
+  auto from_centre = [&](std::uint32_t e) {
+    const Triangle to{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
+    return point_to_triangle_above(centre, normal, to);
+  };
+  // A_e F(e -> shooter) / A_shooter, unoccluded: from the receiver's centre, or area to area
+  // where it is near enough for the point rule to be off.
+  auto at_receiver = [&](std::uint32_t e) {
+    double factor = 0.0;
+    if (near(shooter, e)) {
+      const Triangle from{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
+      for (std::size_t k = 0; k < pieces_.size(); ++k) {
+        factor += triangle_form_factor(from, mesh_.normal[e], pieces_[k], piece_normals_[k]);
+      }
+    } else {
+      factor = point_to_shooter(mesh_.centroid[e], mesh_.normal[e]);
+    }
+    return factor * mesh_.area[e] / shooter_area;
+  };
+  // The same with the shadows that rays from the receiver's Gauss points find: for a receiver
+  // the source saw only in part, and too coarsely to say how much (a shadow's edge runs across
+  // it, or it lost a pixel), and for one it missed.
+  auto with_rays_at = [&](std::uint32_t e) {
+    return receiver_factor_with_rays(shooter, e, rays_cast_) * mesh_.area[e] / shooter_area;
+  };
+  // Whether rays from the receiver's corners (drawn in a little) and centre all reach the
+  // shooter's centre: a small receiver the source saw nearly whole that is also clear of every
+  // shadow's edge.
+  auto probe_clear = [&](std::uint32_t e) {
+    const glm::dvec3 c = mesh_.centroid[e];
+    rays_cast_ += 4;
+    if (bvh_->occluded(c, centre, e)) return false;
+    for (int q = 0; q < 3; ++q) {
+      const glm::dvec3 corner = mesh_.corner(e, q);
+      if (bvh_->occluded(corner + kCornerInset * (c - corner), centre, e)) return false;
+    }
+    return true;
+  };
+  ++stamp_;
+  const std::size_t seen_count = row.receivers.size();
+  for (std::size_t k = 0; k < seen_count; ++k) {
+    const std::uint32_t receiver = row.receivers[k];
+    marks_[receiver] = stamp_;
+    if (mesh_.element_patch[receiver] == shooter || near(shooter, receiver)) continue;
+    const double from_point = from_centre(receiver);
+    if (!(from_point > 0.0)) continue;
+    // Seen nearly whole: whole, if small only where a probe finds nothing in the way. Seen less,
+    // which is a shadow's edge or a few pixels too few: the source's measure where the receiver
+    // is large enough for it to hold, else shadow rays from its Gauss points (a centre alone
+    // puts a floor element half under a block all in the dark).
+    const double seen = row.factors[k] / from_point;
+    const bool resolved = from_point > kResolvedPixels * pixel_factor;
+    if (seen >= kSeenWhole && (resolved || probe_clear(receiver))) {
+      row.factors[k] = (resolved ? 1.0 : own_share(receiver)) * at_receiver(receiver);
+    } else if (resolved) {
+      row.factors[k] = seen * at_receiver(receiver);
+    } else {
+      row.factors[k] = own_share(receiver) * with_rays_at(receiver);
+    }
+  }
+  // A receiver smaller than a pixel can fall between the pixels and be missed altogether: 1% to
+  // 5% of a closed furnace's row at N = 64, and that much off its column. So the row grows from
+  // the receivers it has to their neighbours (sharing a corner) that face the shooter and are too
+  // small for the source to be sure of seeing, a ring at a time, each counted as far as shadow
+  // rays from its Gauss points find the shooter: missed between the pixels, or hidden (a hidden
+  // one adds nothing, and the growth stops there).
+  std::size_t ring_begin = 0;
+  std::size_t ring_end = seen_count;
+  for (int ring = 0; ring < kMissedRings && ring_begin < ring_end; ++ring) {
+    for (std::size_t k = ring_begin; k < ring_end; ++k) {
+      for (const std::uint32_t vertex : mesh_.element_vertices[row.receivers[k]]) {
+        for (std::uint32_t a = mesh_.vertex_element_offset[vertex];
+             a < mesh_.vertex_element_offset[vertex + 1]; ++a) {
+          const std::uint32_t e = mesh_.vertex_elements[a];
+          if (marks_[e] == stamp_) continue;
+          marks_[e] = stamp_;
+          if (mesh_.element_patch[e] == shooter || (coincident_ && coincident_->sealed[e])) {
+            continue;
+          }
+          const double from_point = from_centre(e);
+          if (!(from_point > 0.0) || from_point > kMissablePixels * pixel_factor) continue;
+          const double factor = own_share(e) * with_rays_at(e);
+          if (!(factor > 0.0)) continue;
+          row.receivers.push_back(e);
+          row.factors.push_back(factor);
+        }
+      }
+    }
+    ring_begin = ring_end;
+    ring_end = row.receivers.size();
+  }
+  cap_row_sum(row);
+}
+
+double ReceiverSideFormFactors::receiver_factor_with_rays(std::uint32_t shooter,
+                                                          std::uint32_t receiver,
+                                                          std::uint64_t& rays) const {
+  const Triangle to{mesh_.corner(receiver, 0), mesh_.corner(receiver, 1),
+                    mesh_.corner(receiver, 2)};
+  const glm::dvec3 normal = mesh_.normal[receiver];
+  // The shooter must be in front of the receiver, somewhere.
+  const double tolerance =
+      kPlaneTolerance * (longest_edge_[receiver] + patch_longest_edge_[shooter]);
+  bool faces = false;
+  for (const Triangle& piece : pieces_) {
+    for (const glm::dvec3& corner : piece) faces |= glm::dot(corner - to[0], normal) > tolerance;
+  }
+  if (!faces) return 0.0;
+  // A probe first: rays from the receiver's corners (drawn in) and centre to a few points
+  // spread over the shooter. Where all of them arrive, nothing is taken to be in the way (as the
+  // exact reference takes it, reference_form_factors.h), which spares most receivers the rays
+  // from every Gauss point to every target.
+  const glm::dvec3 centre = mesh_.centroid[receiver];
+  bool clear = true;
+  for (int q = 0; q < 4 && clear; ++q) {
+    const glm::dvec3 from = q == 3 ? centre : to[q] + kCornerInset * (centre - to[q]);
+    for (const glm::dvec3& target : probe_targets_) {
+      ++rays;
+      if (bvh_->occluded(from, target, receiver)) {
+        clear = false;
+        break;
+      }
+    }
+  }
+  auto visible_from = [&](glm::dvec3 point) {
+    return clear ? 1.0 : visible_fraction(point, receiver, rays);
+  };
+  if (near(shooter, receiver)) {
+    // The point rule is off this close; the area-to-area factor is exact, and the shadow is
+    // the mean over the receiver's Gauss points.
+    double unoccluded = 0.0;
+    for (std::size_t k = 0; k < pieces_.size(); ++k) {
+      unoccluded += triangle_form_factor(to, normal, pieces_[k], piece_normals_[k]);
+    }
+    if (!(unoccluded > 0.0)) return 0.0;
+    double visible = 0.0;
+    for (const TrianglePoint& g : kGauss7) visible += g.weight * visible_from(gauss_point(to, g));
+    return unoccluded * visible;
+  }
+  double factor = 0.0;
+  for (const TrianglePoint& g : kGauss7) {
+    const glm::dvec3 point = gauss_point(to, g);
+    const double unoccluded = point_to_shooter(point, normal);
+    if (unoccluded > 0.0) factor += g.weight * unoccluded * visible_from(point);
+  }
+  return factor;
+}
+
+double ReceiverSideFormFactors::visible_fraction(glm::dvec3 point, std::uint32_t receiver,
+                                                 std::uint64_t& rays) const {
+  int arriving = 0;
+  for (const glm::dvec3& target : targets_) arriving += !bvh_->occluded(point, target, receiver);
+  rays += targets_.size();
+  return static_cast<double>(arriving) / static_cast<double>(targets_.size());
+}
+
+void ReceiverSideFormFactors::with_rays(std::uint32_t shooter, FormFactorRow& row) {
+  if (!shooter_pieces(shooter)) return;
+  if (!bvh_) bvh_ = std::make_unique<Bvh>(mesh_);
+  const auto count = static_cast<std::uint32_t>(mesh_.element_count());
+  factors_.assign(count, 0.0);
+  // Receivers dealt out in turn, so that the near ones (costly) spread over the threads; each
+  // value depends only on its pair.
+  const unsigned threads = std::min<unsigned>(thread_count_, std::max(1u, count / 64));
+  std::vector<std::uint64_t> rays(threads, 0);
+  auto compute_share = [&](unsigned first) {
+    for (std::uint32_t receiver = first; receiver < count; receiver += threads) {
+      if (mesh_.element_patch[receiver] == shooter) continue;
+      if (coincident_ && coincident_->sealed[receiver]) continue;
+      factors_[receiver] = receiver_factor_with_rays(shooter, receiver, rays[first]);
+    }
+  };
+  if (threads <= 1) {
+    compute_share(0);
+  } else {
+    std::vector<std::jthread> workers;
+    for (unsigned t = 1; t < threads; ++t) workers.emplace_back(compute_share, t);
+    compute_share(0);
+  }
+  for (const std::uint64_t n : rays) rays_cast_ += n;
+  const double blocked = row.blocked;
+  row.clear();
+  row.blocked = blocked;
+  const double shooter_area = mesh_.patch_area[shooter];
+  for (std::uint32_t receiver = 0; receiver < count; ++receiver) {
+    if (!(factors_[receiver] > 0.0)) continue;
+    // A face lying over another shares the overlap's light with it, as the hemicube has it.
+    const double share = coincident_ ? coincident_->own_share[receiver] : 1.0;
+    row.receivers.push_back(receiver);
+    row.factors.push_back(share * factors_[receiver] * mesh_.area[receiver] / shooter_area);
+  }
+  cap_row_sum(row);
+  ++rows_with_rays_;
+}
+
+void ReceiverSideFormFactors::cap_row_sum(FormFactorRow& row) {
+  const double most = std::max(0.0, 1.0 - row.blocked);
+  const double sum = row.sum();
+  if (!(sum > most)) return;
+  const double scale = most / sum;
+  for (double& factor : row.factors) factor *= scale;
+}
+
+}  // namespace rad

@@ -1,0 +1,189 @@
+// Form factors taken at the receivers (receiver_side.h), against a source that aliases the way a
+// hemicube does: each receiver's share measured from the shooter's centre, some a good deal too
+// large or too small, some missed altogether, and the row scaled to what a closed scene's row
+// sums to, 1. Such rows sum right and break reciprocity; the columns, which a shooting solver
+// needs, are what receiver-side factors restore.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "radiosity/form_factors/near_field.h"
+#include "radiosity/form_factors/polygon_form_factor.h"
+#include "radiosity/form_factors/receiver_side.h"
+#include "radiosity/form_factors/reference_form_factors.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "tests/support/counting_source.h"
+#include "tests/support/scene_builder.h"
+
+namespace {
+
+using glm::dvec3;
+
+// A stand-in for a coarse hemicube: F from the shooter's centre to each receiver facing it
+// (nothing in these scenes hides one receiver from another), off by up to 40% either way, every
+// seventh receiver or so dropped, the row scaled to 1. Its pixels are as large as the scene, so
+// to the decorator every receiver is too small for its measure to say how much was seen.
+class AliasedSource final : public rad::test::CountingSource {
+ public:
+  explicit AliasedSource(const rad::ElementMesh& mesh) : CountingSource("aliased"), mesh_(mesh) {
+    traits_.pixel_factor = 1.0;
+  }
+
+ private:
+  void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
+    const dvec3 centre = mesh_.patch_centroid[shooter];
+    const dvec3 normal = mesh_.patch_normal[shooter];
+    double sum = 0.0;
+    for (std::uint32_t e = 0; e < mesh_.element_count(); ++e) {
+      if (e == shooter || glm::dot(mesh_.normal[e], centre - mesh_.centroid[e]) <= 0.0) continue;
+      const std::array<dvec3, 3> to{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
+      if (glm::dot(mesh_.centroid[e] - centre, normal) <= 0.0) continue;
+      // A fixed pseudo-random pick per pair.
+      const std::uint32_t hash = (shooter * 2654435761u) ^ (e * 40503u + 12345u);
+      if (hash % 7 == 0) continue;
+      const double jitter = 1.0 + 0.4 * (double(hash % 1000) / 500.0 - 1.0);
+      const double factor = jitter * rad::point_to_polygon_form_factor(centre, normal, to);
+      if (!(factor > 0.0)) continue;
+      row.receivers.push_back(e);
+      row.factors.push_back(factor);
+      sum += factor;
+    }
+    for (double& factor : row.factors) factor /= sum;
+  }
+  const rad::ElementMesh& mesh_;
+};
+
+// The closed furnace (rho 0.9, E 1: B = 10) with faces of cells x cells quads, one element per
+// triangle, each its own patch.
+rad::ElementMesh furnace(int cells) {
+  rad::Scene scene;
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                            {rad::test::add_material(scene, "furnace", dvec3(0.9))}, cells);
+  rad::MeshingOptions meshing;
+  meshing.max_edge = 1.5 / cells;
+  meshing.gather_patches = false;
+  rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  for (auto& emission : mesh.emission) emission = dvec3(1.0);
+  return mesh;
+}
+
+std::vector<rad::FormFactorRow> all_rows(const rad::ElementMesh& mesh,
+                                         rad::FormFactorSource& source, double importance) {
+  std::vector<rad::FormFactorRow> rows(mesh.patch_count());
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    source.compute_rows(std::span(&p, 1), std::span(&rows[p], 1), std::span(&importance, 1));
+  }
+  return rows;
+}
+
+// What a shooting solver converges to with these rows: B_j = E + rho sum_i A_i F_ij B_i / A_j
+// (every patch one element). Returns the worst element's relative error against B = 10.
+double worst_furnace_error(const rad::ElementMesh& mesh,
+                           const std::vector<rad::FormFactorRow>& rows) {
+  std::vector<double> b(mesh.element_count(), 1.0);
+  for (int sweep = 0; sweep < 300; ++sweep) {
+    std::vector<double> gathered(mesh.element_count(), 0.0);
+    for (std::uint32_t i = 0; i < rows.size(); ++i) {
+      for (std::size_t k = 0; k < rows[i].receivers.size(); ++k) {
+        gathered[rows[i].receivers[k]] += mesh.area[i] * rows[i].factors[k] * b[i];
+      }
+    }
+    for (std::size_t j = 0; j < b.size(); ++j) b[j] = 1.0 + 0.9 * gathered[j] / mesh.area[j];
+  }
+  double worst = 0.0;
+  for (const double value : b) worst = std::max(worst, std::abs(value / 10.0 - 1.0));
+  return worst;
+}
+
+TEST(ReceiverSide, AliasedRowsGiveTheFurnaceOnEveryElement) {
+  const rad::ElementMesh mesh = furnace(6);  // 432 elements
+  AliasedSource aliased(mesh);
+  rad::NearFieldCorrection near_field(mesh, aliased);
+  const double aliased_error = worst_furnace_error(mesh, all_rows(mesh, near_field, 0.0));
+  // Without: the columns scatter as the aliasing does (measured 30%).
+  EXPECT_GT(aliased_error, 0.05);
+
+  rad::ReceiverSideOptions options;
+  options.weak_rows = true;
+  rad::ReceiverSideFormFactors receiver_side(mesh, near_field, &near_field.coincident_faces(),
+                                             options);
+  // Weak shots: the source's visibility, its missed receivers found again (rings of neighbours).
+  const std::vector<rad::FormFactorRow> weak = all_rows(mesh, receiver_side, 0.0);
+  // Measured 0.23%, the point rule's error at 432 elements.
+  EXPECT_LT(worst_furnace_error(mesh, weak), 5e-3);
+  EXPECT_EQ(receiver_side.rows_with_rays(), 0u);
+  for (const rad::FormFactorRow& row : weak) EXPECT_LE(row.sum(), 1.0 + 1e-12);
+
+  // Strong shots: every row afresh with shadow rays.
+  const std::vector<rad::FormFactorRow> strong = all_rows(mesh, receiver_side, 1.0);
+  EXPECT_EQ(receiver_side.rows_with_rays(), mesh.patch_count());
+  // Measured 3e-5.
+  EXPECT_LT(worst_furnace_error(mesh, strong), 1e-3);
+  for (const rad::FormFactorRow& row : strong) EXPECT_LE(row.sum(), 1.0 + 1e-12);
+}
+
+TEST(ReceiverSide, ShadowRaysFollowTheExactFactorsUnderABlocker) {
+  // A unit floor of 8 x 8 quads, a small light facing down 1 above it, and a square 0.3 across
+  // halfway between, facing both ways: an umbra, a penumbra and open floor.
+  rad::Scene scene;
+  const auto white = rad::test::add_material(scene, "white", dvec3(0.5));
+  const auto light = rad::test::add_material(scene, "light", dvec3(0.0), dvec3(1.0));
+  rad::test::add_grid_quad(scene, dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(1, 1, 0), dvec3(0, 1, 0),
+                           white, 8);
+  rad::test::add_quad(scene, dvec3(0.45, 0.45, 1), dvec3(0.45, 0.55, 1), dvec3(0.55, 0.55, 1),
+                      dvec3(0.55, 0.45, 1), light);
+  rad::test::add_quad(scene, dvec3(0.35, 0.35, 0.5), dvec3(0.65, 0.35, 0.5), dvec3(0.65, 0.65, 0.5),
+                      dvec3(0.35, 0.65, 0.5), white);
+  rad::test::add_quad(scene, dvec3(0.35, 0.35, 0.5), dvec3(0.35, 0.65, 0.5), dvec3(0.65, 0.65, 0.5),
+                      dvec3(0.65, 0.35, 0.5), white);
+  rad::MeshingOptions meshing;
+  meshing.max_edge = 0.2;
+  meshing.gather_patches = false;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  ASSERT_TRUE(mesh.single_level());
+  std::uint32_t shooter = 0;
+  while (mesh.emission[shooter].x == 0.0) ++shooter;
+
+  rad::ReferenceFormFactors exact(mesh);
+  rad::FormFactorRow reference, row;
+  exact.compute_row(shooter, reference);
+  std::vector<double> by_element(mesh.element_count(), 0.0);
+  for (std::size_t k = 0; k < reference.receivers.size(); ++k) {
+    by_element[reference.receivers[k]] = reference.factors[k];
+  }
+  rad::ReceiverSideFormFactors receiver_side(mesh, exact);
+  const double importance = 1.0;
+  receiver_side.compute_rows(std::span(&shooter, 1), std::span(&row, 1), std::span(&importance, 1));
+  ASSERT_EQ(receiver_side.rows_with_rays(), 1u);
+  double floor_exact = 0.0, floor_rays = 0.0, worst_lit = 0.0;
+  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+    const std::uint32_t e = row.receivers[k];
+    if (mesh.centroid[e].z != 0.0) continue;
+    floor_exact += by_element[e];
+    floor_rays += row.factors[k];
+    // The umbra is dark in both.
+    if (by_element[e] == 0.0) {
+      EXPECT_EQ(row.factors[k], 0.0) << e;
+    }
+  }
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    const dvec3 c = mesh.centroid[e];
+    // Floor elements well outside the blocker's penumbra see the whole light.
+    if (c.z == 0.0 && (std::abs(c.x - 0.5) > 0.4 || std::abs(c.y - 0.5) > 0.4)) {
+      const auto found = std::find(row.receivers.begin(), row.receivers.end(), e);
+      ASSERT_NE(found, row.receivers.end()) << e;
+      const double rays = row.factors[static_cast<std::size_t>(found - row.receivers.begin())];
+      worst_lit = std::max(worst_lit, std::abs(rays / by_element[e] - 1.0));
+    }
+  }
+  // Measured 6e-9 (both exact there) and 0.17% (the penumbra's rays).
+  EXPECT_LT(worst_lit, 1e-6);
+  // The floor's share of the light, penumbra included.
+  EXPECT_NEAR(floor_rays / floor_exact, 1.0, 0.01);
+}
+
+}  // namespace
