@@ -44,13 +44,17 @@ hemicube resolution and overshooting setting, each with and without the ambient 
   --rotate LIST          random hemicube rotation per shot: on, off or on,off (default off)
   --adaptive LIST        per-shot hemicube resolution (--adaptive-resolution): on, off or on,off
                          (default off)
+  --receiver-side LIST   form factors taken at the receivers (receiver_side.h): on, off or on,off
+                         (default on, as the bake has them)
   --adaptive-below H,Q   with it, N/2 for shots whose importance (unshot power / emitted) is
                          below H, N/4 below Q (default: the hemicube's defaults)
   --stop-unshot F        run each setting until this unshot fraction (default 1e-4)
   --time-limit S         or this many seconds of solving (default 120)
   --cache DIR            keep reference matrices here between runs (default bench-cache)
-  --out-csv FILE         one row per checkpoint: scene,elements,hemicube,overshoot,rotate,adaptive,shots,
-                         hemicubes,seconds,unshot_fraction,l2,l2_ambient,max_rel,max_rel_ambient
+  --out-csv FILE         one row per checkpoint: scene,elements,patches,hemicube,overshoot,rotate,
+                         adaptive,shots,hemicubes,seconds,unshot_fraction,l2,l2_ambient,
+                         reflected_l2,reflected_l2_ambient,max_rel,max_rel_ambient,receiver_side,
+                         reflected_p99,reflected_max
 
 Discretisation mode: the scene meshed at each size, solved at each resolution to --stop-unshot,
 against a finer mesh solved with a fine hemicube.
@@ -74,6 +78,7 @@ struct Options {
   std::vector<bool> overshoot{true, false};
   std::vector<bool> rotate{false};
   std::vector<bool> adaptive{false};
+  std::vector<bool> receiver_side{true};
   double half_below = rad::gl::HemicubeOptions{}.half_resolution_below;
   double quarter_below = rad::gl::HemicubeOptions{}.quarter_resolution_below;
   double stop_unshot = 1e-4;
@@ -118,6 +123,8 @@ Options parse_options(int argc, char** argv) {
       options.rotate = parse_list<bool>(flag, arguments.value(), app::parse_switch);
     } else if (flag == "--adaptive") {
       options.adaptive = parse_list<bool>(flag, arguments.value(), app::parse_switch);
+    } else if (flag == "--receiver-side") {
+      options.receiver_side = parse_list<bool>(flag, arguments.value(), app::parse_switch);
     } else if (flag == "--adaptive-below") {
       const auto below = parse_list<double>(flag, arguments.value(), app::parse_positive);
       if (below.size() != 2) throw rad::app::UsageError("--adaptive-below expects H,Q");
@@ -238,11 +245,24 @@ rad::gl::HemicubeOptions hemicube_options(const Options& options, int resolution
   return hemicube;
 }
 
+// The bake's receiver-side factors, or none (every row as the hemicube and near field give it).
+rad::ReceiverSideOptions receiver_side_options(bool on) {
+  rad::ReceiverSideOptions receiver_side;
+  if (!on) {
+    receiver_side.rays_from = 2.0;
+    receiver_side.weak_rows = false;
+  }
+  return receiver_side;
+}
+
 // A progressive solve with the GPU hemicube, timed apart from whatever `checkpoint` does.
 class TimedSolve {
  public:
-  TimedSolve(const rad::ElementMesh& mesh, const rad::gl::HemicubeOptions& hemicube, bool overshoot)
-      : form_factors_(mesh, hemicube), solver_(mesh, form_factors_, overshoot) {}
+  TimedSolve(const rad::ElementMesh& mesh, const rad::gl::HemicubeOptions& hemicube, bool overshoot,
+             bool receiver_side = true)
+      : form_factors_(mesh, hemicube, rad::FormFactorCache::kDefaultBudget, {},
+                      receiver_side_options(receiver_side)),
+        solver_(mesh, form_factors_, overshoot) {}
 
   // Shoots until the unshot fraction or the time limit; `checkpoint` runs at shots growing by
   // about 5% (and at the end), outside the timed part.
@@ -299,13 +319,14 @@ void same_mesh(const Options& options) {
 
   std::string csv =
       "scene,elements,patches,hemicube,overshoot,rotate,adaptive,shots,hemicubes,seconds,"
-      "unshot_fraction,l2,l2_ambient,reflected_l2,reflected_l2_ambient,max_rel,max_rel_ambient\n";
+      "unshot_fraction,l2,l2_ambient,reflected_l2,reflected_l2_ambient,max_rel,max_rel_ambient,"
+      "receiver_side,reflected_p99,reflected_max\n";
   std::printf(
-      "| patches | N | overshoot | rotate | adaptive N | time to 1%% | to 0.1%% | with ambient: "
-      "to 1%% | to 0.1%% | final L2 | final L2 of reflected | final max | shots | hemicubes | "
-      "seconds |\n"
-      "| --- | ---: | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
-      "---: | ---: |\n");
+      "| patches | N | overshoot | rotate | adaptive N | receiver side | time to 1%% | to 0.1%% | "
+      "with ambient: to 1%% | to 0.1%% | final L2 | final L2 of reflected | final max | "
+      "reflected: p99 | reflected: max | shots | hemicubes | seconds |\n"
+      "| --- | ---: | --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
+      "---: | ---: | ---: | ---: | ---: |\n");
   // Two-level meshes hold exactly the reference mesh's elements (element_mesh.h), so one
   // reference serves them all.
   std::vector<Prepared> two_level;
@@ -316,7 +337,7 @@ void same_mesh(const Options& options) {
   struct Setting {
     const rad::ElementMesh* mesh;
     int resolution;
-    bool overshoot, rotate, adaptive;
+    bool overshoot, rotate, adaptive, receiver_side;
   };
   std::vector<Setting> settings;
   std::vector<const rad::ElementMesh*> meshes;
@@ -330,7 +351,9 @@ void same_mesh(const Options& options) {
       for (const bool overshoot : options.overshoot) {
         for (const bool rotate : options.rotate) {
           for (const bool adaptive : options.adaptive) {
-            settings.push_back({solved, resolution, overshoot, rotate, adaptive});
+            for (const bool receiver_side : options.receiver_side) {
+              settings.push_back({solved, resolution, overshoot, rotate, adaptive, receiver_side});
+            }
           }
         }
       }
@@ -341,7 +364,7 @@ void same_mesh(const Options& options) {
     TimedSolve solve(
         *setting.mesh,
         hemicube_options(options, setting.resolution, setting.rotate, setting.adaptive),
-        setting.overshoot);
+        setting.overshoot, setting.receiver_side);
     std::vector<std::pair<double, double>> plain, ambient;
     rad::bench::SolutionError last;
     solve.run(options.stop_unshot, options.time_limit,
@@ -354,22 +377,26 @@ void same_mesh(const Options& options) {
                 last = error;
                 char row[512];
                 std::snprintf(row, sizeof row,
-                              "%s,%zu,%d,%s,%s,%s,%" PRIu64 ",%" PRIu64
-                              ",%.6f,%.6g,%.6g,%.6g,%.6g,%.6g\n",
-                              scene_name.c_str(), mesh.element_count(), setting.resolution,
-                              on_off(setting.overshoot), on_off(setting.rotate),
+                              "%s,%zu,%zu,%d,%s,%s,%s,%" PRIu64 ",%" PRIu64
+                              ",%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%.6g,%.6g\n",
+                              scene_name.c_str(), mesh.element_count(), setting.mesh->patch_count(),
+                              setting.resolution, on_off(setting.overshoot), on_off(setting.rotate),
                               on_off(setting.adaptive), solver.shots(), solve.hemicubes(), seconds,
                               solver.unshot_fraction(), error.relative_l2, with_ambient.relative_l2,
-                              error.max_relative, with_ambient.max_relative);
+                              error.reflected_l2, with_ambient.reflected_l2, error.max_relative,
+                              with_ambient.max_relative, on_off(setting.receiver_side),
+                              error.reflected_p99, error.reflected_max);
                 csv += row;
               });
-    std::printf("| %zu | %d | %s | %s | %s | %s | %s | %s | %s | %.2e | %.2e | %.2e | %" PRIu64
-                " | %" PRIu64 " | %.2f |\n",
-                setting.mesh->patch_count(), setting.resolution, on_off(setting.overshoot),
-                on_off(setting.rotate), on_off(setting.adaptive), seconds_to(plain, 1e-2).c_str(),
-                seconds_to(plain, 1e-3).c_str(), seconds_to(ambient, 1e-2).c_str(),
-                seconds_to(ambient, 1e-3).c_str(), last.relative_l2, last.reflected_l2,
-                last.max_relative, solve.solver().shots(), solve.hemicubes(), solve.seconds());
+    std::printf(
+        "| %zu | %d | %s | %s | %s | %s | %s | %s | %s | %s | %.2e | %.2e | %.2e | %.3g | "
+        "%.3g | %" PRIu64 " | %" PRIu64 " | %.2f |\n",
+        setting.mesh->patch_count(), setting.resolution, on_off(setting.overshoot),
+        on_off(setting.rotate), on_off(setting.adaptive), on_off(setting.receiver_side),
+        seconds_to(plain, 1e-2).c_str(), seconds_to(plain, 1e-3).c_str(),
+        seconds_to(ambient, 1e-2).c_str(), seconds_to(ambient, 1e-3).c_str(), last.relative_l2,
+        last.reflected_l2, last.max_relative, last.reflected_p99, last.reflected_max,
+        solve.solver().shots(), solve.hemicubes(), solve.seconds());
     std::fflush(stdout);
   }
   write_csv(options.out_csv, csv);

@@ -22,13 +22,22 @@ struct SolutionError {
   double reflected_l2 = 0.0;
   // max |B - B_ref| / |B_ref| over the elements with |B_ref| above 1e-6 of the largest.
   double max_relative = 0.0;
+  // Per element, |B - B_ref| / |B_ref - E|, the error of the light it reflects, over the
+  // elements that reflect more than 1e-6 of the most: its 99th percentile and its largest. These
+  // say how clean the picture is, where the L2 norms average the worst elements away.
+  double reflected_p99 = 0.0;
+  double reflected_max = 0.0;
 };
 
 // Both solutions on the same mesh.
 inline SolutionError solution_error(const ElementMesh& mesh, const std::vector<glm::dvec3>& b,
                                     const std::vector<glm::dvec3>& reference) {
-  double largest = 0.0;
-  for (const glm::dvec3& r : reference) largest = std::max(largest, glm::length(r));
+  double largest = 0.0, largest_reflected = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    largest = std::max(largest, glm::length(reference[e]));
+    largest_reflected = std::max(largest_reflected, glm::length(reference[e] - mesh.emission[e]));
+  }
+  std::vector<double> reflected_errors;
   double difference = 0.0, total = 0.0, total_reflected = 0.0;
   SolutionError error;
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
@@ -39,6 +48,14 @@ inline SolutionError solution_error(const ElementMesh& mesh, const std::vector<g
     total += mesh.area[e] * r * r;
     total_reflected += mesh.area[e] * reflected * reflected;
     if (r > 1e-6 * largest) error.max_relative = std::max(error.max_relative, d / r);
+    if (reflected > 1e-6 * largest_reflected) reflected_errors.push_back(d / reflected);
+  }
+  if (!reflected_errors.empty()) {
+    const auto p99 = reflected_errors.begin() +
+                     static_cast<std::ptrdiff_t>(0.99 * double(reflected_errors.size() - 1));
+    std::nth_element(reflected_errors.begin(), p99, reflected_errors.end());
+    error.reflected_p99 = *p99;
+    error.reflected_max = *std::max_element(reflected_errors.begin(), reflected_errors.end());
   }
   error.relative_l2 = total > 0.0 ? std::sqrt(difference / total) : 0.0;
   error.reflected_l2 = total_reflected > 0.0 ? std::sqrt(difference / total_reflected) : 0.0;
