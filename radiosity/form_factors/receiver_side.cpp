@@ -92,7 +92,9 @@ void ReceiverSideFormFactors::do_compute_rows(std::span<const std::uint32_t> sho
                                               std::span<const double> importance) {
   inner_.compute_rows(shooters, rows, importance);
   for (std::size_t k = 0; k < shooters.size(); ++k) {
-    const double weight = importance.empty() ? 1.0 : importance[k];
+    // Rows asked for outside a shot (a whole matrix for the direct solver, a test of the rows)
+    // carry no importance: they are the inner source's, or weak ones.
+    const double weight = importance.empty() ? 0.0 : importance[k];
     if (weight >= options_.rays_from) {
       with_rays(shooters[k], rows[k]);
     } else if (options_.weak_rows) {

@@ -44,8 +44,9 @@ namespace rad {
 
 struct ReceiverSideOptions {
   // Rows of shots at least this important (unshot power over the power emitted) get shadow rays
-  // and every facing receiver; > 1 for none. An emitter's first shot carries its share of the
-  // emission (the Cornell box's light, one patch: 1); a wall's first bounce rarely 1%.
+  // and every facing receiver; > 1 for none. Rows asked for without importance count as weak. An
+  // emitter's first shot carries its share of the emission (the Cornell box's light, one patch: 1);
+  // a wall's first bounce rarely 1%.
   double rays_from = 0.02;
   // The other rows from the receivers' side too, which makes a closed furnace right on every
   // element at any N (bench_furnace); off, as the bake has it: as the inner source gives them.
