@@ -59,8 +59,11 @@ void FormFactorCache::do_compute_rows(std::span<const std::uint32_t> shooters,
   std::vector<std::uint32_t> missing_shooters;
   for (std::uint32_t k : missing_) missing_shooters.push_back(shooters[k]);
   missing_rows_.resize(std::max(missing_rows_.size(), missing_.size()));
+  // No importance stays none: a source may tell a shot from a row asked for outside one
+  // (receiver_side.h).
   source_.compute_rows(missing_shooters, std::span(missing_rows_.data(), missing_.size()),
-                       missing_importance_);
+                       importance.empty() ? std::span<const double>{}
+                                          : std::span<const double>(missing_importance_));
   for (std::size_t m = 0; m < missing_.size(); ++m) {
     std::swap(rows[missing_[m]], missing_rows_[m]);
     keep(missing_shooters[m], traits_.precision.at(missing_importance_[m]), rows[missing_[m]]);
