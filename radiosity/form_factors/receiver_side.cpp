@@ -16,10 +16,10 @@ constexpr double kSeenWhole = 0.75;
 constexpr double kResolvedPixels = 32.0;
 // A receiver of less than this many top-centre pixels' worth may fall between the pixels.
 constexpr double kMissablePixels = 4.0;
-constexpr int kMissedRings = 8;
 // Rings of such receivers added around those seen, at most: on the 3,072-element furnace at
 // N = 64, 1 ring left the worst element 0.71% off, 3 rings 0.24%, 8 rings 0.21% (rows then 0.9986
 // to 1); the rest is the point rule's.
+constexpr int kMissedRings = 8;
 // A gathered patch of more elements than this is left to the inner source: integrating over
 // each of them at every receiver would cost more than the hemicube.
 constexpr std::size_t kMaxPieces = 64;
