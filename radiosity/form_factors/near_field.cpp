@@ -124,17 +124,6 @@ double NearFieldCorrection::near_factor(std::uint32_t shooter, std::uint32_t rec
 
 namespace {
 
-// F(dA at `point` -> the part of `to` above its plane). Most receivers lie wholly above, and
-// need no clipped copy: its allocation took about 7% of the gas station's bake (perf).
-double point_to_triangle_above(glm::dvec3 point, glm::dvec3 normal, const Triangle& to) {
-  const bool above = glm::dot(to[0] - point, normal) >= 0.0 &&
-                     glm::dot(to[1] - point, normal) >= 0.0 &&
-                     glm::dot(to[2] - point, normal) >= 0.0;
-  if (above) return point_to_polygon_form_factor(point, normal, to);
-  const std::vector<glm::dvec3> clipped = clip_polygon_to_hemisphere(point, normal, to);
-  return clipped.size() >= 3 ? point_to_polygon_form_factor(point, normal, clipped) : 0.0;
-}
-
 // The same, and 0 unless the receiver (its centroid and normal) faces the point.
 double point_to_facing_triangle(glm::dvec3 point, glm::dvec3 normal, const Triangle& to,
                                 glm::dvec3 to_centroid, glm::dvec3 to_normal) {

@@ -42,4 +42,14 @@ std::vector<glm::dvec3> clip_polygon_to_hemisphere(glm::dvec3 point, glm::dvec3 
   return clipped;
 }
 
+double point_to_triangle_above(glm::dvec3 point, glm::dvec3 normal,
+                               const std::array<glm::dvec3, 3>& to) {
+  const bool above = glm::dot(to[0] - point, normal) >= 0.0 &&
+                     glm::dot(to[1] - point, normal) >= 0.0 &&
+                     glm::dot(to[2] - point, normal) >= 0.0;
+  if (above) return point_to_polygon_form_factor(point, normal, to);
+  const std::vector<glm::dvec3> clipped = clip_polygon_to_hemisphere(point, normal, to);
+  return clipped.size() >= 3 ? point_to_polygon_form_factor(point, normal, clipped) : 0.0;
+}
+
 }  // namespace rad

@@ -5,6 +5,7 @@
 // wholly above the point's tangent plane and unoccluded; the caller clips polygons that cross
 // the plane (clip_polygon_to_hemisphere).
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -20,5 +21,11 @@ double point_to_polygon_form_factor(glm::dvec3 point, glm::dvec3 normal,
 // (Sutherland-Hodgman against one plane). Empty when nothing is in front.
 std::vector<glm::dvec3> clip_polygon_to_hemisphere(glm::dvec3 point, glm::dvec3 normal,
                                                    std::span<const glm::dvec3> polygon);
+
+// F(dA at `point` -> the part of triangle `to` above the point's plane), unoccluded. Most
+// receivers lie wholly above, and need no clipped copy: its allocation took about 7% of the gas
+// station's bake (perf).
+double point_to_triangle_above(glm::dvec3 point, glm::dvec3 normal,
+                               const std::array<glm::dvec3, 3>& to);
 
 }  // namespace rad

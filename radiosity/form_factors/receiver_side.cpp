@@ -41,16 +41,6 @@ double longest(const Triangle& t) {
   return std::max({glm::length(t[1] - t[0]), glm::length(t[2] - t[1]), glm::length(t[0] - t[2])});
 }
 
-// F(dA at `point` -> the part of `to` above the point's plane), unoccluded.
-double point_to_triangle_above(glm::dvec3 point, glm::dvec3 normal, const Triangle& to) {
-  const bool above = glm::dot(to[0] - point, normal) >= 0.0 &&
-                     glm::dot(to[1] - point, normal) >= 0.0 &&
-                     glm::dot(to[2] - point, normal) >= 0.0;
-  if (above) return point_to_polygon_form_factor(point, normal, to);
-  const std::vector<glm::dvec3> clipped = clip_polygon_to_hemisphere(point, normal, to);
-  return clipped.size() >= 3 ? point_to_polygon_form_factor(point, normal, clipped) : 0.0;
-}
-
 }  // namespace
 
 ReceiverSideFormFactors::ReceiverSideFormFactors(const ElementMesh& mesh, FormFactorSource& inner,

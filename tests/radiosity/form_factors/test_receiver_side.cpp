@@ -17,6 +17,7 @@
 #include "radiosity/form_factors/reference_form_factors.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "tests/support/counting_source.h"
+#include "tests/support/furnace_rows.h"
 #include "tests/support/scene_builder.h"
 
 namespace {
@@ -80,30 +81,12 @@ std::vector<rad::FormFactorRow> all_rows(const rad::ElementMesh& mesh,
   return rows;
 }
 
-// What a shooting solver converges to with these rows: B_j = E + rho sum_i A_i F_ij B_i / A_j
-// (every patch one element). Returns the worst element's relative error against B = 10.
-double worst_furnace_error(const rad::ElementMesh& mesh,
-                           const std::vector<rad::FormFactorRow>& rows) {
-  std::vector<double> b(mesh.element_count(), 1.0);
-  for (int sweep = 0; sweep < 300; ++sweep) {
-    std::vector<double> gathered(mesh.element_count(), 0.0);
-    for (std::uint32_t i = 0; i < rows.size(); ++i) {
-      for (std::size_t k = 0; k < rows[i].receivers.size(); ++k) {
-        gathered[rows[i].receivers[k]] += mesh.area[i] * rows[i].factors[k] * b[i];
-      }
-    }
-    for (std::size_t j = 0; j < b.size(); ++j) b[j] = 1.0 + 0.9 * gathered[j] / mesh.area[j];
-  }
-  double worst = 0.0;
-  for (const double value : b) worst = std::max(worst, std::abs(value / 10.0 - 1.0));
-  return worst;
-}
-
 TEST(ReceiverSide, AliasedRowsGiveTheFurnaceOnEveryElement) {
   const rad::ElementMesh mesh = furnace(6);  // 432 elements
   AliasedSource aliased(mesh);
   rad::NearFieldCorrection near_field(mesh, aliased);
-  const double aliased_error = worst_furnace_error(mesh, all_rows(mesh, near_field, 0.0));
+  const double aliased_error =
+      rad::test::worst_shot_furnace_error(mesh, all_rows(mesh, near_field, 0.0));
   // Without: the columns scatter as the aliasing does (measured 30%).
   EXPECT_GT(aliased_error, 0.05);
 
@@ -114,7 +97,7 @@ TEST(ReceiverSide, AliasedRowsGiveTheFurnaceOnEveryElement) {
   // Weak shots: the source's visibility, its missed receivers found again (rings of neighbours).
   const std::vector<rad::FormFactorRow> weak = all_rows(mesh, receiver_side, 0.0);
   // Measured 0.23%, the point rule's error at 432 elements.
-  EXPECT_LT(worst_furnace_error(mesh, weak), 5e-3);
+  EXPECT_LT(rad::test::worst_shot_furnace_error(mesh, weak), 5e-3);
   EXPECT_EQ(receiver_side.rows_with_rays(), 0u);
   for (const rad::FormFactorRow& row : weak) EXPECT_LE(row.sum(), 1.0 + 1e-12);
 
@@ -122,7 +105,7 @@ TEST(ReceiverSide, AliasedRowsGiveTheFurnaceOnEveryElement) {
   const std::vector<rad::FormFactorRow> strong = all_rows(mesh, receiver_side, 1.0);
   EXPECT_EQ(receiver_side.rows_with_rays(), mesh.patch_count());
   // Measured 3e-5.
-  EXPECT_LT(worst_furnace_error(mesh, strong), 1e-3);
+  EXPECT_LT(rad::test::worst_shot_furnace_error(mesh, strong), 1e-3);
   for (const rad::FormFactorRow& row : strong) EXPECT_LE(row.sum(), 1.0 + 1e-12);
 }
 

@@ -17,6 +17,7 @@
 #include "radiosity/mesh/element_mesh.h"
 #include "radiosity/solve/direct_solver.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
+#include "tests/support/furnace_rows.h"
 #include "tests/support/gl_test_context.h"
 #include "tests/support/scene_builder.h"
 
@@ -96,25 +97,6 @@ TEST(Furnace, GatheredWithHemicubeRowsEveryElementIsTen) {
   EXPECT_LT(worst, 1e-6);
 }
 
-// What the progressive solver converges to with these rows (each patch one element):
-// B_j = E + rho sum_i A_i F_ij B_i / A_j, by iteration; the worst element against B = 10.
-double worst_shot_furnace_error(const rad::ElementMesh& mesh,
-                                const std::vector<rad::FormFactorRow>& rows) {
-  std::vector<double> b(mesh.element_count(), 1.0);
-  for (int sweep = 0; sweep < 300; ++sweep) {
-    std::vector<double> gathered(mesh.element_count(), 0.0);
-    for (std::uint32_t i = 0; i < rows.size(); ++i) {
-      for (std::size_t k = 0; k < rows[i].receivers.size(); ++k) {
-        gathered[rows[i].receivers[k]] += mesh.area[i] * rows[i].factors[k] * b[i];
-      }
-    }
-    for (std::size_t j = 0; j < b.size(); ++j) b[j] = 1.0 + 0.9 * gathered[j] / mesh.area[j];
-  }
-  double worst = 0.0;
-  for (const double value : b) worst = std::max(worst, std::abs(value / 10.0 - 1.0));
-  return worst;
-}
-
 TEST(Furnace, ShotWithReceiverSideFactorsEveryElementIsTen) {
   // The 3,072-element furnace, every row at N = 64 and 256 through the hemicube and its near
   // field, then taken at the receivers as weak shots have them with weak_rows on (each patch
@@ -143,7 +125,7 @@ TEST(Furnace, ShotWithReceiverSideFactorsEveryElementIsTen) {
     EXPECT_EQ(source.receiver_side().rows_with_rays(), 0u);
     for (const rad::FormFactorRow& row : rows) EXPECT_LE(row.sum(), 1.0 + 1e-12);
     // The target is 0.5%; measured 0.20% at N = 64 and 0.18% at 256 (bench_furnace).
-    EXPECT_LT(worst_shot_furnace_error(mesh, rows), 5e-3) << "N = " << n;
+    EXPECT_LT(rad::test::worst_shot_furnace_error(mesh, rows), 5e-3) << "N = " << n;
   }
 }
 
