@@ -188,7 +188,10 @@ void ElementAppender::add(std::size_t triangle, const SubTriangle& piece, std::u
         textured_value(scene_, glm::dvec3(material.coverage), material.coverage_texture,
                        scene_.corner_base_color_uv, triangle, piece)
             .x;
-    const double t = material.transmission;
+    const double t =
+        textured_value(scene_, glm::dvec3(material.transmission), material.transmission_texture,
+                       scene_.corner_transmission_uv, triangle, piece)
+            .x;
     mesh_.transmittance.push_back((1.0 - covered) + covered * t * reflectance);
     reflectance *= covered * (1.0 - t);
   } else if (!mesh_.transmittance.empty()) {

@@ -94,7 +94,7 @@ void check_scene(const Scene& scene) {
                      " triangles");
   }
   for (const std::vector<glm::dvec2>* uv :
-       {&scene.corner_base_color_uv, &scene.corner_emissive_uv}) {
+       {&scene.corner_base_color_uv, &scene.corner_emissive_uv, &scene.corner_transmission_uv}) {
     if (!uv->empty() && uv->size() != corners) {
       throw InputError("scene has " + std::to_string(uv->size()) + " texture coordinates for " +
                        std::to_string(corners) + " triangle corners");
@@ -127,8 +127,8 @@ void check_scene(const Scene& scene) {
     }
   }
   for (const Material& material : scene.materials) {
-    for (int texture :
-         {material.base_color_texture, material.emissive_texture, material.coverage_texture}) {
+    for (int texture : {material.base_color_texture, material.emissive_texture,
+                        material.coverage_texture, material.transmission_texture}) {
       if (texture >= static_cast<int>(scene.textures.size())) {
         throw InputError("material '" + material.name + "' uses texture " +
                          std::to_string(texture) + " but the scene has only " +

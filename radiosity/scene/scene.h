@@ -41,7 +41,11 @@ struct Material {
   // Light passing through, going on in its direction (thin-walled glazing: no refraction).
   // KHR_materials_transmission's transmissionFactor t: the surface passes t x the base colour
   // of the light that arrives, and its diffuse part reflects (1 - t) x the base colour.
+  // `transmission_texture` (index into Scene::textures, or -1) is transmissionTexture's red
+  // channel as a grey, linear texture, read through Scene::corner_transmission_uv: t is the
+  // factor times its mean over each element.
   double transmission = 0.0;
+  int transmission_texture = -1;
   // alphaMode BLEND's alpha, read as coverage: the part 1 - alpha of the surface is not there
   // and passes the light as it is; the covered part alpha is as above. `coverage` is
   // baseColorFactor's alpha, `coverage_texture` (index into Scene::textures, or -1) the base
@@ -99,11 +103,12 @@ struct Bounds {
 struct Scene {
   std::filesystem::path source;
   std::vector<glm::dvec3> corner_position;
-  // Texture coordinates per corner for the material's base colour and emissive textures, resolved
-  // from the texture's `texCoord` set. Empty when no triangle in the scene uses such a texture;
-  // otherwise one per corner (zero where the triangle's material has no texture).
+  // Texture coordinates per corner for the material's base colour, emissive and transmission
+  // textures, resolved from the texture's `texCoord` set. Empty when no triangle in the scene
+  // uses such a texture; otherwise one per corner (zero where the triangle's material has none).
   std::vector<glm::dvec2> corner_base_color_uv;
   std::vector<glm::dvec2> corner_emissive_uv;
+  std::vector<glm::dvec2> corner_transmission_uv;
   // COLOR_0 per corner, which multiplies the base colour: empty when no primitive has one
   // (the usual case, which costs nothing), else one per corner (white where absent).
   std::vector<glm::dvec3> corner_color;

@@ -105,11 +105,13 @@ void check_scene(const rad::Scene& scene) {
   };
   if (!per_corner_or_empty(scene.corner_base_color_uv.size()) ||
       !per_corner_or_empty(scene.corner_emissive_uv.size()) ||
+      !per_corner_or_empty(scene.corner_transmission_uv.size()) ||
       !per_corner_or_empty(scene.corner_color.size())) {
     finding("a per-corner array is neither empty nor one per corner");
   }
   for (const rad::Material& material : scene.materials) {
-    for (const int texture : {material.base_color_texture, material.emissive_texture}) {
+    for (const int texture :
+         {material.base_color_texture, material.emissive_texture, material.transmission_texture}) {
       if (texture < -1 || texture >= static_cast<int>(scene.textures.size())) {
         finding("material texture out of range");
       }

@@ -81,7 +81,8 @@ void add_primitive(const GltfFile& file, const tinygltf::Primitive& primitive,
   if (primitive.material >= 0 && static_cast<std::size_t>(primitive.material) < materials.size()) {
     reading = materials.planned(static_cast<std::size_t>(primitive.material));
   }
-  for (const TextureCoordinates* coordinates : {&reading.base_color, &reading.emissive}) {
+  for (const TextureCoordinates* coordinates :
+       {&reading.base_color, &reading.emissive, &reading.transmission}) {
     if (coordinates->set >= 0) {
       bytes.add(attribute_count(file, primitive, "TEXCOORD_" + std::to_string(coordinates->set)),
                 kTexcoordBytes);

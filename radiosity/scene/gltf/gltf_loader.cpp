@@ -112,6 +112,7 @@ class SceneAssembler {
     drop_degenerate_triangles();
     if (!uses_base_color_uv_) scene_.corner_base_color_uv.clear();
     if (!uses_emissive_uv_) scene_.corner_emissive_uv.clear();
+    if (!uses_transmission_uv_) scene_.corner_transmission_uv.clear();
     if (!uses_color_) scene_.corner_color.clear();
     if (skinned_nodes_ > 0) {
       scene_.warnings.push_back(std::to_string(skinned_nodes_) +
@@ -247,8 +248,11 @@ class SceneAssembler {
         texcoords(primitive, reading.base_color, where, points.size());
     const std::vector<glm::dvec2> emissive_uv =
         texcoords(primitive, reading.emissive, where, points.size());
+    const std::vector<glm::dvec2> transmission_uv =
+        texcoords(primitive, reading.transmission, where, points.size());
     uses_base_color_uv_ |= !base_uv.empty();
     uses_emissive_uv_ |= !emissive_uv.empty();
+    uses_transmission_uv_ |= !transmission_uv.empty();
     const std::vector<glm::dvec4> colors = reading.vertex_color_is_reflectance
                                                ? vertex_colors(primitive, where, points.size())
                                                : std::vector<glm::dvec4>{};
@@ -287,6 +291,8 @@ class SceneAssembler {
         scene_.corner_base_color_uv.push_back(base_uv.empty() ? glm::dvec2(0.0) : base_uv[corner]);
         scene_.corner_emissive_uv.push_back(emissive_uv.empty() ? glm::dvec2(0.0)
                                                                 : emissive_uv[corner]);
+        scene_.corner_transmission_uv.push_back(transmission_uv.empty() ? glm::dvec2(0.0)
+                                                                        : transmission_uv[corner]);
         if (uses_color_) {
           scene_.corner_color.push_back(colors.empty() ? glm::dvec3(1.0)
                                                        : glm::dvec3(colors[corner]));
@@ -417,6 +423,7 @@ class SceneAssembler {
         scene_.corner_position[3 * kept + k] = scene_.corner_position[3 * t + k];
         scene_.corner_base_color_uv[3 * kept + k] = scene_.corner_base_color_uv[3 * t + k];
         scene_.corner_emissive_uv[3 * kept + k] = scene_.corner_emissive_uv[3 * t + k];
+        scene_.corner_transmission_uv[3 * kept + k] = scene_.corner_transmission_uv[3 * t + k];
         if (uses_color_) scene_.corner_color[3 * kept + k] = scene_.corner_color[3 * t + k];
       }
       scene_.triangle_material[kept++] = scene_.triangle_material[t];
@@ -425,6 +432,7 @@ class SceneAssembler {
     scene_.corner_position.resize(3 * kept);
     scene_.corner_base_color_uv.resize(3 * kept);
     scene_.corner_emissive_uv.resize(3 * kept);
+    scene_.corner_transmission_uv.resize(3 * kept);
     if (uses_color_) scene_.corner_color.resize(3 * kept);
     scene_.triangle_material.resize(kept);
     if (dropped_degenerate_ > 0 && kept > 0) {
@@ -439,6 +447,7 @@ class SceneAssembler {
   int default_material_ = -1;
   bool uses_base_color_uv_ = false;
   bool uses_emissive_uv_ = false;
+  bool uses_transmission_uv_ = false;
   bool uses_color_ = false;
   std::size_t skipped_primitives_ = 0;
   std::string first_skipped_;

@@ -97,23 +97,49 @@ double emissive_strength(const GltfFile& file, const tinygltf::Material& materia
   return value;
 }
 
-// KHR_materials_transmission's transmissionFactor (0 without the extension). Its texture's mean
-// is not read yet: the factor alone is used, with a warning.
-double transmission_factor(const GltfFile& file, const tinygltf::Material& material,
-                           const std::string& what, std::vector<std::string>& warnings) {
+// The material's KHR_materials_transmission object, or nullptr without the extension.
+const tinygltf::Value* transmission_extension(const tinygltf::Material& material) {
   const auto extension = material.extensions.find("KHR_materials_transmission");
-  if (extension == material.extensions.end() || !extension->second.IsObject()) return 0.0;
-  const tinygltf::Value& factor = extension->second.Get("transmissionFactor");
+  if (extension == material.extensions.end() || !extension->second.IsObject()) return nullptr;
+  return &extension->second;
+}
+
+// KHR_materials_transmission's transmissionFactor (0 without the extension).
+double transmission_factor(const GltfFile& file, const tinygltf::Material& material,
+                           const std::string& what) {
+  const tinygltf::Value* extension = transmission_extension(material);
+  if (!extension) return 0.0;
+  const tinygltf::Value& factor = extension->Get("transmissionFactor");
   const double value = factor.IsNumber() ? factor.GetNumberAsDouble() : 0.0;
   if (!std::isfinite(value) || value < 0.0 || value > 1.0) {
     file.refuse(what + " has transmissionFactor " + std::to_string(value) +
                 ", which must be a number in [0, 1]; fix the material and re-export");
   }
-  if (extension->second.Has("transmissionTexture")) {
-    warnings.push_back(what + " has a transmissionTexture, which is not read yet; its " +
-                       "transmissionFactor is used alone");
-  }
   return value;
+}
+
+// KHR_materials_transmission's transmissionTexture as the textureInfo tinygltf parses for core
+// textures (it leaves extensions' objects as JSON values); index -1 where there is none.
+tinygltf::TextureInfo transmission_texture_info(const GltfFile& file,
+                                                const tinygltf::Material& material,
+                                                const std::string& what) {
+  tinygltf::TextureInfo info;
+  const tinygltf::Value* extension = transmission_extension(material);
+  if (!extension || !extension->Has("transmissionTexture")) return info;
+  const tinygltf::Value& texture = extension->Get("transmissionTexture");
+  const tinygltf::Value& index = texture.Get("index");
+  const tinygltf::Value& set = texture.Get("texCoord");
+  if (!texture.IsObject() || !index.IsInt() || (texture.Has("texCoord") && !set.IsInt())) {
+    file.refuse(what + " has a transmissionTexture that is not a texture reference (an object " +
+                "with an integer index); re-export the file");
+  }
+  info.index = index.GetNumberAsInt();
+  if (texture.Has("texCoord")) info.texCoord = set.GetNumberAsInt();
+  const tinygltf::Value& extensions = texture.Get("extensions");
+  if (extensions.IsObject()) {
+    for (const std::string& name : extensions.Keys()) info.extensions[name] = extensions.Get(name);
+  }
+  return info;
 }
 
 // The numbers of a JSON array of `length` numbers in an extension, or `if_absent` when missing.
@@ -175,26 +201,32 @@ TextureCoordinates texture_coordinates(const GltfFile& file, const tinygltf::Tex
   return coordinates;
 }
 
-// The alpha channel of an image as a grey texture (alpha is stored linearly, not as sRGB), or
-// an empty one when the image has no alpha.
-std::vector<glm::vec3> alpha_texels(const DecodedImage& image) {
+// Channel `channel` of an image as a grey texture of its stored values, without sRGB decoding
+// (for data such as alpha or transmission, which glTF stores linearly). The layout has passed
+// linear_texels' check.
+std::vector<glm::vec3> channel_texels(const DecodedImage& image, std::size_t channel) {
   const std::size_t channels = static_cast<std::size_t>(std::max(image.channels, 0));
-  if (channels != 2 && channels != 4) return {};
   const std::size_t bytes_per_channel = image.bits == 16 ? 2 : 1;
   const std::size_t texel_count = static_cast<std::size_t>(image.width) * image.height;
   std::vector<glm::vec3> texels(texel_count);
   for (std::size_t t = 0; t < texel_count; ++t) {
-    const unsigned char* at =
-        image.pixels.get() + (t * channels + channels - 1) * bytes_per_channel;
-    float alpha = *at / 255.0f;
+    const unsigned char* at = image.pixels.get() + (t * channels + channel) * bytes_per_channel;
+    float value = *at / 255.0f;
     if (bytes_per_channel == 2) {
-      std::uint16_t value;
-      std::memcpy(&value, at, sizeof value);
-      alpha = value / 65535.0f;
+      std::uint16_t word;
+      std::memcpy(&word, at, sizeof word);
+      value = word / 65535.0f;
     }
-    texels[t] = glm::vec3(alpha);
+    texels[t] = glm::vec3(value);
   }
   return texels;
+}
+
+// The alpha channel of an image as a grey texture, or an empty one when the image has no alpha.
+std::vector<glm::vec3> alpha_texels(const DecodedImage& image) {
+  const int channels = image.channels;
+  if (channels != 2 && channels != 4) return {};
+  return channel_texels(image, static_cast<std::size_t>(channels - 1));
 }
 
 // The names of the extensions texture `texture` carries, for messages ("MSFT_texture_dds").
@@ -209,24 +241,25 @@ std::string extension_names(const tinygltf::Texture& texture) {
 // Converts each glTF texture on first use; textures with the same image and wrap modes (glTF
 // textures differing only in filtering, or listed twice) share one entry in Scene::textures.
 // Each image is decoded once: its pixels become linear texels (and, where a MASK or BLEND
-// material needs them, alpha texels) at once, and the decoded pixels are let go before the next
-// image.
+// material needs them, alpha texels, and where a transmissionTexture reads it, red texels) at
+// once, and the decoded pixels are let go before the next image.
 class TextureTable {
  public:
   TextureTable(GltfFile& file, Scene& scene)
       : file_(file), scene_(scene), images_(file.model.images.size()) {
-    // Which images a MASK or BLEND material reads alpha from, known before any is decoded.
-    const auto& model = file_.model;
-    for (const tinygltf::Material& material : model.materials) {
-      const int texture = material.pbrMetallicRoughness.baseColorTexture.index;
-      if ((material.alphaMode != "MASK" && material.alphaMode != "BLEND") || texture < 0 ||
-          static_cast<std::size_t>(texture) >= model.textures.size()) {
-        continue;
+    // Which images a MASK or BLEND material reads alpha from, and which a transmissionTexture
+    // reads red from, known before any is decoded.
+    const auto& materials = file_.model.materials;
+    for (std::size_t m = 0; m < materials.size(); ++m) {
+      const tinygltf::Material& material = materials[m];
+      if (material.alphaMode == "MASK" || material.alphaMode == "BLEND") {
+        if (Image* image = image_of_texture(material.pbrMetallicRoughness.baseColorTexture.index)) {
+          image->needs_alpha = true;
+        }
       }
-      const int image = model.textures[static_cast<std::size_t>(texture)].source;
-      if (image >= 0 && static_cast<std::size_t>(image) < images_.size()) {
-        images_[static_cast<std::size_t>(image)].needs_alpha = true;
-      }
+      const tinygltf::TextureInfo transmission =
+          transmission_texture_info(file_, material, describe_material(material, m));
+      if (Image* image = image_of_texture(transmission.index)) image->needs_red = true;
     }
   }
 
@@ -291,6 +324,7 @@ class TextureTable {
       converted.height = decoded.height;
       converted.texels = linear_texels(file_, decoded, what);
       if (cached.needs_alpha) cached.alpha = alpha_texels(decoded);
+      if (cached.needs_red) cached.red = channel_texels(decoded, 0);
     }
     converted.wrap_s = key.wrap_s;
     converted.wrap_t = key.wrap_t;
@@ -322,9 +356,25 @@ class TextureTable {
   int add_alpha_texture(int index) {
     Texture alpha = alpha_of(index);
     if (alpha.texels.empty()) return -1;
-    scene_.textures.push_back(std::move(alpha));
-    image_of_.push_back(image_of_[static_cast<std::size_t>(index)]);
-    return static_cast<int>(scene_.textures.size() - 1);
+    return add_texture(std::move(alpha), index);
+  }
+
+  // The red channel of scene texture `index`, undecoded, as a scene texture of its own with its
+  // wrap modes (a transmissionTexture: glTF stores transmission linearly in red), one however
+  // many materials read it. For a grey image red is its grey.
+  int red_texture(int index) {
+    if (const auto known = red_of_.find(index); known != red_of_.end()) return known->second;
+    const Texture& colour = scene_.textures[static_cast<std::size_t>(index)];
+    Texture red;
+    red.name = colour.name + " (red)";
+    red.width = colour.width;
+    red.height = colour.height;
+    red.wrap_s = colour.wrap_s;
+    red.wrap_t = colour.wrap_t;
+    red.texels = images_[static_cast<std::size_t>(image_of_[static_cast<std::size_t>(index)])].red;
+    const int red_index = add_texture(std::move(red), index);
+    red_of_.emplace(index, red_index);
+    return red_index;
   }
 
  private:
@@ -337,15 +387,35 @@ class TextureTable {
   // What is kept of a glTF image once decoded.
   struct Image {
     bool needs_alpha = false;
+    bool needs_red = false;
     int first_texture = -1;        // the scene texture first converted from it
     std::vector<glm::vec3> alpha;  // its alpha as grey texels, where needs_alpha
+    std::vector<glm::vec3> red;    // its undecoded red as grey texels, where needs_red
   };
+
+  // The image glTF texture `texture` shows, or nullptr where the index or its source is out of
+  // range (refused with a message when a material uses it).
+  Image* image_of_texture(int texture) {
+    const auto& textures = file_.model.textures;
+    if (texture < 0 || static_cast<std::size_t>(texture) >= textures.size()) return nullptr;
+    const int image = textures[static_cast<std::size_t>(texture)].source;
+    if (image < 0 || static_cast<std::size_t>(image) >= images_.size()) return nullptr;
+    return &images_[static_cast<std::size_t>(image)];
+  }
+
+  // Adds a texture made from scene texture `from`'s image.
+  int add_texture(Texture texture, int from) {
+    scene_.textures.push_back(std::move(texture));
+    image_of_.push_back(image_of_[static_cast<std::size_t>(from)]);
+    return static_cast<int>(scene_.textures.size() - 1);
+  }
   GltfFile& file_;
   Scene& scene_;
   std::vector<Image> images_;  // one per glTF image
   std::map<Key, int> known_;
   std::vector<int> image_of_;  // glTF image per scene texture
   std::set<int> unreadable_;   // glTF textures without an image this loader reads, warned about
+  std::map<int, int> red_of_;  // red_texture's per scene texture
 };
 
 MaterialTable::MaterialTable(GltfFile& file, Scene& scene)
@@ -371,6 +441,12 @@ MaterialTable::MaterialTable(GltfFile& file, Scene& scene)
     if (source.emissiveTexture.index >= 0) {
       reading.emissive = texture_coordinates(file, source.emissiveTexture, what + " as emission");
     }
+    material.transmission = transmission_factor(file, source, what);
+    const tinygltf::TextureInfo transmission = transmission_texture_info(file, source, what);
+    // A factor of 0 passes nothing whatever the texture says: its coordinates are not read.
+    if (transmission.index >= 0 && material.transmission > 0.0) {
+      reading.transmission = texture_coordinates(file, transmission, what + " as transmission");
+    }
     // An unlit material shows its base colour as it is; for radiosity it is an ordinary diffuse
     // surface of that colour, which is how this program's own baked output loads back.
     reading.vertex_color_is_reflectance = source.extensions.count("KHR_materials_unlit") == 0;
@@ -392,7 +468,6 @@ MaterialTable::MaterialTable(GltfFile& file, Scene& scene)
       material.coverage = std::min(alpha, 1.0);
       reading.blend = true;
     }
-    material.transmission = transmission_factor(file, source, what, scene.warnings);
     scene.materials.push_back(std::move(material));
     readings_.push_back(reading);
   }
@@ -417,6 +492,17 @@ const MaterialReading& MaterialTable::use(std::size_t index) {
     material.emissive_texture =
         textures_->scene_texture(source.emissiveTexture, what + " as emission");
     if (material.emissive_texture < 0) reading.emissive = {};
+  }
+  if (reading.transmission.set >= 0) {
+    // The texture is looked up as a colour texture (which checks it and converts the image once,
+    // for every use), then its red is taken undecoded.
+    const int colour = textures_->scene_texture(transmission_texture_info(file_, source, what),
+                                                what + " as transmission");
+    if (colour >= 0) {
+      material.transmission_texture = textures_->red_texture(colour);
+    } else {
+      reading.transmission = {};
+    }
   }
   if (reading.blend && material.base_color_texture >= 0) {
     material.coverage_texture = textures_->add_alpha_texture(material.base_color_texture);

@@ -157,6 +157,7 @@ struct TextureCoordinates {
 struct MaterialReading {
   TextureCoordinates base_color;
   TextureCoordinates emissive;
+  TextureCoordinates transmission;  // KHR_materials_transmission's transmissionTexture
   // False for KHR_materials_unlit: there COLOR_0 is light baked into the vertices (this
   // program's own --out-gltf writes it so), not a reflectance.
   bool vertex_color_is_reflectance = true;

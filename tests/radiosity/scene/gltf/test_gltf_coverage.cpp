@@ -373,5 +373,61 @@ TEST(GltfTransmission, GlassPassesTTimesItsBaseColourAndReflectsTheRest) {
   EXPECT_TRUE(mesh_scene(load_gltf(kCoverage / "two_scenes.gltf")).transmittance.empty());
 }
 
+TEST(GltfTransmission, TheTexturesRedTimesTheFactorIsEachElementsT) {
+  // A unit quad twice. transmission_texture.png's red is 0, 0.4 / 0.2, 0.6 stored linearly (as
+  // sRGB they would decode to 0, 0.133 / 0.033, 0.319), its green and blue 1. Both materials
+  // read it through TEXCOORD_1; TEXCOORD_0 is (0.75, 0.75) everywhere, where red is 0.6.
+  // "Patterned window" maps the quad's (x, y) to 0.25 + 0.5 (x, y), between the texel centres,
+  // where the bilinear red is 0.4 x + 0.2 y: affine, so its mean over an element is its value at
+  // the element's centroid, and t = 0.5 x that.
+  const Scene scene = load_gltf(std::filesystem::path(RADIOSITY_TEST_DATA_DIR) / "glass" /
+                                "transmission_texture.gltf");
+  EXPECT_TRUE(scene.warnings.empty());
+  EXPECT_EQ(scene.decoded_images, 1u);  // one image for both materials
+  ASSERT_EQ(scene.materials.size(), 2u);
+  const int red = scene.materials[0].transmission_texture;
+  ASSERT_GE(red, 0);
+  EXPECT_EQ(scene.materials[1].transmission_texture, red);
+  const Texture& texture = scene.textures[static_cast<std::size_t>(red)];
+  ASSERT_EQ(texture.texels.size(), 4u);
+  EXPECT_EQ(texture.texels[1], glm::vec3(102.0f / 255.0f));
+  const ElementMesh mesh = mesh_scene(scene);
+  ASSERT_EQ(mesh.transmittance.size(), mesh.element_count());
+  double passed = 0.0, area = 0.0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] != 0) continue;
+    const glm::dvec3 c = mesh.centroid[e];
+    const double t = 0.5 * (0.4 * c.x + 0.2 * c.y);
+    EXPECT_NEAR(mesh.transmittance[e].x, t, 1e-6) << "element " << e;
+    EXPECT_NEAR(mesh.reflectance[e].x, 1.0 - t, 1e-6) << "element " << e;
+    EXPECT_EQ(mesh.transmittance[e].y, mesh.transmittance[e].x);
+    passed += mesh.area[e] * mesh.transmittance[e].x;
+    area += mesh.area[e];
+  }
+  // Over the whole quad red means 0.3, so the window passes 0.15 of the light that arrives.
+  EXPECT_NEAR(area, 1.0, 1e-12);
+  EXPECT_NEAR(passed / area, 0.15, 1e-6);
+  EXPECT_GT(mesh.element_count(), 4u);  // several elements, each with its own t
+}
+
+TEST(GltfTransmission, ATextureRedOfZeroMakesTheSurfaceOpaque) {
+  // "Window on black" has transmissionFactor 1, but its TEXCOORD_1 spans [0, 0.25]^2, where the
+  // clamped texture is its red-0 texel: it passes nothing and reflects all of its base colour.
+  const Scene scene = load_gltf(std::filesystem::path(RADIOSITY_TEST_DATA_DIR) / "glass" /
+                                "transmission_texture.gltf");
+  ASSERT_EQ(scene.materials.size(), 2u);
+  EXPECT_EQ(scene.materials[1].transmission, 1.0);
+  const ElementMesh mesh = mesh_scene(scene);
+  ASSERT_EQ(mesh.transmittance.size(), mesh.element_count());
+  std::size_t opaque = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] != 1) continue;
+    EXPECT_EQ(mesh.transmittance[e], glm::dvec3(0.0)) << "element " << e;
+    EXPECT_EQ(mesh.reflectance[e], glm::dvec3(0.5, 1.0, 1.0)) << "element " << e;
+    ++opaque;
+  }
+  EXPECT_GT(opaque, 0u);
+}
+
 }  // namespace
 }  // namespace rad
