@@ -47,20 +47,20 @@ void DisplayPass::draw(const GpuMesh& mesh, const View& view, double aspect,
     mesh.draw();
   } else {
     mesh.draw_opaque();
-    draw_transmissive(mesh);
+    draw_transmissive(mesh, view.position - mesh.origin());
   }
   glUseProgram(0);
 }
 
-void DisplayPass::draw_transmissive(const GpuMesh& mesh) const {
+void DisplayPass::draw_transmissive(const GpuMesh& mesh, glm::dvec3 eye) const {
   // Over the opaque picture, each pane adds its own light and passes its transmittance of
   // what lies behind (dual-source blending: colour + transmittance x destination), in the
-  // displayed values. The panes are not sorted: what they pass multiplies in any order, and
-  // only where panes overlap does their own light come out in draw order.
+  // displayed values, back to front: where panes overlap, each one's own light is then passed
+  // on by those in front of it (sorted per element, by distance to the centroid).
   glEnable(GL_BLEND);
   glBlendFunc(GL_ONE, GL_SRC1_COLOR);
   glDepthMask(GL_FALSE);
-  mesh.draw_transmissive();
+  mesh.draw_transmissive(eye);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
 }

@@ -37,7 +37,7 @@ class DisplayPass {
 
  private:
   void set_view(const GpuMesh& mesh, const View& view, double aspect) const;
-  void draw_transmissive(const GpuMesh& mesh) const;
+  void draw_transmissive(const GpuMesh& mesh, glm::dvec3 eye) const;  // eye: mesh-relative
 
   ShaderProgram program_;
 };

@@ -76,6 +76,10 @@ void GpuMesh::add_transmittance(const ElementMesh& mesh) {
       if (mesh.transmissive(e) != (transmissive == 1)) continue;
       ordered.insert(ordered.end(), mesh.element_vertices[e].begin(),
                      mesh.element_vertices[e].end());
+      if (transmissive == 1) {
+        pane_corners_.push_back(mesh.element_vertices[e]);
+        pane_centroids_.push_back(glm::vec3(mesh.centroid[e] - origin_));
+      }
       transmissive_count_ += transmissive;
     }
   }
@@ -94,7 +98,10 @@ void GpuMesh::add_transmittance(const ElementMesh& mesh) {
   glVertexArrayAttribFormat(vao_, kTransmittanceAttribute, 3, GL_FLOAT, GL_FALSE, 0);
   glVertexArrayAttribBinding(vao_, kTransmittanceAttribute, kTransmittanceAttribute);
   glCreateBuffers(1, &ordered_indices_);
-  glNamedBufferStorage(ordered_indices_, ordered.size() * sizeof(GLuint), ordered.data(), 0);
+  glNamedBufferStorage(ordered_indices_, ordered.size() * sizeof(GLuint), ordered.data(),
+                       GL_DYNAMIC_STORAGE_BIT);  // the panes' part is sorted per view
+  pane_order_.resize(pane_corners_.size());
+  for (std::uint32_t k = 0; k < pane_order_.size(); ++k) pane_order_[k] = k;
 }
 
 GpuMesh::~GpuMesh() {
@@ -134,9 +141,29 @@ void GpuMesh::draw_opaque() const {
   draw_ordered(0, count - transmissive_count_);
 }
 
-void GpuMesh::draw_transmissive() const {
+void GpuMesh::draw_transmissive(glm::dvec3 eye) const {
   const std::size_t count = static_cast<std::size_t>(index_count_) / 3;
-  draw_ordered(count - transmissive_count_, transmissive_count_);
+  const std::size_t first = count - transmissive_count_;
+  if (sorted_for_ != eye) {
+    const glm::vec3 from(eye);
+    std::vector<float> distance(pane_centroids_.size());
+    for (std::size_t k = 0; k < distance.size(); ++k) {
+      const glm::vec3 d = pane_centroids_[k] - from;
+      distance[k] = glm::dot(d, d);
+    }
+    // Stable from the last order: panes at equal distances keep their places between frames.
+    std::stable_sort(pane_order_.begin(), pane_order_.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return distance[a] > distance[b]; });
+    pane_indices_.clear();
+    for (const std::uint32_t k : pane_order_) {
+      pane_indices_.insert(pane_indices_.end(), pane_corners_[k].begin(), pane_corners_[k].end());
+    }
+    glNamedBufferSubData(ordered_indices_, static_cast<GLintptr>(3 * first * sizeof(GLuint)),
+                         static_cast<GLsizeiptr>(pane_indices_.size() * sizeof(GLuint)),
+                         pane_indices_.data());
+    sorted_for_ = eye;
+  }
+  draw_ordered(first, transmissive_count_);
 }
 
 void GpuMesh::draw_ordered(std::size_t first, std::size_t count) const {

@@ -5,7 +5,10 @@
 // scene's materials, also which vertices belong to one-sided ones (glTF's doubleSided false),
 // whose backs the display pass culls.
 
+#include <array>
+#include <optional>
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -34,7 +37,9 @@ class GpuMesh {
   // draw_transmissive() them. Without any, draw() is all there is.
   bool has_transmissive() const { return transmissive_count_ > 0; }
   void draw_opaque() const;
-  void draw_transmissive() const;
+  // Farthest from `eye` (relative to origin()) first, so that where panes overlap each one
+  // blends over those behind it; sorted again only when the eye moves.
+  void draw_transmissive(glm::dvec3 eye) const;
 
   glm::dvec3 origin() const { return origin_; }
   std::size_t vertex_count() const { return vertex_count_; }
@@ -54,6 +59,13 @@ class GpuMesh {
   GLuint transmittance_ = 0;
   GLuint ordered_indices_ = 0;
   std::size_t transmissive_count_ = 0;
+  // The transmissive elements' corners and centroids (relative to origin_), and the eye of
+  // the order they were last uploaded in: a cache of draw_transmissive(), hence mutable.
+  std::vector<std::array<GLuint, 3>> pane_corners_;
+  std::vector<glm::vec3> pane_centroids_;
+  mutable std::vector<std::uint32_t> pane_order_;
+  mutable std::vector<GLuint> pane_indices_;
+  mutable std::optional<glm::dvec3> sorted_for_;
   void add_transmittance(const ElementMesh& mesh);
   void draw_ordered(std::size_t first, std::size_t count) const;
 };

@@ -115,6 +115,48 @@ rad::Image box_from_outside(bool double_sided,
   return rad::gl::render_snapshot(rad::gl::DisplayPass(), gpu_mesh, view, {}, 32, 32);
 }
 
+// Two tinted panes (transmittance 0.5), red at z = 0.5 and green at z = -0.5, the red one first
+// in the mesh: drawn back to front, the nearer pane's own light comes out whole and the farther
+// one's at half, from either side, after the eye has moved (the panes sorted again).
+TEST(Snapshot, OverlappingPanesBlendBackToFrontFromEitherSide) {
+  rad::Scene scene;
+  const auto near_glass = rad::test::add_material(scene, "red glass", glm::dvec3(1.0));
+  const auto far_glass = rad::test::add_material(scene, "green glass", glm::dvec3(1.0));
+  for (rad::Material& material : scene.materials) {
+    material.double_sided = true;
+    material.transmission = 0.5;
+  }
+  rad::test::add_square_z(scene, 0.5, true, near_glass, 1.0);
+  rad::test::add_square_z(scene, -0.5, true, far_glass, 1.0);
+  const rad::ElementMesh mesh = rad::mesh_scene(scene);
+  ASSERT_FALSE(mesh.transmittance.empty());
+  std::vector<glm::dvec3> shown(mesh.side_count());
+  for (std::size_t s = 0; s < shown.size(); ++s) {
+    const bool red = mesh.element_material[mesh.side_element(s)] == near_glass;
+    shown[s] = red ? glm::dvec3(0.5, 0.0, 0.0) : glm::dvec3(0.0, 0.5, 0.0);
+  }
+  const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
+  rad::gl::GpuMesh gpu_mesh(mesh, glm::dvec3(0.0), scene.materials);
+  gpu_mesh.set_colors(rad::element_to_vertex_colors(mesh, shown));
+  const rad::gl::DisplayPass pass;
+  auto centre_from = [&](double z) {
+    rad::View view;
+    view.position = glm::dvec3(0.5, 0.5, z);  // over the squares' centres
+    view.forward = glm::dvec3(0.0, 0.0, z > 0.0 ? -1.0 : 1.0);
+    view.znear = 0.1;
+    view.zfar = 20.0;
+    const rad::Image image = rad::gl::render_snapshot(pass, gpu_mesh, view, {}, 32, 32);
+    const std::uint8_t* centre = &image.rgba[4 * (16 * image.width + 16)];
+    return glm::ivec3(centre[0], centre[1], centre[2]);
+  };
+  const glm::ivec3 front = centre_from(5.0);  // the red pane nearer
+  EXPECT_NEAR(front.g, front.r / 2.0, 1.5) << front.r << " " << front.g;
+  const glm::ivec3 back = centre_from(-5.0);  // the green pane nearer
+  EXPECT_NEAR(back.r, back.g / 2.0, 1.5) << back.r << " " << back.g;
+  EXPECT_GT(front.r, 150);
+  EXPECT_EQ(front.r, back.g);
+}
+
 TEST(Snapshot, OneSidedBacksAreCulledAndDoubleSidedOnesShow) {
   auto centre = [](const rad::Image& image, int c) {
     return image.rgba[4 * (16 * image.width + 16) + c];
