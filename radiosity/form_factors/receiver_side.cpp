@@ -1,8 +1,8 @@
 #include "radiosity/form_factors/receiver_side.h"
 
 #include <algorithm>
-#include <thread>
 
+#include "radiosity/common/thread_shares.h"
 #include "radiosity/form_factors/polygon_form_factor.h"
 #include "radiosity/mesh/box.h"
 
@@ -70,8 +70,7 @@ ReceiverSideFormFactors::ReceiverSideFormFactors(const ElementMesh& mesh, FormFa
     }
     patch_longest_edge_[p] = size;
   }
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  thread_count_ = options_.threads > 0 ? static_cast<unsigned>(options_.threads) : hardware;
+  thread_count_ = thread_count(options_.threads);
   marks_.assign(mesh.element_count(), 0);
 }
 
@@ -344,13 +343,7 @@ void ReceiverSideFormFactors::with_rays(std::uint32_t shooter, FormFactorRow& ro
       factors_[receiver] = receiver_factor_with_rays(shooter, receiver, rays[first]);
     }
   };
-  if (threads <= 1) {
-    compute_share(0);
-  } else {
-    std::vector<std::jthread> workers;
-    for (unsigned t = 1; t < threads; ++t) workers.emplace_back(compute_share, t);
-    compute_share(0);
-  }
+  run_shares(threads, compute_share);
   for (const std::uint64_t n : rays) rays_cast_ += n;
   const double blocked = row.blocked;
   row.clear();

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <limits>
 #include <span>
-#include <thread>
 #include <vector>
 
+#include "radiosity/common/thread_shares.h"
 #include "radiosity/form_factors/element_form_factor.h"
 #include "radiosity/form_factors/polygon_form_factor.h"
 
@@ -385,8 +385,7 @@ ReferenceFormFactors::ReferenceFormFactors(const ElementMesh& mesh, const Refere
       }
     }
   }
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  thread_count_ = options_.threads > 0 ? static_cast<unsigned>(options_.threads) : hardware;
+  thread_count_ = thread_count(options_.threads);
 }
 
 double ReferenceFormFactors::form_factor(std::uint32_t shooter, std::uint32_t receiver) const {
@@ -414,13 +413,7 @@ void ReferenceFormFactors::compute_one_row(std::uint32_t shooter, FormFactorRow&
       factors[receiver] = form_factor(shooter, receiver);
     }
   };
-  if (threads <= 1) {
-    compute_share(0);
-  } else {
-    std::vector<std::jthread> workers;
-    for (unsigned t = 1; t < threads; ++t) workers.emplace_back(compute_share, t);
-    compute_share(0);
-  }
+  run_shares(threads, compute_share);
   row.clear();
   for (std::uint32_t receiver = 0; receiver < count; ++receiver) {
     if (factors[receiver] > 0.0) {

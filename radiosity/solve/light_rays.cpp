@@ -4,9 +4,9 @@
 #include <atomic>
 #include <cmath>
 #include <string>
-#include <thread>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/common/thread_shares.h"
 
 namespace rad {
 
@@ -56,8 +56,7 @@ LightRays::LightRays(const ElementMesh& mesh, const LightRayOptions& options)
                      " is outside 0..5 (4^levels shadow rays per element)");
   }
   pieces_ = pieces_of(options.levels);
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  threads_ = options.threads > 0 ? static_cast<unsigned>(options.threads) : hardware;
+  threads_ = thread_count(options.threads);
   glm::dvec3 low(INFINITY), high(-INFINITY);
   for (const glm::dvec3& p : mesh.vertex_position) {
     low = glm::min(low, p);
@@ -97,13 +96,7 @@ void LightRays::add_over_pieces(FacingSide&& facing_side, PieceFlux&& piece_flux
     }
     rays += cast;
   };
-  if (threads <= 1) {
-    add_share(0);
-  } else {
-    std::vector<std::jthread> workers;
-    for (unsigned t = 1; t < threads; ++t) workers.emplace_back(add_share, t);
-    add_share(0);
-  }
+  run_shares(threads, add_share);
   rays_cast_ += rays;
 }
 
