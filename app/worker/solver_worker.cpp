@@ -148,8 +148,8 @@ bool SolverWorker::busy() const {
   return lit && (lit->motion == Motion::Running || lit->steps_left > 0);
 }
 
-bool SolverWorker::refining_sky() {
-  auto* lit = std::get_if<Lit>(&state_);
+bool SolverWorker::refining_sky() const {
+  const auto* lit = std::get_if<Lit>(&state_);
   return lit && lit->motion != Motion::Paused && lit->solve->sky_passes().second > 0;
 }
 

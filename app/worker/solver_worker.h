@@ -147,7 +147,7 @@ class SolverWorker {
   void go_dark();                           // nothing lights the current solve
   Solve* solve();                           // the current one, or null
   bool busy() const;                        // lit and running, or steps asked for
-  bool refining_sky();                      // lit, not paused, and sky passes left to render
+  bool refining_sky() const;                // lit, not paused, and sky passes left to render
   void refuse(std::string why) { message_ = std::move(why); }
   // Reports phases (publishing a Loading snapshot each time); cancelled once an open is posted
   // after `open_ticket` (or settings after `settings_ticket`), or the worker is closing.
