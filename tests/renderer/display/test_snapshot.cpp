@@ -84,6 +84,22 @@ TEST(Snapshot, OsmesaAndEglAgree) {
   EXPECT_GT(rad::test::mean_channel(osmesa, 0), 40.0) << "not black";
 }
 
+// A 32 x 32 picture of `mesh` from `position`, looking along z towards the plane z = 0.
+rad::Image snapshot_along_z(const rad::gl::GpuMesh& mesh, glm::dvec3 position) {
+  rad::View view;
+  view.position = position;
+  view.forward = glm::dvec3(0.0, 0.0, position.z > 0.0 ? -1.0 : 1.0);
+  view.znear = 0.1;
+  view.zfar = 20.0;
+  return rad::gl::render_snapshot(rad::gl::DisplayPass(), mesh, view, {}, 32, 32);
+}
+
+// The picture's centre pixel, RGB.
+glm::ivec3 centre_pixel(const rad::Image& image) {
+  const std::uint8_t* centre = &image.rgba[4 * (image.height / 2 * image.width + image.width / 2)];
+  return glm::ivec3(centre[0], centre[1], centre[2]);
+}
+
 // A box seen from outside, its walls facing inwards: red nearest the eye (+z), green at the far
 // end (-z). One-sided, the near wall shows its back and is culled, so the far wall shows through;
 // doubleSided, the near wall hides it.
@@ -107,12 +123,7 @@ rad::Image box_from_outside(bool double_sided,
   const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
   rad::gl::GpuMesh gpu_mesh(mesh, glm::dvec3(0.0), scene.materials);
   gpu_mesh.set_colors(rad::element_to_vertex_colors(mesh, shown));
-  rad::View view;
-  view.position = glm::dvec3(0.0, 0.0, 5.0);
-  view.forward = glm::dvec3(0.0, 0.0, -1.0);
-  view.znear = 0.1;
-  view.zfar = 20.0;
-  return rad::gl::render_snapshot(rad::gl::DisplayPass(), gpu_mesh, view, {}, 32, 32);
+  return snapshot_along_z(gpu_mesh, glm::dvec3(0.0, 0.0, 5.0));
 }
 
 // Two tinted panes (transmittance 0.5), red at z = 0.5 and green at z = -0.5, the red one first
@@ -138,47 +149,31 @@ TEST(Snapshot, OverlappingPanesBlendBackToFrontFromEitherSide) {
   const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
   rad::gl::GpuMesh gpu_mesh(mesh, glm::dvec3(0.0), scene.materials);
   gpu_mesh.set_colors(rad::element_to_vertex_colors(mesh, shown));
-  const rad::gl::DisplayPass pass;
-  auto centre_from = [&](double z) {
-    rad::View view;
-    view.position = glm::dvec3(0.5, 0.5, z);  // over the squares' centres
-    view.forward = glm::dvec3(0.0, 0.0, z > 0.0 ? -1.0 : 1.0);
-    view.znear = 0.1;
-    view.zfar = 20.0;
-    const rad::Image image = rad::gl::render_snapshot(pass, gpu_mesh, view, {}, 32, 32);
-    const std::uint8_t* centre = &image.rgba[4 * (16 * image.width + 16)];
-    return glm::ivec3(centre[0], centre[1], centre[2]);
-  };
-  const glm::ivec3 front = centre_from(5.0);  // the red pane nearer
+  // Over the squares' centres; the same GpuMesh from both sides, so its panes sort again.
+  const glm::ivec3 front = centre_pixel(snapshot_along_z(gpu_mesh, {0.5, 0.5, 5.0}));  // red nearer
   EXPECT_NEAR(front.g, front.r / 2.0, 1.5) << front.r << " " << front.g;
-  const glm::ivec3 back = centre_from(-5.0);  // the green pane nearer
+  const glm::ivec3 back = centre_pixel(snapshot_along_z(gpu_mesh, {0.5, 0.5, -5.0}));
   EXPECT_NEAR(back.r, back.g / 2.0, 1.5) << back.r << " " << back.g;
   EXPECT_GT(front.r, 150);
   EXPECT_EQ(front.r, back.g);
 }
 
 TEST(Snapshot, OneSidedBacksAreCulledAndDoubleSidedOnesShow) {
-  auto centre = [](const rad::Image& image, int c) {
-    return image.rgba[4 * (16 * image.width + 16) + c];
-  };
-  const rad::Image one_sided = box_from_outside(false);
-  EXPECT_GT(centre(one_sided, 1), 2 * centre(one_sided, 0)) << "the far wall, green, shows";
-  const rad::Image double_sided = box_from_outside(true);
-  EXPECT_GT(centre(double_sided, 0), 2 * centre(double_sided, 1)) << "the near wall, red, hides it";
+  const glm::ivec3 one_sided = centre_pixel(box_from_outside(false));
+  EXPECT_GT(one_sided.g, 2 * one_sided.r) << "the far wall, green, shows";
+  const glm::ivec3 double_sided = centre_pixel(box_from_outside(true));
+  EXPECT_GT(double_sided.r, 2 * double_sided.g) << "the near wall, red, hides it";
 }
 
 TEST(Snapshot, GlassShowsWhatLiesBehindItThroughItsColour) {
-  auto centre = [](const rad::Image& image, int c) {
-    return static_cast<int>(image.rgba[4 * (16 * image.width + 16) + c]);
-  };
   // A clear near wall (transmission 1, white) reflects nothing and shows the far wall as if it
   // were not there; a tinted one passes its colour of it (in displayed values).
-  const rad::Image open = box_from_outside(false);
-  const rad::Image clear = box_from_outside(true, glm::dvec3(1.0));
-  const rad::Image tinted = box_from_outside(true, glm::dvec3(0.5, 0.5, 0.0));
+  const glm::ivec3 open = centre_pixel(box_from_outside(false));
+  const glm::ivec3 clear = centre_pixel(box_from_outside(true, glm::dvec3(1.0)));
+  const glm::ivec3 tinted = centre_pixel(box_from_outside(true, glm::dvec3(0.5, 0.5, 0.0)));
   for (int c = 0; c < 3; ++c) {
-    EXPECT_EQ(centre(clear, c), centre(open, c)) << "channel " << c;
-    EXPECT_NEAR(centre(tinted, c), (c == 2 ? 0.0 : 0.5) * centre(open, c), 1.0) << "channel " << c;
+    EXPECT_EQ(clear[c], open[c]) << "channel " << c;
+    EXPECT_NEAR(tinted[c], (c == 2 ? 0.0 : 0.5) * open[c], 1.0) << "channel " << c;
   }
 }
 
@@ -198,15 +193,8 @@ TEST(Snapshot, DoubleSidedSurfacesShowEachSideItsOwnColour) {
   const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
   rad::gl::GpuMesh gpu_mesh(mesh, glm::dvec3(0.0), scene.materials);
   gpu_mesh.set_colors(rad::element_to_vertex_colors(mesh, shown));
-  rad::View view;
-  view.position = glm::dvec3(0.0, 0.0, 5.0);
-  view.forward = glm::dvec3(0.0, 0.0, -1.0);
-  view.znear = 0.1;
-  view.zfar = 20.0;
-  const rad::Image image =
-      rad::gl::render_snapshot(rad::gl::DisplayPass(), gpu_mesh, view, {}, 32, 32);
-  const std::uint8_t* centre = &image.rgba[4 * (16 * image.width + 16)];
-  EXPECT_GT(centre[2], 2 * centre[0]) << "the near wall's back, blue";
+  const glm::ivec3 centre = centre_pixel(snapshot_along_z(gpu_mesh, glm::dvec3(0.0, 0.0, 5.0)));
+  EXPECT_GT(centre.b, 2 * centre.r) << "the near wall's back, blue";
 }
 
 }  // namespace

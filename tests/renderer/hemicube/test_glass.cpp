@@ -14,6 +14,7 @@
 #include "radiosity/solve/progressive_solver.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
 #include "tests/support/analytic_form_factors.h"
+#include "tests/support/gl_solve.h"
 #include "tests/support/gl_test_context.h"
 #include "tests/support/scene_builder.h"
 
@@ -141,31 +142,23 @@ TEST(Glass, AClearPaneInAFurnaceLeavesEveryWallAtEOverOneMinusRho) {
   rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0), {wall});
   rad::test::add_quad(scene, {0.2, 0.2, 0.5}, {0.8, 0.2, 0.5}, {0.8, 0.8, 0.5}, {0.2, 0.8, 0.5},
                       pane);
-  rad::test::shared_gl_context();
-  rad::MeshingOptions meshing;
-  meshing.max_edge = 0.25;
-  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
-  rad::gl::HemicubeOptions options;
-  options.resolution = 128;
-  rad::gl::HemicubeFormFactors rows(mesh, options);
-  rad::ProgressiveSolver solver(mesh, rows, true);
-  rad::SolverOptions until;
-  until.stop_unshot = 1e-4;
-  ASSERT_EQ(solver.run(until), rad::StopReason::Converged);
+  const rad::test::SolvedScene solved = rad::test::solve_with_hemicube(scene, 0.25, 128, 1e-4);
+  ASSERT_EQ(solved.reason, rad::StopReason::Converged);
+  const rad::ElementMesh& mesh = solved.mesh;
   std::size_t panes = 0;
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     if (mesh.element_material[e] == pane) {
       ++panes;
-      ASSERT_EQ(solver.radiosity()[e], dvec3(0.0)) << "element " << e;
+      ASSERT_EQ(solved.radiosity[e], dvec3(0.0)) << "element " << e;
       continue;
     }
     for (int c = 0; c < 3; ++c) {
-      ASSERT_NEAR(solver.radiosity()[e][c] / 10.0, 1.0, 0.005) << "element " << e;
+      ASSERT_NEAR(solved.radiosity[e][c] / 10.0, 1.0, 0.005) << "element " << e;
     }
   }
   EXPECT_GT(panes, 0u);
-  expect_balanced(solver.ledger());
-  EXPECT_GT(solver.ledger().transmitted.x, 0.0);
+  expect_balanced(solved.ledger);
+  EXPECT_GT(solved.ledger.transmitted.x, 0.0);
 }
 
 }  // namespace
