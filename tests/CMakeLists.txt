@@ -87,7 +87,7 @@ radiosity_test(test_solve_gl LABEL gl
   SOURCES renderer/hemicube/test_solve_gl.cpp
   LIBS radiosity_hemicube radiosity_solve radiosity_gltf)
 radiosity_test(test_glass LABEL gl
-  SOURCES renderer/hemicube/test_glass.cpp LIBS radiosity_hemicube radiosity_solve)
+  SOURCES renderer/hemicube/test_glass.cpp LIBS radiosity_light_buffers)
 radiosity_test(test_furnace LABEL gl
   SOURCES renderer/hemicube/test_furnace.cpp LIBS radiosity_hemicube radiosity_solve)
 radiosity_test(test_lights LABEL gl

@@ -97,8 +97,8 @@ Solve::~Solve() {
   form_factors_.reset();
 }
 
-std::vector<double> Solve::sky_fractions_in_stages(const gl::SkyOptions& options,
-                                                   const BuildProgress& progress) {
+std::vector<glm::dvec3> Solve::sky_fractions_in_stages(const gl::SkyOptions& options,
+                                                       const BuildProgress& progress) {
   std::unique_ptr<gl::SkyPasses> sky;
   {
     const auto lock = DriverLock::hold();
@@ -126,7 +126,7 @@ bool Solve::refine_sky() {
   }
   if (!sky_passes_->complete()) return false;
   // The full sky replaces the coarse one in a single correction.
-  std::vector<double> fractions = sky_passes_->fractions();
+  std::vector<glm::dvec3> fractions = sky_passes_->fractions();
   sky_passes_.reset();
   bool changed = false;
   if (sky_) {

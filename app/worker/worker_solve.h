@@ -117,8 +117,8 @@ class Solve {
                                            const BuildProgress& progress);
   // gl::sky_fractions with these options, its passes a few at a time under the driver lock,
   // reporting and cancellable between them.
-  std::vector<double> sky_fractions_in_stages(const gl::SkyOptions& options,
-                                              const BuildProgress& progress);
+  std::vector<glm::dvec3> sky_fractions_in_stages(const gl::SkyOptions& options,
+                                                  const BuildProgress& progress);
 
   std::shared_ptr<const Scene> scene_;
   std::shared_ptr<const ElementMesh> geometry_;  // published: never written once built
@@ -127,9 +127,10 @@ class Solve {
   std::unique_ptr<gl::HemicubeFormFactors> form_factors_;
   std::unique_ptr<DriverLockedRows> locked_rows_;  // what the solver and the sky ask for rows
   std::vector<glm::dvec3> light_irradiance_;       // from the punctual lights, per element
-  // The part of each element's hemisphere that sees the sky (gl::sky_fractions), on a mesh of
-  // many patches: found once per solve at the first sky (then refined), so a sky edit renders none.
-  std::vector<double> sky_fractions_;
+  // The part of each side's hemisphere that sees the sky, per channel (gl::sky_fractions: tinted
+  // through glass), on a mesh of many patches: found once per solve at the first sky (then
+  // refined), so a sky edit renders none.
+  std::vector<glm::dvec3> sky_fractions_;
   std::unique_ptr<gl::SkyPasses> sky_passes_;  // the full sky, while it is being rendered
   std::vector<glm::dvec3> irradiance_;         // lights and sky together: the solver's
   std::optional<glm::dvec3> sky_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "radiosity/common/errors.h"
@@ -46,12 +47,17 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
   for (std::size_t v = 0; v < positions.size(); ++v) {
     positions[v] = glm::vec3(mesh.vertex_position[v] - origin_);
   }
-  // Element e is triangle e of the draw, so an item value is the element id + 1.
+  // With every element drawn, element e is triangle e of the draw, so an item value is the
+  // element id + 1.
   std::vector<std::uint32_t> indices;
   indices.reserve(3 * mesh.element_count());
-  for (const auto& corners : mesh.element_vertices) {
-    indices.insert(indices.end(), corners.begin(), corners.end());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const bool drawn = options.drawn == DrawnElements::all ||
+                       mesh.transmissive(e) == (options.drawn == DrawnElements::transmissive);
+    const auto& corners = mesh.element_vertices[e];
+    if (drawn) indices.insert(indices.end(), corners.begin(), corners.end());
   }
+  index_count_ = static_cast<GLsizei>(indices.size());
   geometry_ = std::make_unique<ItemGeometry>(positions, indices);
 
   atlas_width_ = parallel;
@@ -88,8 +94,7 @@ void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size,
   glUniform4f(horizon_location_, 0.0f, 0.0f, 0.0f, 1.0f);  // clips nothing (and is off)
   glUniform1ui(first_triangle_location_, 0);
   glBindVertexArray(geometry_->vertex_array());
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * mesh_.element_count()), GL_UNSIGNED_INT,
-                 nullptr);
+  glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
   glUseProgram(0);
   glDisable(GL_SCISSOR_TEST);
@@ -115,6 +120,10 @@ void LightBuffers::read_back(int width, int height, bool with_items, bool with_d
 }
 
 ParallelView LightBuffers::render_parallel(glm::dvec3 direction, bool items, bool depths) {
+  if (items && options_.drawn != DrawnElements::all) {
+    throw std::logic_error(
+        "light buffers: items are element ids only where every element is drawn");
+  }
   const int m = options_.parallel_resolution;
   ParallelView view;
   view.forward = glm::normalize(direction);

@@ -26,8 +26,14 @@
 
 namespace rad::gl {
 
+// Which elements the views draw: every one (the items are then element ids), or, for views of
+// their depths alone, those that let no light through or those that do
+// (ElementMesh::transmissive): the sky's passes see the panes apart from what is behind them.
+enum class DrawnElements { all, opaque, transmissive };
+
 struct LightBufferOptions {
   int parallel_resolution = 1024;  // M: a view along a direction sees the scene in M x M pixels
+  DrawnElements drawn = DrawnElements::all;
 };
 
 // An orthographic view along a direction, square, a little wider than the mesh's bounds across
@@ -57,7 +63,8 @@ class LightBuffers {
 
   // Renders the elements orthographically along unit `direction` into M x M pixels and reads back
   // their items (items()) or their depths (depths()), row-major from the bottom left. One pass:
-  // parallel_passes() counts them.
+  // parallel_passes() counts them. The view depends on the direction and the mesh alone, not on
+  // the elements drawn. Items only where every element is drawn (std::logic_error otherwise).
   ParallelView render_parallel(glm::dvec3 direction, bool items, bool depths);
   std::span<const std::uint32_t> items() const { return items_; }
   std::span<const float> depths() const { return depths_; }
@@ -78,10 +85,12 @@ class LightBuffers {
   glm::dvec3 low_{0.0}, high_{0.0};   // the mesh's bounds, relative to origin_
   std::vector<std::uint32_t> items_;  // read back: element id + 1, or 0
   std::vector<float> depths_;
+  GLsizei index_count_ = 0;  // of the elements drawn
   int atlas_width_ = 0, atlas_height_ = 0;
   std::uint64_t parallel_passes_ = 0;
 
-  std::unique_ptr<ItemGeometry> geometry_;  // element e is triangle e: item e + 1
+  // Every element drawn: element e is triangle e, item e + 1.
+  std::unique_ptr<ItemGeometry> geometry_;
   std::unique_ptr<ItemBuffer> target_;
   GLint view_projection_location_ = -1;
   GLint horizon_location_ = -1;

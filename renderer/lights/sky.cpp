@@ -72,7 +72,7 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
   check(options.samples == 1 || options.samples == 3,
         "samples per element must be 1 or 3, not " + std::to_string(options.samples));
   directions_ = sky_directions(options.directions, options.seed);
-  seen_.assign(mesh.side_count(), 0.0);
+  seen_.assign(mesh.side_count(), glm::dvec3(0.0));
   weight_.assign(mesh.side_count(), 0.0);
   if (mesh.element_count() == 0) {
     directions_.clear();  // nothing to light: no pass to render
@@ -80,6 +80,13 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
   }
   LightBufferOptions buffer_options;
   buffer_options.parallel_resolution = options.resolution;
+  bool glass = false;
+  for (std::size_t e = 0; e < mesh.element_count() && !glass; ++e) glass = mesh.transmissive(e);
+  if (glass) {
+    buffer_options.drawn = DrawnElements::transmissive;
+    panes_ = std::make_unique<LightBuffers>(mesh, buffer_options);
+    buffer_options.drawn = DrawnElements::opaque;
+  }
   buffers_ = std::make_unique<LightBuffers>(mesh, buffer_options);
 }
 
@@ -87,7 +94,30 @@ SkyPasses::~SkyPasses() = default;
 
 void SkyPasses::render(int passes) {
   for (; passes > 0 && done_ < directions_.size(); --passes) render_one(directions_[done_++]);
-  if (done_ == directions_.size()) buffers_.reset();  // its GL buffers are no longer needed
+  if (done_ == directions_.size()) {  // their GL buffers are no longer needed
+    buffers_.reset();
+    panes_.reset();
+  }
+}
+
+glm::dvec3 SkyPasses::through_panes(glm::dvec3 point, glm::dvec3 w, std::uint32_t e) {
+  if (!bvh_) {
+    bvh_ = std::make_unique<Bvh>(mesh_);
+    // Far enough along w to leave the mesh's bounds from any point inside them.
+    glm::dvec3 low(INFINITY), high(-INFINITY);
+    for (const glm::dvec3& p : mesh_.vertex_position) {
+      low = glm::min(low, p);
+      high = glm::max(high, p);
+    }
+    reach_ = 2.0 * glm::length(high - low) + 1.0;
+    // The opaque map has already said that nothing opaque is in the way: the rays count the
+    // panes alone, so the opaque elements pass all.
+    pane_filter_ = mesh_.transmittance;
+    for (std::size_t k = 0; k < mesh_.element_count(); ++k) {
+      if (!mesh_.transmissive(k)) pane_filter_[k] = glm::dvec3(1.0);
+    }
+  }
+  return bvh_->transmittance(point, point + reach_ * w, pane_filter_, e);
 }
 
 void SkyPasses::render_one(glm::dvec3 w) {
@@ -100,6 +130,12 @@ void SkyPasses::render_one(glm::dvec3 w) {
   // The sky's light travels along -w.
   const ParallelView view = buffers.render_parallel(-w, false, true);
   const std::span<const float> depths = buffers.depths();
+  // The panes' map is in the same view (it depends on the mesh's bounds alone).
+  std::span<const float> pane_depths;
+  if (panes_) {
+    panes_->render_parallel(-w, false, true);
+    pane_depths = panes_->depths();
+  }
   const double pixels_per_unit = m / (2.0 * view.half);
   const glm::dvec2 low = view.centre - view.half;
   const double bias = kDepthBias * view.depth_span;
@@ -124,6 +160,7 @@ void SkyPasses::render_one(glm::dvec3 w) {
     // steeply it is seen; the bias grows with the slope for the rounding of its vertices.
     const double margin = bias * (1.0 + std::abs(slope.x) + std::abs(slope.y));
     int visible = 0;
+    glm::dvec3 tinted(0.0);  // the visible points' transmittances, where a pane is in the way
     for (const glm::dvec3& b : points) {
       const glm::dvec3 q = b.x * corner[0] + b.y * corner[1] + b.z * corner[2];
       const int x = std::clamp(static_cast<int>((q.x - low.x) * pixels_per_unit), 0, m - 1);
@@ -132,37 +169,56 @@ void SkyPasses::render_one(glm::dvec3 w) {
       const double own = q.z + glm::dot(slope, centre - glm::dvec2(q));
       // Where the map shows nothing (its clear depth, 0) the point sees the sky, even when
       // its plane, extended steeply to the pixel's centre, leaves the map's depth range.
-      const float depth = depths[static_cast<std::size_t>(y) * m + x];
-      const double map = view.depth_low + (1.0 - depth) * view.depth_span;
-      visible += depth == 0.0f || own <= map + margin;
+      const std::size_t pixel = static_cast<std::size_t>(y) * m + x;
+      const auto in_front = [&](float depth) {  // of the point, in a map
+        return depth != 0.0f && own > view.depth_low + (1.0 - depth) * view.depth_span + margin;
+      };
+      if (in_front(depths[pixel])) continue;
+      if (!pane_depths.empty() && in_front(pane_depths[pixel])) {
+        // A pane (not the point's own) lies between it and the sky: what gets through them all.
+        const glm::dvec3 point =
+            b.x * mesh_.corner(e, 0) + b.y * mesh_.corner(e, 1) + b.z * mesh_.corner(e, 2);
+        const glm::dvec3 through = through_panes(point, w, e);
+        if (through == glm::dvec3(1.0)) {
+          ++visible;  // clear panes: as if they were not there, to the last bit
+        } else {
+          tinted += through;
+        }
+      } else {
+        ++visible;
+      }
     }
-    // All points visible adds exactly cos, so that an unoccluded side's ratio is exactly 1.
-    seen_[s] += visible == static_cast<int>(points.size()) ? cosine : cosine * (visible * share);
+    // All points clear adds exactly cos, so that an unoccluded side's ratio is exactly 1.
+    seen_[s] += visible == static_cast<int>(points.size())
+                    ? glm::dvec3(cosine)
+                    : cosine * share * (glm::dvec3(visible) + tinted);
   }
 }
 
-std::vector<double> SkyPasses::fractions() {
+std::vector<glm::dvec3> SkyPasses::fractions() {
   // A face pressed against another sees its neighbour at its own depth, and would pass for
   // unoccluded: sealed faces get no sky, and faces lying over one another share it.
   if (!coincident_) coincident_ = std::make_unique<CoincidentFaces>(find_coincident_faces(mesh_));
-  std::vector<double> fractions(mesh_.side_count(), 0.0);
+  std::vector<glm::dvec3> fractions(mesh_.side_count(), glm::dvec3(0.0));
   for (std::size_t s = 0; s < fractions.size(); ++s) {
     if (coincident_->sealed[s] || !(weight_[s] > 0.0)) continue;
-    const double fraction = seen_[s] == weight_[s] ? 1.0 : seen_[s] / weight_[s];
+    glm::dvec3 fraction;
+    for (int c = 0; c < 3; ++c)
+      fraction[c] = seen_[s][c] == weight_[s] ? 1.0 : seen_[s][c] / weight_[s];
     fractions[s] = fraction * coincident_->own_share[s];
   }
   return fractions;
 }
 
-std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& options,
-                                  std::uint64_t* passes) {
+std::vector<glm::dvec3> sky_fractions(const ElementMesh& mesh, const SkyOptions& options,
+                                      std::uint64_t* passes) {
   SkyPasses sky(mesh, options);
   sky.render(sky.total());
   if (passes) *passes += sky.done();
   return sky.fractions();
 }
 
-void add_sky_fractions(glm::dvec3 sky, std::span<const double> fractions,
+void add_sky_fractions(glm::dvec3 sky, std::span<const glm::dvec3> fractions,
                        std::vector<glm::dvec3>& irradiance) {
   for (std::size_t e = 0; e < irradiance.size(); ++e) irradiance[e] += sky * fractions[e];
 }

@@ -4,11 +4,16 @@
 //
 // An element e sees a sky of radiosity S (radiance S / pi) with irradiance
 //   H_e = S / pi x integral over its hemisphere of V(w) cos(theta) dw,
-// V(w) = 1 where nothing lies between e and the sky in direction w. K directions w_k spread over
-// the sphere (a spherical Fibonacci set, turned by a seeded random rotation so that its rows do
-// not line up with an axis-aligned scene) each render one orthographic depth map of the whole
-// scene along -w_k, with every triangle drawn (the backs of surfaces block as fronts do); each
-// element then samples the map at a few points of its own. The ratio estimator
+// V(w) = what of each channel gets through between e and the sky in direction w: 1 where nothing
+// is in the way, 0 behind a wall, the product of the panes' transmittances behind glass. K
+// directions w_k spread over the sphere (a spherical Fibonacci set, turned by a seeded random
+// rotation so that its rows do not line up with an axis-aligned scene) each render one
+// orthographic depth map of the scene along -w_k, with every opaque triangle drawn (the backs of
+// surfaces block as fronts do); each element then samples the map at a few points of its own.
+// Where the mesh has glass (ElementMesh::transmissive) a second map of the panes alone shows
+// whether a pane lies between a point and the sky; only there a ray through the BVH multiplies
+// the panes it crosses, so a scene without glass renders and casts exactly what it did. The
+// ratio estimator
 //   H_e = S x sum_k V_k cos+(theta_k) / sum_k cos+(theta_k)
 // gives an unoccluded element exactly S whatever K (V_k is exactly 1 there), and the quadrature's
 // error only where something blocks part of the sky.
@@ -29,6 +34,7 @@
 #include <glm/glm.hpp>
 
 #include "radiosity/form_factors/coincident_faces.h"
+#include "radiosity/mesh/bvh.h"
 #include "radiosity/mesh/element_mesh.h"
 
 namespace rad::gl {
@@ -53,10 +59,7 @@ struct SkyOptions {
 };
 
 // Whether the sky on `mesh` comes from its patches' rows rather than from parallel passes.
-// Through glass (ElementMesh::transmittance) always: the rows see the sky through the panes,
-// tinted, and the depth maps do not (a pane would block like a wall).
 inline bool sky_from_rows(const ElementMesh& mesh, const SkyOptions& options = {}) {
-  if (!mesh.transmittance.empty()) return true;
   return mesh.shooter_count() <= options.row_patches &&
          mesh.shooter_count() * mesh.element_count() <= options.row_triangles;
 }
@@ -64,13 +67,14 @@ inline bool sky_from_rows(const ElementMesh& mesh, const SkyOptions& options = {
 // `count` unit directions, a spherical Fibonacci set turned by a random rotation from `seed`.
 std::vector<glm::dvec3> sky_directions(int count, std::uint64_t seed);
 
-// Per side (element_mesh.h), the fraction of its cosine-weighted hemisphere that sees the sky: in
-// [0, 1], exactly 1 where nothing is in the way, 0 for a sealed face (coincident_faces.h); a face
-// lying over another shares the overlap's sky with it. A sky of radiosity S gives irradiance S
-// times it. Renders options.directions passes, and adds them to `passes` if given. Throws
-// InputError for options out of range.
-std::vector<double> sky_fractions(const ElementMesh& mesh, const SkyOptions& options = {},
-                                  std::uint64_t* passes = nullptr);
+// Per side (element_mesh.h) and channel, the fraction of its cosine-weighted hemisphere that sees
+// the sky: in [0, 1], exactly 1 where nothing is in the way, 0 for a sealed face
+// (coincident_faces.h), tinted where the sky is seen through glass; a face lying over another
+// shares the overlap's sky with it. A sky of radiosity S gives irradiance S times it. Renders
+// options.directions passes (of two maps each where the mesh has glass), and adds them to
+// `passes` if given. Throws InputError for options out of range.
+std::vector<glm::dvec3> sky_fractions(const ElementMesh& mesh, const SkyOptions& options = {},
+                                      std::uint64_t* passes = nullptr);
 
 // sky_fractions' passes a few at a time, for a caller that does other work between them (the
 // viewer, which starts from a coarser sky of fewer directions and refines it while it solves).
@@ -90,23 +94,30 @@ class SkyPasses {
   // the last.
   void render(int passes);
   // The sky_fractions() estimate from the passes done so far (all 0 before the first).
-  std::vector<double> fractions();
+  std::vector<glm::dvec3> fractions();
 
  private:
   void render_one(glm::dvec3 direction);
+  // What of each channel reaches `point` of element e from the sky along -w, through the panes.
+  glm::dvec3 through_panes(glm::dvec3 point, glm::dvec3 w, std::uint32_t e);
 
   const ElementMesh& mesh_;
   SkyOptions options_;
   std::vector<glm::dvec3> directions_;
   std::size_t done_ = 0;
-  std::unique_ptr<LightBuffers> buffers_;
+  std::unique_ptr<LightBuffers> buffers_;        // the opaque elements (all of them without glass)
+  std::unique_ptr<LightBuffers> panes_;          // the transmissive ones; none without glass
+  std::unique_ptr<Bvh> bvh_;                     // for the rays through panes, built at the first
+  double reach_ = 0.0;                           // and their length, past the mesh's bounds
+  std::vector<glm::dvec3> pane_filter_;          // what they pass per element: 1 where opaque
   std::unique_ptr<CoincidentFaces> coincident_;  // found at the first fractions()
-  std::vector<double> seen_, weight_;            // per side: sum of V cos+, sum of cos+
+  std::vector<glm::dvec3> seen_;                 // per side: sum of V cos+
+  std::vector<double> weight_;                   // and sum of cos+
 };
 
 // Adds sky x fractions[s] to every side's irradiance: what sky_fractions() gives a sky of
 // radiosity `sky`, which a caller can keep and light again at any radiosity without a pass.
-void add_sky_fractions(glm::dvec3 sky, std::span<const double> fractions,
+void add_sky_fractions(glm::dvec3 sky, std::span<const glm::dvec3> fractions,
                        std::vector<glm::dvec3>& irradiance);
 
 // The irradiance (program units) a uniform sky of radiosity `sky` gives every side.

@@ -56,6 +56,14 @@ rad::Scene city() {
 
 // The pixel-counting estimator: V_k = visible projected area / (A cos theta), with the same
 // directions and the same ratio.
+// The passes' sky, one channel of it (these scenes have no glass: the three are equal).
+std::vector<double> pass_fractions(const rad::ElementMesh& mesh,
+                                   const rad::gl::SkyOptions& options) {
+  std::vector<double> grey;
+  for (const glm::dvec3& f : rad::gl::sky_fractions(mesh, options)) grey.push_back(f.x);
+  return grey;
+}
+
 std::vector<double> counted_fractions(const rad::ElementMesh& mesh, int directions) {
   rad::gl::LightBufferOptions options;
   rad::gl::LightBuffers buffers(mesh, options);
@@ -166,7 +174,7 @@ int main(int argc, char** argv) {
       options.directions = k;
       options.samples = samples;
       const auto start = Clock::now();
-      const std::vector<double> fraction = rad::gl::sky_fractions(box, options);
+      const std::vector<double> fraction = pass_fractions(box, options);
       std::printf("depth,%d,%d,%.3f,%+.2e\n", k, samples, seconds_since(start),
                   floor_mean(fraction));
     }
@@ -186,7 +194,7 @@ int main(int argc, char** argv) {
         options.directions = k;
         options.samples = samples;
         options.seed = static_cast<std::uint64_t>(seed);
-        const double error = floor_mean(rad::gl::sky_fractions(box, options));
+        const double error = floor_mean(pass_fractions(box, options));
         squares += error * error;
         worst = std::max(worst, std::abs(error));
       }
@@ -204,7 +212,7 @@ int main(int argc, char** argv) {
       rad::gl::SkyOptions options;
       options.directions = k;
       const auto t = Clock::now();
-      rad::gl::sky_fractions(dense, options);
+      pass_fractions(dense, options);
       std::printf("depth,%d,%.3f\n", k, seconds_since(t));
     }
     return 0;
@@ -226,7 +234,7 @@ int main(int argc, char** argv) {
       options.directions = k;
       options.samples = samples;
       const auto t = Clock::now();
-      const std::vector<double> fraction = rad::gl::sky_fractions(dense, options);
+      const std::vector<double> fraction = pass_fractions(dense, options);
       const double seconds = seconds_since(t);
       const Compared c = compare(dense, fraction, reference);
       std::printf("depth,%d,%d,%.3f,%+.2e,%.2e,%.3f\n", k, samples, seconds, c.mean, c.l1, c.worst);

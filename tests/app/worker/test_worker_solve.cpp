@@ -33,7 +33,7 @@ TEST(Solve, ASkyByPassesStartsCoarseAndEndsAsTheBakesSky) {
   // The first picture's sky: the coarse set's fractions, as sky_fractions gives them.
   rad::gl::SkyOptions coarse;
   coarse.directions = rad::app::Solve::kCoarseSkyDirections;
-  const std::vector<double> first = rad::gl::sky_fractions(mesh, coarse);
+  const std::vector<dvec3> first = rad::gl::sky_fractions(mesh, coarse);
   const std::vector<dvec3>& direct = solve->solver().direct_irradiance();
   for (std::size_t e = 0; e < mesh.element_count(); ++e) ASSERT_EQ(direct[e], sky * first[e]);
 
@@ -48,9 +48,9 @@ TEST(Solve, ASkyByPassesStartsCoarseAndEndsAsTheBakesSky) {
   }
   EXPECT_EQ(passes, 256);
   EXPECT_FALSE(solve->refine_sky()) << "nothing left to refine";
-  const std::vector<double> full = rad::gl::sky_fractions(mesh);
+  const std::vector<dvec3> full = rad::gl::sky_fractions(mesh);
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    for (int c = 0; c < 3; ++c) ASSERT_NEAR(direct[e][c], sky[c] * full[e], 1e-12);
+    for (int c = 0; c < 3; ++c) ASSERT_NEAR(direct[e][c], sky[c] * full[e][c], 1e-12);
   }
 
   // And the solve ends where a bake's would: the floor's mean radiosity rho S F (the walls are

@@ -13,6 +13,7 @@
 #include "radiosity/solve/lights.h"
 #include "radiosity/solve/progressive_solver.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
+#include "renderer/lights/sky.h"
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/gl_solve.h"
 #include "tests/support/gl_test_context.h"
@@ -47,8 +48,12 @@ struct Lit {
   rad::EnergyLedger ledger;
 };
 
-// Solves the box under a uniform sky of radiosity 1, the sky from the patches' rows.
-Lit solve_under_the_sky(const rad::Scene& scene) {
+// How the sky's direct light is found: from the patches' hemicube rows, or by the parallel
+// passes' depth maps of the opaque elements and of the panes (renderer/lights/sky.h).
+enum class SkyMethod { Rows, Passes };
+
+// Solves the box under a uniform sky of radiosity 1.
+Lit solve_under_the_sky(const rad::Scene& scene, SkyMethod method = SkyMethod::Rows) {
   rad::test::shared_gl_context();
   rad::MeshingOptions meshing;
   meshing.max_edge = 0.2;
@@ -57,7 +62,11 @@ Lit solve_under_the_sky(const rad::Scene& scene) {
   options.resolution = 128;
   rad::gl::HemicubeFormFactors rows(mesh, options);
   std::vector<dvec3> irradiance(mesh.element_count(), dvec3(0.0));
-  rad::add_sky_irradiance(mesh, dvec3(1.0), rows, irradiance);
+  if (method == SkyMethod::Rows) {
+    rad::add_sky_irradiance(mesh, dvec3(1.0), rows, irradiance);
+  } else {
+    irradiance = rad::gl::sky_irradiance(mesh, dvec3(1.0));
+  }
   rad::ProgressiveSolver solver(mesh, rows, true, irradiance);
   rad::SolverOptions until;
   until.stop_unshot = 1e-6;
@@ -125,6 +134,48 @@ TEST(Glass, TwoTintedPanesOneAboveTheOtherMultiplyTheirColours) {
   rad::test::add_square_z(scene, 0.9, false, tinted);
   const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
   const Lit lit = solve_under_the_sky(scene);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(lit.floor_mean[c] / (0.5 * f * colour[c] * colour[c]), 1.0, 0.03)
+        << "channel " << c;
+  }
+  expect_balanced(lit.ledger);
+}
+
+// The sky by parallel passes (what a mesh of many patches gets): its quadrature over the default
+// 256 directions puts the open box's floor -0.89% off rho S F (test_lights.cpp,
+// Sky.FloorOfAnOpenBoxSeesTheSkyThroughItsOpening), inside these tests' 3%.
+TEST(Glass, TheSkysPassesSeeThroughAClearLidAsIfItWereNotThere) {
+  const double expected = 0.5 * rad::test::parallel_opposed_rectangles(1, 1, 1);
+  const Lit open = solve_under_the_sky(box_under_the_sky(-1.0), SkyMethod::Passes);
+  const Lit clear = solve_under_the_sky(box_under_the_sky(1.0), SkyMethod::Passes);
+  EXPECT_NEAR(open.floor_mean.x / expected, 1.0, 0.03);
+  // The same directions and points: a clear pane passes exactly all of each.
+  EXPECT_NEAR(clear.floor_mean.x / open.floor_mean.x, 1.0, 1e-12);
+  expect_balanced(clear.ledger);
+}
+
+TEST(Glass, TheSkysPassesThroughAHalfClearLidGiveItsClosedForm) {
+  // As AHalfClearLidPassesHalfTheSkyAndReflectsTheFloorsLightBack:
+  //   B = rho t S F / (1 - rho rho_lid F^2).
+  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
+  const double expected = 0.5 * 0.5 * f / (1.0 - 0.5 * 0.5 * f * f);
+  const Lit half = solve_under_the_sky(box_under_the_sky(0.5), SkyMethod::Passes);
+  EXPECT_NEAR(half.floor_mean.x / expected, 1.0, 0.03);
+  expect_balanced(half.ledger);
+}
+
+TEST(Glass, TheSkysPassesMultiplyTheColoursOfTwoPanes) {
+  // As TwoTintedPanesOneAboveTheOtherMultiplyTheirColours: rho S F c^2 per channel.
+  const dvec3 colour(0.5, 1.0, 0.8);
+  rad::Scene scene;
+  const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
+  const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
+  const auto tinted = add_glass(scene, 1.0, colour);
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                            {black, black, black, black, floor, tinted});
+  rad::test::add_square_z(scene, 0.9, false, tinted);
+  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
+  const Lit lit = solve_under_the_sky(scene, SkyMethod::Passes);
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(lit.floor_mean[c] / (0.5 * f * colour[c] * colour[c]), 1.0, 0.03)
         << "channel " << c;

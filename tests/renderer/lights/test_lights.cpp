@@ -417,20 +417,20 @@ TEST(Sky, ParallelPassesCostKWhateverTheElementCount) {
   for (const double edge : {0.5, 0.02}) {
     const rad::ElementMesh mesh = mesh_of(floor_scene(2.0), edge);
     std::uint64_t passes = 0;
-    const std::vector<double> fractions = rad::gl::sky_fractions(mesh, options, &passes);
+    const std::vector<dvec3> fractions = rad::gl::sky_fractions(mesh, options, &passes);
     EXPECT_EQ(passes, 48u) << mesh.element_count() << " elements";
-    for (const double f : fractions) ASSERT_EQ(f, 1.0);
+    for (const dvec3& f : fractions) ASSERT_EQ(f, dvec3(1.0));
     elements.push_back(mesh.element_count());
   }
   EXPECT_GT(elements[1], 100 * elements[0]);
 }
 
 // The floor's mean sky fraction in the open box, against its closed form F (Howell C-11).
-double open_box_floor_error(const rad::ElementMesh& mesh, const std::vector<double>& fractions) {
+double open_box_floor_error(const rad::ElementMesh& mesh, const std::vector<dvec3>& fractions) {
   double seen = 0.0, area = 0.0;
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     if (mesh.element_material[e] != 1) continue;  // the floor
-    seen += mesh.area[e] * fractions[e];
+    seen += mesh.area[e] * fractions[e].x;
     area += mesh.area[e];
   }
   return seen / area / rad::test::parallel_opposed_rectangles(1, 1, 1) - 1.0;
@@ -450,7 +450,7 @@ TEST(Sky, PassesAFewAtATimeGiveExactlyTheWholeSky) {
 
   rad::gl::SkyPasses sky(mesh);
   ASSERT_EQ(sky.total(), 256);
-  for (const double f : sky.fractions()) ASSERT_EQ(f, 0.0) << "no pass yet, no sky";
+  for (const dvec3& f : sky.fractions()) ASSERT_EQ(f, dvec3(0.0)) << "no pass yet, no sky";
   while (!sky.complete()) sky.render(37);  // the last render has fewer left than it asks for
   EXPECT_EQ(sky.done(), 256);
   sky.render(1);  // and no more
@@ -463,7 +463,7 @@ TEST(Sky, ParallelPassesAreTheSameForASeedAndTurnWithIt) {
   const rad::ElementMesh mesh = mesh_of(rad::test::open_box(), 0.1);
   rad::gl::SkyOptions options;
   options.directions = 64;
-  const std::vector<double> first = rad::gl::sky_fractions(mesh, options);
+  const std::vector<dvec3> first = rad::gl::sky_fractions(mesh, options);
   EXPECT_EQ(rad::gl::sky_fractions(mesh, options), first);
   options.seed = 2;
   EXPECT_NE(rad::gl::sky_fractions(mesh, options), first);
