@@ -6,7 +6,8 @@
 // A pixel's delta form factor goes to the front of each pane it meets, and then to what lies
 // behind, each weighted by the product of the transmittances of the panes before it; what
 // reaches nothing reaches the open sky with that weight. The layers stop at the first that
-// shows nothing, or at kMaxLayers, past which panes let light through unseen.
+// shows nothing (an occlusion query says so before any read-back), or at kMaxLayers, past which
+// panes let light through unseen.
 
 #include <algorithm>
 
@@ -22,7 +23,8 @@ constexpr std::uint32_t kBackSide = 0x80000000u;
 }  // namespace
 
 struct Hemicube::Glass {
-  static constexpr int kMaxLayers = 4;
+  // Glass seen through a building (two windows of two faces each) is four layers deep.
+  static constexpr int kMaxLayers = 8;
 
   Glass(std::span<const glm::vec3> positions, int width, int height)
       : program({"hemicube.vert", "hemicube_glass.frag"}),
@@ -33,7 +35,11 @@ struct Hemicube::Glass {
     horizon_location = program.uniform("horizon");
     first_triangle_location = program.uniform("first_triangle");
     first_layer_location = program.uniform("first_layer");
+    glCreateQueries(GL_ANY_SAMPLES_PASSED, 1, &any_samples);
   }
+  ~Glass() { glDeleteQueries(1, &any_samples); }
+  Glass(const Glass&) = delete;
+  Glass& operator=(const Glass&) = delete;
 
   // Where a slot's hemicube looks from (Hemicube::render's).
   struct View {
@@ -49,6 +55,7 @@ struct Hemicube::Glass {
   GLint horizon_location = -1;
   GLint first_triangle_location = -1;
   GLint first_layer_location = -1;
+  GLuint any_samples = 0;  // whether a layer shows any pane
 
   // Per slot of the batch: its view, its panes per face (the faces one after another), and
   // where each face's run ends.
@@ -144,6 +151,7 @@ void Hemicube::render_glass_layers(int slots) {
     glEnable(GL_SCISSOR_TEST);
     glBindTextureUnit(1, glass.targets[(layer + 1) % 2]->depth_texture());
     glUniform1i(glass.first_layer_location, layer == 0);
+    glBeginQuery(GL_ANY_SAMPLES_PASSED, glass.any_samples);
     for (int slot = 0; slot < slots; ++slot) {
       const Glass::View& view = glass.views[slot];
       const HemicubeLayout& layout = layouts_[slot_level_[slot]];
@@ -170,14 +178,12 @@ void Hemicube::render_glass_layers(int slots) {
         first += triangles;
       }
     }
-    std::vector<std::uint32_t>& items = glass.items[layer];
+    glEndQuery(GL_ANY_SAMPLES_PASSED);
+    GLuint any = 0;
+    glGetQueryObjectuiv(glass.any_samples, GL_QUERY_RESULT, &any);
+    if (!any) break;  // no pane in front of the opaque surfaces, or behind the last layer
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, items.data());
-    const std::size_t pixels = static_cast<std::size_t>(width) * height;
-    if (std::all_of(items.begin(), items.begin() + pixels,
-                    [](std::uint32_t i) { return i == 0; })) {
-      break;
-    }
+    glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, glass.items[layer].data());
     glass.layers = layer + 1;
   }
   glBindTextureUnit(0, 0);

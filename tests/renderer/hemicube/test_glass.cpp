@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -53,10 +54,11 @@ struct Lit {
 enum class SkyMethod { Rows, Passes };
 
 // Solves the box under a uniform sky of radiosity 1.
-Lit solve_under_the_sky(const rad::Scene& scene, SkyMethod method = SkyMethod::Rows) {
+Lit solve_under_the_sky(const rad::Scene& scene, SkyMethod method = SkyMethod::Rows,
+                        double max_edge = 0.2) {
   rad::test::shared_gl_context();
   rad::MeshingOptions meshing;
-  meshing.max_edge = 0.2;
+  meshing.max_edge = max_edge;
   const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
   rad::gl::HemicubeOptions options;
   options.resolution = 128;
@@ -139,6 +141,29 @@ TEST(Glass, TwoTintedPanesOneAboveTheOtherMultiplyTheirColours) {
         << "channel " << c;
   }
   expect_balanced(lit.ledger);
+}
+
+TEST(Glass, SevenTintedPanesMultiplyTheirColoursLayerByLayer) {
+  // The lid and six panes below it, each of transmission 1 and base colour c: rho S F c^7 per
+  // channel. The hemicube peels them in seven layers; a cap of four would pass the last three
+  // as clear (c^4).
+  const dvec3 colour(0.8, 0.9, 0.95);
+  rad::Scene scene;
+  const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
+  const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
+  const auto tinted = add_glass(scene, 1.0, colour);
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
+                            {black, black, black, black, floor, tinted});
+  for (int k = 1; k <= 6; ++k) rad::test::add_square_z(scene, 1.0 - 0.1 * k, false, tinted);
+  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
+  for (const SkyMethod method : {SkyMethod::Rows, SkyMethod::Passes}) {
+    const Lit lit = solve_under_the_sky(scene, method, 0.5);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(lit.floor_mean[c] / (0.5 * f * std::pow(colour[c], 7)), 1.0, 0.03)
+          << "channel " << c << (method == SkyMethod::Rows ? ", rows" : ", passes");
+    }
+    expect_balanced(lit.ledger);
+  }
 }
 
 // The sky by parallel passes (what a mesh of many patches gets): its quadrature over the default
