@@ -10,6 +10,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/common/thread_shares.h"
 #include "radiosity/form_factors/coincident_faces.h"
 #include "renderer/lights/light_buffers.h"
 
@@ -37,6 +38,9 @@ constexpr std::array<glm::dvec3, 3> kThreePoints = {{
 // the depths are stored so. This margin (in the map's depth range) is far above that rounding
 // and far below any real gap between an element and what hides it.
 constexpr double kDepthBias = 1e-5;
+
+// Fewer sides than this a thread are not worth its start.
+constexpr std::size_t kSidesPerShare = 4096;
 
 void check(bool ok, const std::string& what) {
   if (!ok) throw InputError("sky: " + what);
@@ -86,6 +90,20 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
     buffer_options.drawn = DrawnElements::transmissive;
     panes_ = std::make_unique<LightBuffers>(mesh, buffer_options);
     buffer_options.drawn = DrawnElements::opaque;
+    bvh_ = std::make_unique<Bvh>(mesh);
+    // Far enough along w to leave the mesh's bounds from any point inside them.
+    glm::dvec3 low(INFINITY), high(-INFINITY);
+    for (const glm::dvec3& p : mesh.vertex_position) {
+      low = glm::min(low, p);
+      high = glm::max(high, p);
+    }
+    reach_ = 2.0 * glm::length(high - low) + 1.0;
+    // The opaque map has already said that nothing opaque is in the way: the rays count the
+    // panes alone, so the opaque elements pass all.
+    pane_filter_ = mesh.transmittance;
+    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+      if (!mesh.transmissive(e)) pane_filter_[e] = glm::dvec3(1.0);
+    }
   }
   buffers_ = std::make_unique<LightBuffers>(mesh, buffer_options);
 }
@@ -100,23 +118,7 @@ void SkyPasses::render(int passes) {
   }
 }
 
-glm::dvec3 SkyPasses::through_panes(glm::dvec3 point, glm::dvec3 w, std::uint32_t e) {
-  if (!bvh_) {
-    bvh_ = std::make_unique<Bvh>(mesh_);
-    // Far enough along w to leave the mesh's bounds from any point inside them.
-    glm::dvec3 low(INFINITY), high(-INFINITY);
-    for (const glm::dvec3& p : mesh_.vertex_position) {
-      low = glm::min(low, p);
-      high = glm::max(high, p);
-    }
-    reach_ = 2.0 * glm::length(high - low) + 1.0;
-    // The opaque map has already said that nothing opaque is in the way: the rays count the
-    // panes alone, so the opaque elements pass all.
-    pane_filter_ = mesh_.transmittance;
-    for (std::size_t k = 0; k < mesh_.element_count(); ++k) {
-      if (!mesh_.transmissive(k)) pane_filter_[k] = glm::dvec3(1.0);
-    }
-  }
+glm::dvec3 SkyPasses::through_panes(glm::dvec3 point, glm::dvec3 w, std::uint32_t e) const {
   return bvh_->transmittance(point, point + reach_ * w, pane_filter_, e);
 }
 
@@ -139,10 +141,12 @@ void SkyPasses::render_one(glm::dvec3 w) {
   const double pixels_per_unit = m / (2.0 * view.half);
   const glm::dvec2 low = view.centre - view.half;
   const double bias = kDepthBias * view.depth_span;
-  for (std::size_t s = 0; s < mesh_.side_count(); ++s) {
+  // Each side on its own: the sides are dealt out in runs to threads, and each one's sums are the
+  // same whatever their number.
+  const auto pass = [&](std::size_t s) {
     const glm::dvec3 normal = mesh_.side_normal(s);
     const double cosine = glm::dot(normal, w);
-    if (!(cosine > 0.0)) continue;  // the sky is behind it (or edge on)
+    if (!(cosine > 0.0)) return;  // the sky is behind it (or edge on)
     weight_[s] += cosine;
     const std::uint32_t e = mesh_.side_element(s);
     // The element's plane in the view's frame: depth (along forward) changes by
@@ -192,7 +196,13 @@ void SkyPasses::render_one(glm::dvec3 w) {
     seen_[s] += visible == static_cast<int>(points.size())
                     ? glm::dvec3(cosine)
                     : cosine * share * (glm::dvec3(visible) + tinted);
-  }
+  };
+  const std::size_t sides = mesh_.side_count();
+  const unsigned shares =
+      static_cast<unsigned>(std::min<std::size_t>(thread_count(0), sides / kSidesPerShare + 1));
+  run_shares(shares, [&](unsigned k) {
+    for (std::size_t s = sides * k / shares; s < sides * (k + 1) / shares; ++s) pass(s);
+  });
 }
 
 std::vector<glm::dvec3> SkyPasses::fractions() {

@@ -99,7 +99,7 @@ class SkyPasses {
  private:
   void render_one(glm::dvec3 direction);
   // What of each channel reaches `point` of element e from the sky along -w, through the panes.
-  glm::dvec3 through_panes(glm::dvec3 point, glm::dvec3 w, std::uint32_t e);
+  glm::dvec3 through_panes(glm::dvec3 point, glm::dvec3 w, std::uint32_t e) const;
 
   const ElementMesh& mesh_;
   SkyOptions options_;
@@ -107,7 +107,7 @@ class SkyPasses {
   std::size_t done_ = 0;
   std::unique_ptr<LightBuffers> buffers_;        // the opaque elements (all of them without glass)
   std::unique_ptr<LightBuffers> panes_;          // the transmissive ones; none without glass
-  std::unique_ptr<Bvh> bvh_;                     // for the rays through panes, built at the first
+  std::unique_ptr<Bvh> bvh_;                     // for the rays through panes, where there is glass
   double reach_ = 0.0;                           // and their length, past the mesh's bounds
   std::vector<glm::dvec3> pane_filter_;          // what they pass per element: 1 where opaque
   std::unique_ptr<CoincidentFaces> coincident_;  // found at the first fractions()
