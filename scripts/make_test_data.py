@@ -280,6 +280,32 @@ def bad_fixtures():
     triangle.write(BAD / "unsupported_extension.gltf", edit=require_draco)
 
 
+def blend_vertex_alpha():
+    # alphaMode BLEND multiplies its coverage by COLOR_0's alpha, written as Blender writes vertex
+    # colours (RGBA, unsigned short, normalized). "Veil" (alpha 0.5) over z = 1 with vertex alpha
+    # 0 at x = 0 and 1 at x = 1, and again over z = 2 without COLOR_0; "Wall" (opaque) at z = 0
+    # with vertex alpha 0.5, which an opaque material ignores.
+    doc = GltfDocument()
+    veil = doc.add_material("Veil", base_color=(1.0, 1.0, 1.0))
+    doc.json["materials"][veil]["pbrMetallicRoughness"]["baseColorFactor"][3] = 0.5
+    doc.json["materials"][veil]["alphaMode"] = "BLEND"
+    wall = doc.add_material("Wall", base_color=(1.0, 1.0, 1.0))
+
+    def quad(z, material, alphas):
+        primitive = doc.add_primitive_data([(x, y, z) for x, y, _ in QUAD], QUAD_INDICES,
+                                           material=material)
+        if alphas is not None:
+            colours = [c for a in alphas for c in (65535, 65535, 65535, round(65535 * a))]
+            primitive["attributes"]["COLOR_0"] = doc.add_accessor(colours, UNSIGNED_SHORT, "VEC4",
+                                                                  normalized=True)
+        return primitive
+
+    mesh = doc.add_mesh("Layers", [quad(0.0, wall, [0.5] * 4), quad(1.0, veil, [0, 1, 1, 0]),
+                                   quad(2.0, veil, None)])
+    doc.set_scene([doc.add_node(name="Layers", mesh=mesh)])
+    doc.write(DATA / "glass" / "blend_vertex_alpha.gltf", "embedded")
+
+
 def main():
     BAD.mkdir(parents=True, exist_ok=True)
     transforms()
@@ -293,6 +319,7 @@ def main():
     small_room()
     no_emitter()
     mixed_degenerate()
+    blend_vertex_alpha()
     bad_fixtures()
     make_coverage_data.main()
     make_texture_source_data.main()

@@ -29,14 +29,19 @@ glm::dvec3 textured_value(const Scene& scene, const glm::dvec3& factor, int text
 
 // The mean of the per-corner colours over the element: colours interpolate linearly across the
 // triangle, so their mean over any piece is the mean of the piece's three corner values.
-glm::dvec3 mean_corner_color(const Scene& scene, std::size_t triangle, const SubTriangle& piece) {
-  const glm::dvec3* color = &scene.corner_color[3 * triangle];
-  glm::dvec3 sum(0.0);
+// The mean over a piece of a value interpolated linearly from its triangle's three corners.
+template <typename Value>
+Value mean_over_piece(const Value* corner, const SubTriangle& piece) {
+  Value sum(0.0);
   for (int k = 0; k < 3; ++k) {
-    sum += color[0] + piece.weight[k].x * (color[1] - color[0]) +
-           piece.weight[k].y * (color[2] - color[0]);
+    sum += corner[0] + piece.weight[k].x * (corner[1] - corner[0]) +
+           piece.weight[k].y * (corner[2] - corner[0]);
   }
   return sum / 3.0;
+}
+
+glm::dvec3 mean_corner_color(const Scene& scene, std::size_t triangle, const SubTriangle& piece) {
+  return mean_over_piece(&scene.corner_color[3 * triangle], piece);
 }
 
 void reserve_elements(ElementMesh& mesh, std::size_t count) {
@@ -184,10 +189,12 @@ void ElementAppender::add(std::size_t triangle, const SubTriangle& piece, std::u
   if (material.transmissive()) {
     // The first element that passes light: every one before it passes none.
     mesh_.transmittance.resize(mesh_.area.size() - 1, glm::dvec3(0.0));
-    const double covered =
+    double covered =
         textured_value(scene_, glm::dvec3(material.coverage), material.coverage_texture,
                        scene_.corner_base_color_uv, triangle, piece)
             .x;
+    if (material.corner_coverage)
+      covered *= mean_over_piece(&scene_.corner_alpha[3 * triangle], piece);
     const double t =
         textured_value(scene_, glm::dvec3(material.transmission), material.transmission_texture,
                        scene_.corner_transmission_uv, triangle, piece)

@@ -115,6 +115,14 @@ void check_scene(const Scene& scene) {
       throw InputError("scene has a vertex colour outside [0, 1]");
     }
   }
+  if (!scene.corner_alpha.empty() && scene.corner_alpha.size() != corners) {
+    throw InputError("scene has " + std::to_string(scene.corner_alpha.size()) +
+                     " vertex alphas for " + std::to_string(corners) + " triangle corners");
+  }
+  for (const double alpha : scene.corner_alpha) {
+    if (!(alpha >= 0.0 && alpha <= 1.0))
+      throw InputError("scene has a vertex alpha outside [0, 1]");
+  }
   for (const glm::dvec3& position : scene.corner_position) {
     if (!std::isfinite(position.x) || !std::isfinite(position.y) || !std::isfinite(position.z)) {
       throw InputError("scene has a vertex position that is not a finite number");
@@ -127,6 +135,10 @@ void check_scene(const Scene& scene) {
     }
   }
   for (const Material& material : scene.materials) {
+    if (material.corner_coverage && scene.corner_alpha.empty()) {
+      throw InputError("material '" + material.name +
+                       "' takes its coverage from vertex alphas but the scene has none");
+    }
     for (int texture : {material.base_color_texture, material.emissive_texture,
                         material.coverage_texture, material.transmission_texture}) {
       if (texture >= static_cast<int>(scene.textures.size())) {

@@ -52,9 +52,11 @@ struct Material {
   // colour texture's alpha as a grey texture, read through the base colour's coordinates.
   double coverage = 1.0;
   int coverage_texture = -1;
+  // And COLOR_0's alpha (Scene::corner_alpha), where a triangle of the material has one below 1.
+  bool corner_coverage = false;
 
   bool transmissive() const {
-    return transmission > 0.0 || coverage < 1.0 || coverage_texture >= 0;
+    return transmission > 0.0 || coverage < 1.0 || coverage_texture >= 0 || corner_coverage;
   }
 };
 
@@ -112,6 +114,10 @@ struct Scene {
   // COLOR_0 per corner, which multiplies the base colour: empty when no primitive has one
   // (the usual case, which costs nothing), else one per corner (white where absent).
   std::vector<glm::dvec3> corner_color;
+  // COLOR_0's alpha per corner where an alphaMode BLEND material reads it as coverage
+  // (Material::corner_coverage): empty when no such alpha is below 1, else one per corner (1 for
+  // every other corner).
+  std::vector<double> corner_alpha;
   std::vector<std::uint32_t> triangle_material;  // index into materials, one per triangle
 
   std::vector<Material> materials;

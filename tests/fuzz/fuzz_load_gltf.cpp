@@ -106,7 +106,8 @@ void check_scene(const rad::Scene& scene) {
   if (!per_corner_or_empty(scene.corner_base_color_uv.size()) ||
       !per_corner_or_empty(scene.corner_emissive_uv.size()) ||
       !per_corner_or_empty(scene.corner_transmission_uv.size()) ||
-      !per_corner_or_empty(scene.corner_color.size())) {
+      !per_corner_or_empty(scene.corner_color.size()) ||
+      !per_corner_or_empty(scene.corner_alpha.size())) {
     finding("a per-corner array is neither empty nor one per corner");
   }
   for (const rad::Material& material : scene.materials) {

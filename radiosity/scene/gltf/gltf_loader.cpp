@@ -261,6 +261,16 @@ class SceneAssembler {
       scene_.corner_color.assign(scene_.corner_position.size(), glm::dvec3(1.0));
       uses_color_ = true;
     }
+    // A BLEND material multiplies its coverage by COLOR_0's alpha, as glTF multiplies the base
+    // colour's alpha by it.
+    const bool alpha_is_coverage =
+        reading.blend &&
+        std::any_of(colors.begin(), colors.end(), [](const glm::dvec4& c) { return c.a < 1.0; });
+    if (alpha_is_coverage) {
+      scene_.materials[material].corner_coverage = true;
+      if (!uses_alpha_) scene_.corner_alpha.assign(scene_.corner_position.size(), 1.0);
+      uses_alpha_ = true;
+    }
 
     for (glm::dvec3& p : points) {
       p = glm::dvec3(world * glm::dvec4(p, 1.0));
@@ -297,6 +307,7 @@ class SceneAssembler {
           scene_.corner_color.push_back(colors.empty() ? glm::dvec3(1.0)
                                                        : glm::dvec3(colors[corner]));
         }
+        if (uses_alpha_) scene_.corner_alpha.push_back(alpha_is_coverage ? colors[corner].a : 1.0);
       }
       scene_.triangle_material.push_back(material);
     }
@@ -425,6 +436,7 @@ class SceneAssembler {
         scene_.corner_emissive_uv[3 * kept + k] = scene_.corner_emissive_uv[3 * t + k];
         scene_.corner_transmission_uv[3 * kept + k] = scene_.corner_transmission_uv[3 * t + k];
         if (uses_color_) scene_.corner_color[3 * kept + k] = scene_.corner_color[3 * t + k];
+        if (uses_alpha_) scene_.corner_alpha[3 * kept + k] = scene_.corner_alpha[3 * t + k];
       }
       scene_.triangle_material[kept++] = scene_.triangle_material[t];
     }
@@ -434,6 +446,7 @@ class SceneAssembler {
     scene_.corner_emissive_uv.resize(3 * kept);
     scene_.corner_transmission_uv.resize(3 * kept);
     if (uses_color_) scene_.corner_color.resize(3 * kept);
+    if (uses_alpha_) scene_.corner_alpha.resize(3 * kept);
     scene_.triangle_material.resize(kept);
     if (dropped_degenerate_ > 0 && kept > 0) {
       scene_.warnings.push_back("dropped " + std::to_string(dropped_degenerate_) +
@@ -449,6 +462,7 @@ class SceneAssembler {
   bool uses_emissive_uv_ = false;
   bool uses_transmission_uv_ = false;
   bool uses_color_ = false;
+  bool uses_alpha_ = false;
   std::size_t skipped_primitives_ = 0;
   std::string first_skipped_;
   std::size_t ragged_primitives_ = 0;

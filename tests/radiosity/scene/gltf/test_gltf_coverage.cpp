@@ -348,6 +348,32 @@ TEST(GltfAlphaModes, BlendReadsItsTexturesAlphaAsCoverage) {
   EXPECT_GT(left_out, 0u);
 }
 
+TEST(GltfAlphaModes, BlendMultipliesItsCoverageByTheVertexAlpha) {
+  // blend_vertex_alpha.gltf (scripts/make_test_data.py): "Veil" (BLEND, alpha 0.5) over z = 1
+  // with COLOR_0's alpha going from 0 at x = 0 to 1 at x = 1, RGBA unsigned short as Blender
+  // writes it: affine, so over an element its mean is its value at the centroid, and the
+  // element is covered by 0.5 x. Over z = 2 the veil has no COLOR_0: covered 0.5. "Wall"
+  // (opaque) at z = 0 has vertex alpha 0.5, which only BLEND reads.
+  const Scene scene = load_gltf(std::filesystem::path(RADIOSITY_TEST_DATA_DIR) / "glass" /
+                                "blend_vertex_alpha.gltf");
+  EXPECT_TRUE(scene.warnings.empty());
+  ASSERT_EQ(scene.materials.size(), 2u);
+  EXPECT_TRUE(scene.materials[0].corner_coverage);
+  EXPECT_FALSE(scene.materials[1].corner_coverage);
+  ASSERT_EQ(scene.corner_alpha.size(), scene.corner_position.size());
+  const ElementMesh mesh = mesh_scene(scene);
+  ASSERT_EQ(mesh.transmittance.size(), mesh.element_count());
+  std::size_t graded = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const glm::dvec3 c = mesh.centroid[e];
+    const double covered = c.z == 0.0 ? 1.0 : c.z == 1.0 ? 0.5 * c.x : 0.5;
+    EXPECT_NEAR(mesh.transmittance[e].x, 1.0 - covered, 1e-12) << "element " << e;
+    EXPECT_NEAR(mesh.reflectance[e].x, covered, 1e-12) << "element " << e;
+    graded += c.z == 1.0;
+  }
+  EXPECT_GT(graded, 4u);  // several elements on the graded veil, each with its own coverage
+}
+
 TEST(GltfTransmission, GlassPassesTTimesItsBaseColourAndReflectsTheRest) {
   const Scene scene =
       load_gltf(std::filesystem::path(RADIOSITY_TEST_DATA_DIR) / "glass" / "transmission.gltf");
