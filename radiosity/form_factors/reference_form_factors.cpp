@@ -366,6 +366,11 @@ ReferenceFormFactors::ReferenceFormFactors(const ElementMesh& mesh, const Refere
         "the exact reference form factors light the fronts of surfaces only, and this scene has "
         "double-sided materials; use --form-factors hemicube");
   }
+  if (!mesh.transmittance.empty()) {
+    throw InputError(
+        "the exact reference form factors treat every surface as opaque, and this scene has "
+        "glass (transmission or alphaMode BLEND); use --form-factors hemicube");
+  }
   while (7 << (2 * base_splits_) < options_.shooter_points && base_splits_ < 10) ++base_splits_;
   // The receiver's cut for shadow rays, in barycentric weights of corners 1 and 2: vertex (i, j)
   // of the grid, i + j <= grid, comes after the rows i' < i of grid + 1 - i' vertices each.

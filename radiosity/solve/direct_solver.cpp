@@ -107,10 +107,10 @@ bool load_form_factor_matrix(const std::filesystem::path& path, std::uint64_t ke
 DirectSolution solve_direct(const ElementMesh& mesh, const FormFactorMatrix& matrix,
                             double tolerance, int max_sweeps) {
   const std::size_t count = mesh.element_count();
-  if (matrix.rows.size() != count || mesh.two_sided()) {
+  if (matrix.rows.size() != count || mesh.two_sided() || !mesh.transmittance.empty()) {
     throw std::invalid_argument(
-        "solve_direct: needs one row per element (a single-level mesh of one-sided elements, "
-        "every element a patch)");
+        "solve_direct: needs one row per element (a single-level mesh of one-sided, opaque "
+        "elements, every element a patch)");
   }
   DirectSolution solution;
   solution.radiosity = mesh.emission;

@@ -12,6 +12,7 @@
 #include <random>
 #include <vector>
 
+#include "radiosity/common/errors.h"
 #include "radiosity/form_factors/reference_form_factors.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "tests/support/analytic_form_factors.h"
@@ -311,6 +312,24 @@ TEST(ReferenceFormFactors, RowsInsideAClosedBoxSumToOne) {
   EXPECT_LT(furnished.mean, 3e-4);
   record("closed_box_with_block_worst_row_error", furnished.worst);
   record("closed_box_with_block_mean_row_error", furnished.mean);
+}
+
+TEST(ReferenceFormFactors, RefuseSurfacesTheyCannotLight) {
+  // They light fronts only, through opaque surfaces only: a two-sided or a transmissive element
+  // gets one clear error rather than a silently wrong row.
+  MeshBuilder box;
+  add_box(box, dvec3(0), dvec3(1.0), 1, true);
+  ElementMesh opaque = box.finish();
+  EXPECT_NO_THROW(ReferenceFormFactors{opaque});
+  ElementMesh glass = opaque;
+  glass.transmittance.assign(glass.element_count(), dvec3(0.0));
+  glass.transmittance[0] = dvec3(0.5);
+  EXPECT_THROW(ReferenceFormFactors{glass}, InputError);
+  ElementMesh two_sided = opaque;
+  two_sided.back_element = {0};
+  two_sided.element_back.assign(two_sided.element_count(), ElementMesh::kNoBack);
+  two_sided.element_back[0] = 0;
+  EXPECT_THROW(ReferenceFormFactors{two_sided}, InputError);
 }
 
 TEST(ReferenceFormFactors, ThreadCountDoesNotChangeResults) {
