@@ -50,7 +50,10 @@ struct Lit {
 };
 
 // How the sky's direct light is found: from the patches' hemicube rows, or by the parallel
-// passes' depth maps of the opaque elements and of the panes (renderer/lights/sky.h).
+// passes' depth maps of the opaque elements and of the panes (renderer/lights/sky.h), which a
+// mesh of many patches gets. The passes' quadrature over the default 256 directions puts the
+// open box's floor -0.89% off rho S F (test_lights.cpp,
+// Sky.FloorOfAnOpenBoxSeesTheSkyThroughItsOpening), inside these tests' 3%.
 enum class SkyMethod { Rows, Passes };
 
 // Solves the box under a uniform sky of radiosity 1.
@@ -117,58 +120,48 @@ TEST(Glass, AHalfClearLidPassesHalfTheSkyAndReflectsTheFloorsLightBack) {
   const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
   const double rho = 0.5, t = 0.5, rho_lid = 0.5;
   const double expected = rho * t * f / (1.0 - rho * rho_lid * f * f);
-  const Lit half = solve_under_the_sky(box_under_the_sky(0.5));
-  EXPECT_NEAR(half.floor_mean.x / expected, 1.0, 0.03);
-  expect_balanced(half.ledger);
-}
-
-TEST(Glass, TwoTintedPanesOneAboveTheOtherMultiplyTheirColours) {
-  // Two panes across the box, the lid and one at z = 0.9, each of transmission 1 and base
-  // colour c: they reflect nothing, and the floor sees the sky through both, rho S F c^2 per
-  // channel (the walls between them are black). The panes are peeled in two layers.
-  const dvec3 colour(0.5, 1.0, 0.8);
-  rad::Scene scene;
-  const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
-  const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
-  const auto tinted = add_glass(scene, 1.0, colour);
-  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
-                            {black, black, black, black, floor, tinted});
-  rad::test::add_square_z(scene, 0.9, false, tinted);
-  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
-  const Lit lit = solve_under_the_sky(scene);
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_NEAR(lit.floor_mean[c] / (0.5 * f * colour[c] * colour[c]), 1.0, 0.03)
-        << "channel " << c;
+  for (const SkyMethod method : {SkyMethod::Rows, SkyMethod::Passes}) {
+    const Lit half = solve_under_the_sky(box_under_the_sky(0.5), method);
+    EXPECT_NEAR(half.floor_mean.x / expected, 1.0, 0.03)
+        << (method == SkyMethod::Rows ? "rows" : "passes");
+    expect_balanced(half.ledger);
   }
-  expect_balanced(lit.ledger);
 }
 
-TEST(Glass, SevenTintedPanesMultiplyTheirColoursLayerByLayer) {
-  // The lid and six panes below it, each of transmission 1 and base colour c: rho S F c^7 per
-  // channel. The hemicube peels them in seven layers; a cap of four would pass the last three
-  // as clear (c^4).
-  const dvec3 colour(0.8, 0.9, 0.95);
+// The box under the sky with a lid and `below` more panes under it, at z = 0.9, 0.8, ..., each
+// of transmission 1 and base colour c: they reflect nothing, and the floor sees the sky through
+// all of them, rho S F c^(below + 1) per channel (the walls between them are black). Checked by
+// both methods, the mesh at `max_edge`.
+void expect_the_floor_behind_tinted_panes(dvec3 colour, int below, double max_edge) {
   rad::Scene scene;
   const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
   const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
   const auto tinted = add_glass(scene, 1.0, colour);
   rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
                             {black, black, black, black, floor, tinted});
-  for (int k = 1; k <= 6; ++k) rad::test::add_square_z(scene, 1.0 - 0.1 * k, false, tinted);
+  for (int k = 1; k <= below; ++k) rad::test::add_square_z(scene, 1.0 - 0.1 * k, false, tinted);
   const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
   for (const SkyMethod method : {SkyMethod::Rows, SkyMethod::Passes}) {
-    const Lit lit = solve_under_the_sky(scene, method, 0.5);
+    const Lit lit = solve_under_the_sky(scene, method, max_edge);
     for (int c = 0; c < 3; ++c) {
-      EXPECT_NEAR(lit.floor_mean[c] / (0.5 * f * std::pow(colour[c], 7)), 1.0, 0.03)
+      EXPECT_NEAR(lit.floor_mean[c] / (0.5 * f * std::pow(colour[c], below + 1)), 1.0, 0.03)
           << "channel " << c << (method == SkyMethod::Rows ? ", rows" : ", passes");
     }
     expect_balanced(lit.ledger);
   }
 }
 
-// The sky by parallel passes (what a mesh of many patches gets): its quadrature over the default
-// 256 directions puts the open box's floor -0.89% off rho S F (test_lights.cpp,
-// Sky.FloorOfAnOpenBoxSeesTheSkyThroughItsOpening), inside these tests' 3%.
+TEST(Glass, TwoTintedPanesOneAboveTheOtherMultiplyTheirColours) {
+  // The hemicube peels them in two layers.
+  expect_the_floor_behind_tinted_panes(dvec3(0.5, 1.0, 0.8), 1, 0.2);
+}
+
+TEST(Glass, SevenTintedPanesMultiplyTheirColoursLayerByLayer) {
+  // Seven layers; a cap of four would pass the last three as clear (c^4). A coarser mesh, for
+  // the rows' sky: every patch's hemicube peels all seven.
+  expect_the_floor_behind_tinted_panes(dvec3(0.8, 0.9, 0.95), 6, 0.5);
+}
+
 TEST(Glass, TheSkysPassesSeeThroughAClearLidAsIfItWereNotThere) {
   const double expected = 0.5 * rad::test::parallel_opposed_rectangles(1, 1, 1);
   const Lit open = solve_under_the_sky(box_under_the_sky(-1.0), SkyMethod::Passes);
@@ -177,35 +170,6 @@ TEST(Glass, TheSkysPassesSeeThroughAClearLidAsIfItWereNotThere) {
   // The same directions and points: a clear pane passes exactly all of each.
   EXPECT_NEAR(clear.floor_mean.x / open.floor_mean.x, 1.0, 1e-12);
   expect_balanced(clear.ledger);
-}
-
-TEST(Glass, TheSkysPassesThroughAHalfClearLidGiveItsClosedForm) {
-  // As AHalfClearLidPassesHalfTheSkyAndReflectsTheFloorsLightBack:
-  //   B = rho t S F / (1 - rho rho_lid F^2).
-  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
-  const double expected = 0.5 * 0.5 * f / (1.0 - 0.5 * 0.5 * f * f);
-  const Lit half = solve_under_the_sky(box_under_the_sky(0.5), SkyMethod::Passes);
-  EXPECT_NEAR(half.floor_mean.x / expected, 1.0, 0.03);
-  expect_balanced(half.ledger);
-}
-
-TEST(Glass, TheSkysPassesMultiplyTheColoursOfTwoPanes) {
-  // As TwoTintedPanesOneAboveTheOtherMultiplyTheirColours: rho S F c^2 per channel.
-  const dvec3 colour(0.5, 1.0, 0.8);
-  rad::Scene scene;
-  const auto black = rad::test::add_material(scene, "black", dvec3(0.0));
-  const auto floor = rad::test::add_material(scene, "floor", dvec3(0.5));
-  const auto tinted = add_glass(scene, 1.0, colour);
-  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
-                            {black, black, black, black, floor, tinted});
-  rad::test::add_square_z(scene, 0.9, false, tinted);
-  const double f = rad::test::parallel_opposed_rectangles(1, 1, 1);
-  const Lit lit = solve_under_the_sky(scene, SkyMethod::Passes);
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_NEAR(lit.floor_mean[c] / (0.5 * f * colour[c] * colour[c]), 1.0, 0.03)
-        << "channel " << c;
-  }
-  expect_balanced(lit.ledger);
 }
 
 TEST(Glass, AClearPaneInAFurnaceLeavesEveryWallAtEOverOneMinusRho) {
