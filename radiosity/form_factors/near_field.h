@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -24,9 +25,12 @@ class NearFieldCorrection final : public FormFactorSource {
   // Receivers whose centroid is nearer than `reach` times the sum of the shooting patch's and the
   // receiving element's longest edges count as near. The mesh and `inner` must outlive this.
   // `progress` is told how far the search for coincident faces has got (coincident_faces.h).
+  // The rows of a batch are corrected on `threads` threads at once (0: one per hardware thread);
+  // the rows do not depend on it.
   static constexpr double kDefaultReach = 1.5;
   NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner,
-                      double reach = kDefaultReach, const SetupProgress& progress = {});
+                      double reach = kDefaultReach, const SetupProgress& progress = {},
+                      int threads = 0);
   ~NearFieldCorrection() override;
 
   // The exact near field does not depend on the row's precision; the rest of the row is the
@@ -54,14 +58,26 @@ class NearFieldCorrection final : public FormFactorSource {
   // 250k-triangle atrium's hemicubes 2.2 times their time, and the row's sum is kept either way.
   static constexpr double kClusterReach = 1.0;
 
+  // What a share of a batch's rows works in while it corrects them, one per share, so that the
+  // shares write nothing in common but their own rows and their own shooters' known pairs.
+  struct Scratch {
+    std::vector<Known> new_pairs;   // the pairs computed for the row being corrected
+    std::vector<std::size_t> near;  // positions in the row of its near receivers
+    std::uint64_t exact_pairs = 0;  // pairs computed in the batch
+  };
+
   void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
                        std::span<const double> importance) override;
-  void correct(std::uint32_t shooter, FormFactorRow& row);
-  double near_factor(std::uint32_t shooter, std::uint32_t receiver, double measured);
-  // The pair's factors: known_[shooter]'s, or computed and added to new_pairs_.
-  Known exact(std::uint32_t shooter, std::uint32_t receiver);
-  // F(shooter -> receiver), area to area, unoccluded; `to` is the receiver's triangle.
-  double exact_factor(std::uint32_t shooter, const Triangle& to, std::uint32_t receiver);
+  // Makes the trees of the batch's gathered shooting patches that do not have one yet.
+  void make_trees(std::span<const std::uint32_t> shooters);
+  void correct(std::uint32_t shooter, FormFactorRow& row, Scratch& scratch);
+  double near_factor(std::uint32_t shooter, std::uint32_t receiver, double measured,
+                     Scratch& scratch) const;
+  // The pair's factors: known_[shooter]'s, or computed and added to scratch.new_pairs.
+  Known exact(std::uint32_t shooter, std::uint32_t receiver, Scratch& scratch) const;
+  // F(shooter -> receiver), area to area, unoccluded; `to` is the receiver's triangle. A gathered
+  // patch's tree must have been made (make_trees).
+  double exact_factor(std::uint32_t shooter, const Triangle& to, std::uint32_t receiver) const;
 
   const ElementMesh& mesh_;
   FormFactorSource& inner_;
@@ -73,11 +89,12 @@ class NearFieldCorrection final : public FormFactorSource {
   // Per shooter, the exact factors found so far, by receiving side (a gathered patch has
   // thousands).
   std::vector<std::vector<Known>> known_;
-  std::vector<Known> new_pairs_;  // scratch: those of the row being corrected
-  // Per gathered patch, its elements' clusters, made at its first near receiver.
+  // Per gathered patch, its elements' clusters, made at its first batch as a shooter.
   std::vector<std::unique_ptr<GatheredPatchTree>> trees_;
   std::uint64_t exact_pairs_ = 0;
-  std::vector<std::size_t> near_;  // scratch: positions in the row of the near receivers
+  unsigned thread_count_ = 1;
+  std::vector<Scratch> scratch_;         // per share, kept so that its buffers are too
+  std::vector<std::uint32_t> distinct_;  // scratch: the batch's shooters, sorted
 };
 
 }  // namespace rad

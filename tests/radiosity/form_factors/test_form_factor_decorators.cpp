@@ -1,4 +1,7 @@
 // The exact area-to-area triangle form factor, the near-field correction and the row cache.
+#include <span>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "radiosity/form_factors/element_form_factor.h"
@@ -194,6 +197,108 @@ TEST(NearFieldCorrection, ReplacesNearFactorsAndKeepsTheRowSum) {
   const std::uint64_t pairs = corrected.exact_pairs_computed();
   corrected.compute_row(shooter, row);
   EXPECT_EQ(corrected.exact_pairs_computed(), pairs);
+}
+
+// The inside of a box whose faces are grids of small two-sided triangles, gathered into patches,
+// with a two-sided plate of them across its middle: every shooter, fronts and backs, has near
+// receivers, and the front and the back of a gathered patch share its tree.
+rad::ElementMesh two_sided_gathered_box() {
+  rad::Scene scene;
+  const auto material = rad::test::add_material(scene, "two-sided", dvec3(0.5));
+  scene.materials[material].double_sided = true;
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0), {material}, 3);
+  rad::test::add_grid_quad(scene, {0.1, 0.1, 0.5}, {0.9, 0.1, 0.5}, {0.9, 0.9, 0.5},
+                           {0.1, 0.9, 0.5}, material, 3);
+  rad::MeshingOptions options;
+  options.max_edge = 0.5;
+  options.patch_edge_ratio = 2.0;
+  return rad::mesh_scene(scene, options);
+}
+
+// A stand-in for a hemicube: every side but the shooter's own patch's, each with a share that
+// depends on the pair alone and rows that sum to 0.8.
+class EverySide final : public rad::test::CountingSource {
+ public:
+  explicit EverySide(const rad::ElementMesh& mesh) : CountingSource("every side"), mesh_(mesh) {}
+
+ private:
+  void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
+    const std::uint32_t patch = mesh_.shooter_patch(shooter);
+    double total = 0.0;
+    for (std::uint32_t j = 0; j < mesh_.side_count(); ++j) {
+      if (mesh_.element_patch[mesh_.side_element(j)] == patch) continue;
+      row.receivers.push_back(j);
+      row.factors.push_back(1.0 + (shooter * 7 + j) % 5);
+      total += row.factors.back();
+    }
+    for (double& f : row.factors) f *= 0.8 / total;
+  }
+  const rad::ElementMesh& mesh_;
+};
+
+void expect_same_rows(std::span<const rad::FormFactorRow> expected,
+                      std::span<const rad::FormFactorRow> rows) {
+  ASSERT_EQ(rows.size(), expected.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k].receivers, expected[k].receivers) << "row " << k;
+    EXPECT_EQ(rows[k].factors, expected[k].factors) << "row " << k;
+  }
+}
+
+// The rows of a batch are corrected on several threads at once, each with its own scratch; the
+// rows must be bit for bit those of one thread, and so must the count of exact pairs. Scratch
+// shared between the threads would mix one row's new pairs into another's.
+TEST(NearFieldCorrection, RowsAreTheSameOnAnyNumberOfThreads) {
+  const rad::ElementMesh mesh = two_sided_gathered_box();
+  ASSERT_TRUE(mesh.two_sided());
+  std::size_t gathered = 0;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) gathered += mesh.gathered(p);
+  ASSERT_GT(gathered, 6u);
+
+  // All the shooters in one batch, fronts and backs of the same patches among them.
+  std::vector<std::uint32_t> shooters(mesh.shooter_count());
+  for (std::uint32_t s = 0; s < shooters.size(); ++s) shooters[s] = s;
+  EverySide source(mesh);
+  rad::NearFieldCorrection one(mesh, source, rad::NearFieldCorrection::kDefaultReach, {}, 1);
+  std::vector<rad::FormFactorRow> expected(shooters.size());
+  one.compute_rows(shooters, expected);
+  ASSERT_GT(one.exact_pairs_computed(), 10 * shooters.size()) << "many near receivers a row";
+
+  for (int threads : {2, 8}) {
+    rad::NearFieldCorrection many(mesh, source, rad::NearFieldCorrection::kDefaultReach, {},
+                                  threads);
+    std::vector<rad::FormFactorRow> rows(shooters.size());
+    many.compute_rows(shooters, rows);
+    expect_same_rows(expected, rows);
+    EXPECT_EQ(many.exact_pairs_computed(), one.exact_pairs_computed()) << threads << " threads";
+    // Again, from the pairs already known.
+    many.compute_rows(shooters, rows);
+    expect_same_rows(expected, rows);
+    EXPECT_EQ(many.exact_pairs_computed(), one.exact_pairs_computed()) << threads << " threads";
+  }
+}
+
+// A batch may name a shooter twice; its rows are then the same, and its pairs computed once.
+TEST(NearFieldCorrection, AShooterTwiceInABatchGetsTheSameRowTwice) {
+  const rad::ElementMesh mesh = two_sided_gathered_box();
+  EverySide source(mesh);
+  const std::uint32_t back = static_cast<std::uint32_t>(mesh.patch_count());
+  const std::uint32_t front = mesh.shooter_patch(back);
+  const std::uint32_t other = (front + 1) % static_cast<std::uint32_t>(mesh.patch_count());
+  const std::vector<std::uint32_t> shooters = {front, back, front, other, back};
+  rad::NearFieldCorrection alone(mesh, source, rad::NearFieldCorrection::kDefaultReach, {}, 1);
+  rad::FormFactorRow row;
+  for (std::uint32_t s : {front, back, other}) alone.compute_row(s, row);
+
+  rad::NearFieldCorrection near(mesh, source, rad::NearFieldCorrection::kDefaultReach, {}, 4);
+  std::vector<rad::FormFactorRow> rows(shooters.size());
+  near.compute_rows(shooters, rows);
+  EXPECT_EQ(near.exact_pairs_computed(), alone.exact_pairs_computed());
+  for (std::size_t k = 0; k < shooters.size(); ++k) {
+    alone.compute_row(shooters[k], row);
+    EXPECT_EQ(rows[k].receivers, row.receivers) << "row " << k;
+    EXPECT_EQ(rows[k].factors, row.factors) << "row " << k;
+  }
 }
 
 // Every query but the rows reaches the decorators' inner source unchanged, stacked either way:
