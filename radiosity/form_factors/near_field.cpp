@@ -47,38 +47,40 @@ void NearFieldCorrection::do_compute_rows(std::span<const std::uint32_t> shooter
                                           std::span<FormFactorRow> rows,
                                           std::span<const double> importance) {
   inner_.compute_rows(shooters, rows, importance);
-  // A row's correction reads the mesh and what is known of its own shooter, and writes its row
-  // and its shooter's known pairs: rows of different shooters can be corrected at once. They are
-  // dealt out in turn (row k to share k mod n), so that the costly ones (gathered patches, with
-  // thousands of near receivers) spread over the threads; each row is the same whatever n.
-  // Two rows of one shooter would both add to its known pairs. No caller asks for that (a
-  // solver's batch takes each shooter off its queue once), but the interface does not forbid it:
-  // such a batch is corrected on this thread alone, row after row.
-  std::size_t shares = std::min<std::size_t>(thread_count_, shooters.size());
-  if (shares > 1) {
-    distinct_.assign(shooters.begin(), shooters.end());
-    std::sort(distinct_.begin(), distinct_.end());
-    if (std::adjacent_find(distinct_.begin(), distinct_.end()) != distinct_.end()) shares = 1;
-  }
-  // The front and the back of a gathered patch share its tree, and may be in one batch: made
-  // first, so that the shares only read it.
+  // Most of the time goes to the exact factors of the near pairs not yet known, and a large
+  // scene's hemicube batches hold a single row: those pairs, not the rows, are shared out among
+  // the threads. Each pair's factor is arithmetic of its own, and what depends on several (the
+  // row sums, the far receivers' scale, the kept pairs' order) is done here before and after, in
+  // the rows' order, so the rows are the same bit for bit whatever the number of threads.
   make_trees(shooters);
-  if (scratch_.size() < shares) scratch_.resize(shares);
-  run_shares(static_cast<unsigned>(shares), [&](unsigned share) {
-    for (std::size_t k = share; k < shooters.size(); k += shares) {
-      correct(shooters[k], rows[k], scratch_[share]);
+  near_.resize(std::max(near_.size(), shooters.size()));
+  pending_.clear();
+  for (std::size_t k = 0; k < shooters.size(); ++k) find_near(shooters[k], k, rows[k], near_[k]);
+
+  // Dealt out in turn, so that each share gets pairs of every row; the threads are started only
+  // for enough pairs to pay for them.
+  constexpr std::size_t kPairsPerShare = 16;
+  const auto shares = static_cast<unsigned>(std::clamp<std::size_t>(
+      pending_.size() / kPairsPerShare, 1, static_cast<std::size_t>(thread_count_)));
+  if (found_.size() < shares) found_.resize(shares);
+  run_shares(shares, [&](unsigned share) {
+    for (std::size_t i = share; i < pending_.size(); i += shares) {
+      const auto [k, position] = pending_[i];
+      FormFactorRow& row = rows[k];
+      const Known pair = exact(shooters[k], row.receivers[position]);
+      row.factors[position] = near_factor(pair, row.receivers[position], row.factors[position]);
+      found_[share].push_back({shooters[k], pair});
     }
   });
-  for (Scratch& scratch : scratch_) {
-    exact_pairs_ += scratch.exact_pairs;
-    scratch.exact_pairs = 0;
-  }
+  keep_found();
+  for (std::size_t k = 0; k < shooters.size(); ++k) scale_far(rows[k], near_[k]);
 }
 
 void NearFieldCorrection::make_trees(std::span<const std::uint32_t> shooters) {
   // Made at a gathered patch's first shot rather than at its first near receiver: its reach is
   // its whole extent, so it all but always has near receivers, and its tree is made once either
-  // way.
+  // way. The front and the back of a patch share it and may be in one batch; the threads only
+  // read it.
   for (const std::uint32_t shooter : shooters) {
     const std::uint32_t patch = mesh_.shooter_patch(shooter);
     if (mesh_.gathered(patch) && !trees_[patch]) {
@@ -87,15 +89,16 @@ void NearFieldCorrection::make_trees(std::span<const std::uint32_t> shooters) {
   }
 }
 
-void NearFieldCorrection::correct(std::uint32_t shooter, FormFactorRow& row, Scratch& scratch) {
+void NearFieldCorrection::find_near(std::uint32_t shooter, std::size_t k, FormFactorRow& row,
+                                    RowNear& near) {
   // What the source saw of a sealed element went through a crack at its contact with the
   // surface pressed against it; the light stops at that surface.
   std::size_t kept = 0;
-  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-    if (coincident_.sealed[row.receivers[k]]) continue;
-    row.receivers[kept] = row.receivers[k];
-    if (!row.tint.empty()) row.tint[kept] = row.tint[k];
-    row.factors[kept++] = row.factors[k];
+  for (std::size_t j = 0; j < row.receivers.size(); ++j) {
+    if (coincident_.sealed[row.receivers[j]]) continue;
+    row.receivers[kept] = row.receivers[j];
+    if (!row.tint.empty()) row.tint[kept] = row.tint[j];
+    row.factors[kept++] = row.factors[j];
   }
   row.receivers.resize(kept);
   row.factors.resize(kept);
@@ -104,61 +107,89 @@ void NearFieldCorrection::correct(std::uint32_t shooter, FormFactorRow& row, Scr
   // The source's row sum is what it measured of light leaving the shooter that lands anywhere;
   // near receivers get their exact share of it and the far ones share the rest as measured.
   // Receivers are sides, shooters a patch's front or back (element_mesh.h); nearness is the
-  // elements' and the patch's.
+  // elements' and the patch's. A pair already known gets its factor here; the others wait for
+  // the threads.
   const std::uint32_t patch = mesh_.shooter_patch(shooter);
   const glm::dvec3 centre = mesh_.patch_centroid[patch];
-  double total = 0.0, near_measured = 0.0, near_exact = 0.0;
-  scratch.near.clear();
-  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-    const std::uint32_t receiver = mesh_.side_element(row.receivers[k]);
-    total += row.factors[k];
+  near.total = near.measured = 0.0;
+  near.positions.clear();
+  for (std::size_t j = 0; j < row.receivers.size(); ++j) {
+    const std::uint32_t receiver = mesh_.side_element(row.receivers[j]);
+    near.total += row.factors[j];
     const double reach = reach_ * (patch_longest_edge_[patch] + longest_edge_[receiver]);
     const glm::dvec3 offset = mesh_.centroid[receiver] - centre;
     if (glm::dot(offset, offset) < reach * reach) {
-      near_measured += row.factors[k];
-      row.factors[k] = near_factor(shooter, row.receivers[k], row.factors[k], scratch);
-      near_exact += row.factors[k];
-      scratch.near.push_back(k);
-    }
-  }
-  if (!scratch.new_pairs.empty()) {
-    std::vector<Known>& known = known_[shooter];
-    const std::size_t old_size = known.size();
-    known.insert(known.end(), scratch.new_pairs.begin(), scratch.new_pairs.end());
-    scratch.new_pairs.clear();
-    auto by_receiver = [](const Known& a, const Known& b) { return a.receiver < b.receiver; };
-    std::sort(known.begin() + static_cast<std::ptrdiff_t>(old_size), known.end(), by_receiver);
-    std::inplace_merge(known.begin(), known.begin() + static_cast<std::ptrdiff_t>(old_size),
-                       known.end(), by_receiver);
-  }
-  const double far_measured = total - near_measured;
-  if (scratch.near.empty() || far_measured <= 0.0) return;
-  const double far_scale = std::max(0.0, total - near_exact) / far_measured;
-  std::size_t next_near = 0;
-  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-    if (next_near < scratch.near.size() && scratch.near[next_near] == k) {
-      ++next_near;
-    } else {
-      row.factors[k] *= far_scale;
+      near.measured += row.factors[j];
+      near.positions.push_back(j);
+      if (const Known* pair = known(shooter, row.receivers[j])) {
+        row.factors[j] = near_factor(*pair, row.receivers[j], row.factors[j]);
+      } else {
+        pending_.push_back({k, j});
+      }
     }
   }
 }
 
-double NearFieldCorrection::near_factor(std::uint32_t shooter, std::uint32_t receiver,
-                                        double measured, Scratch& scratch) const {
+void NearFieldCorrection::keep_found() {
+  // By shooter, then receiver. A shooter twice in one batch had its pairs computed twice, to the
+  // same values: they are kept, and counted, once.
+  all_found_.clear();
+  for (std::vector<FoundPair>& found : found_) {
+    all_found_.insert(all_found_.end(), found.begin(), found.end());
+    found.clear();
+  }
+  auto before = [](const FoundPair& a, const FoundPair& b) {
+    return a.shooter != b.shooter ? a.shooter < b.shooter : a.pair.receiver < b.pair.receiver;
+  };
+  auto same = [](const FoundPair& a, const FoundPair& b) {
+    return a.shooter == b.shooter && a.pair.receiver == b.pair.receiver;
+  };
+  std::sort(all_found_.begin(), all_found_.end(), before);
+  all_found_.erase(std::unique(all_found_.begin(), all_found_.end(), same), all_found_.end());
+  exact_pairs_ += all_found_.size();
+  auto by_receiver = [](const Known& a, const Known& b) { return a.receiver < b.receiver; };
+  for (std::size_t first = 0, last = 0; first < all_found_.size(); first = last) {
+    std::vector<Known>& known = known_[all_found_[first].shooter];
+    const auto old_size = static_cast<std::ptrdiff_t>(known.size());
+    for (last = first;
+         last < all_found_.size() && all_found_[last].shooter == all_found_[first].shooter;
+         ++last) {
+      known.push_back(all_found_[last].pair);
+    }
+    std::inplace_merge(known.begin(), known.begin() + old_size, known.end(), by_receiver);
+  }
+}
+
+void NearFieldCorrection::scale_far(FormFactorRow& row, const RowNear& near) const {
+  double near_exact = 0.0;
+  for (const std::size_t j : near.positions) near_exact += row.factors[j];
+  const double far_measured = near.total - near.measured;
+  if (near.positions.empty() || far_measured <= 0.0) return;
+  const double far_scale = std::max(0.0, near.total - near_exact) / far_measured;
+  std::size_t next_near = 0;
+  for (std::size_t j = 0; j < row.receivers.size(); ++j) {
+    if (next_near < near.positions.size() && near.positions[next_near] == j) {
+      ++next_near;
+    } else {
+      row.factors[j] *= far_scale;
+    }
+  }
+}
+
+double NearFieldCorrection::near_factor(const Known& pair, std::uint32_t receiver,
+                                        double measured) const {
   // The exact factor knows nothing of what lies between; the hemicube does. Its measure over
   // what it would have measured with nothing in the way (the point-to-area factor from its eye)
   // is the part of the receiver it saw: a receiver partly hidden, or sharing its pixels with a
   // coplanar face over it, gets that part of its exact factor. A receiver seen nearly whole gets
   // all of it, so that aliasing does not cost unoccluded pairs their reciprocity.
-  const Known known = exact(shooter, receiver, scratch);
-  if (known.from_point > kResolvedPixels * traits_.pixel_factor) {
-    const double seen = measured / known.from_point;
-    return seen >= kSeenWhole ? known.exact : known.exact * seen;
+  if (pair.from_point > kResolvedPixels * traits_.pixel_factor) {
+    const double seen = measured / pair.from_point;
+    return seen >= kSeenWhole ? pair.exact : pair.exact * seen;
   }
   // Too small in the hemicube for its measure to say: all of its factor, but what it shares
   // with a face over or under it only half, the other face getting the other half.
-  return coincident_.own_share[receiver] * known.exact;
+  return coincident_.own_share[receiver] * pair.exact;
 }
 
 namespace {
@@ -214,13 +245,17 @@ double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& 
   return weighted / mesh_.patch_area[patch];
 }
 
-NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter, std::uint32_t receiver,
-                                                      Scratch& scratch) const {
-  const std::vector<Known>& known = known_[shooter];
+const NearFieldCorrection::Known* NearFieldCorrection::known(std::uint32_t shooter,
+                                                             std::uint32_t receiver) const {
+  const std::vector<Known>& pairs = known_[shooter];
   const auto found =
-      std::lower_bound(known.begin(), known.end(), receiver,
+      std::lower_bound(pairs.begin(), pairs.end(), receiver,
                        [](const Known& pair, std::uint32_t id) { return pair.receiver < id; });
-  if (found != known.end() && found->receiver == receiver) return *found;
+  return found != pairs.end() && found->receiver == receiver ? &*found : nullptr;
+}
+
+NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter,
+                                                      std::uint32_t receiver) const {
   const Triangle to = mesh_.side_corners(receiver);
   const double factor = exact_factor(shooter, to, receiver);
   // From the hemicube's eye (less its hair of lift), over the part of the receiver above the
@@ -228,9 +263,7 @@ NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter, std
   const double from_point = point_to_facing_triangle(
       mesh_.patch_centroid[mesh_.shooter_patch(shooter)], mesh_.shooter_normal(shooter), to,
       mesh_.centroid[mesh_.side_element(receiver)], mesh_.side_normal(receiver));
-  scratch.new_pairs.push_back({receiver, factor, from_point});
-  ++scratch.exact_pairs;
-  return scratch.new_pairs.back();
+  return {receiver, factor, from_point};
 }
 
 }  // namespace rad

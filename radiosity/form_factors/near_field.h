@@ -25,8 +25,8 @@ class NearFieldCorrection final : public FormFactorSource {
   // Receivers whose centroid is nearer than `reach` times the sum of the shooting patch's and the
   // receiving element's longest edges count as near. The mesh and `inner` must outlive this.
   // `progress` is told how far the search for coincident faces has got (coincident_faces.h).
-  // The rows of a batch are corrected on `threads` threads at once (0: one per hardware thread);
-  // the rows do not depend on it.
+  // The exact factors of a batch's near pairs are computed on `threads` threads at once (0: one
+  // per hardware thread); the rows do not depend on it.
   static constexpr double kDefaultReach = 1.5;
   NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner,
                       double reach = kDefaultReach, const SetupProgress& progress = {},
@@ -58,23 +58,38 @@ class NearFieldCorrection final : public FormFactorSource {
   // 250k-triangle atrium's hemicubes 2.2 times their time, and the row's sum is kept either way.
   static constexpr double kClusterReach = 1.0;
 
-  // What a share of a batch's rows works in while it corrects them, one per share, so that the
-  // shares write nothing in common but their own rows and their own shooters' known pairs.
-  struct Scratch {
-    std::vector<Known> new_pairs;   // the pairs computed for the row being corrected
-    std::vector<std::size_t> near;  // positions in the row of its near receivers
-    std::uint64_t exact_pairs = 0;  // pairs computed in the batch
+  // A row of the batch between the steps of its correction.
+  struct RowNear {
+    double total = 0.0;                  // the source's row sum
+    double measured = 0.0;               // its part on the near receivers
+    std::vector<std::size_t> positions;  // theirs in the row, ascending
+  };
+  // A near receiver whose pair is not yet known: row `row`'s receiver at `position`.
+  struct Pending {
+    std::size_t row;
+    std::size_t position;
+  };
+  struct FoundPair {
+    std::uint32_t shooter;
+    Known pair;
   };
 
   void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
                        std::span<const double> importance) override;
   // Makes the trees of the batch's gathered shooting patches that do not have one yet.
   void make_trees(std::span<const std::uint32_t> shooters);
-  void correct(std::uint32_t shooter, FormFactorRow& row, Scratch& scratch);
-  double near_factor(std::uint32_t shooter, std::uint32_t receiver, double measured,
-                     Scratch& scratch) const;
-  // The pair's factors: known_[shooter]'s, or computed and added to scratch.new_pairs.
-  Known exact(std::uint32_t shooter, std::uint32_t receiver, Scratch& scratch) const;
+  // Drops the sealed receivers of row k, finds its near ones and sums it; gives the near pairs
+  // already known their factor and adds the others to pending_.
+  void find_near(std::uint32_t shooter, std::size_t k, FormFactorRow& row, RowNear& near);
+  // Adds the pairs in found_ to known_, and counts them.
+  void keep_found();
+  // Scales the far receivers so that the row keeps the source's sum.
+  void scale_far(FormFactorRow& row, const RowNear& near) const;
+  double near_factor(const Known& pair, std::uint32_t receiver, double measured) const;
+  // The pair in known_[shooter], or null.
+  const Known* known(std::uint32_t shooter, std::uint32_t receiver) const;
+  // The pair's factors, computed.
+  Known exact(std::uint32_t shooter, std::uint32_t receiver) const;
   // F(shooter -> receiver), area to area, unoccluded; `to` is the receiver's triangle. A gathered
   // patch's tree must have been made (make_trees).
   double exact_factor(std::uint32_t shooter, const Triangle& to, std::uint32_t receiver) const;
@@ -93,8 +108,12 @@ class NearFieldCorrection final : public FormFactorSource {
   std::vector<std::unique_ptr<GatheredPatchTree>> trees_;
   std::uint64_t exact_pairs_ = 0;
   unsigned thread_count_ = 1;
-  std::vector<Scratch> scratch_;         // per share, kept so that its buffers are too
-  std::vector<std::uint32_t> distinct_;  // scratch: the batch's shooters, sorted
+  // Scratch for compute_rows, kept so that its buffers are too: per row of the batch, its near
+  // receivers; the pairs to compute; per share, the pairs it computed; all of them, in order.
+  std::vector<RowNear> near_;
+  std::vector<Pending> pending_;
+  std::vector<std::vector<FoundPair>> found_;
+  std::vector<FoundPair> all_found_;
 };
 
 }  // namespace rad

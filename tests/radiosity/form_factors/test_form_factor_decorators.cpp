@@ -245,9 +245,10 @@ void expect_same_rows(std::span<const rad::FormFactorRow> expected,
   }
 }
 
-// The rows of a batch are corrected on several threads at once, each with its own scratch; the
-// rows must be bit for bit those of one thread, and so must the count of exact pairs. Scratch
-// shared between the threads would mix one row's new pairs into another's.
+// The near pairs of a batch are computed on several threads at once, each keeping what it found
+// apart; the rows must be bit for bit those of one thread, and so must the count of exact pairs,
+// in a batch of many rows as in a batch of one (a large scene's hemicube batches). Pairs found
+// by one thread put in with another's would be out of order, or lost.
 TEST(NearFieldCorrection, RowsAreTheSameOnAnyNumberOfThreads) {
   const rad::ElementMesh mesh = two_sided_gathered_box();
   ASSERT_TRUE(mesh.two_sided());
@@ -276,6 +277,11 @@ TEST(NearFieldCorrection, RowsAreTheSameOnAnyNumberOfThreads) {
     expect_same_rows(expected, rows);
     EXPECT_EQ(many.exact_pairs_computed(), one.exact_pairs_computed()) << threads << " threads";
   }
+  rad::NearFieldCorrection row_by_row(mesh, source, rad::NearFieldCorrection::kDefaultReach, {}, 8);
+  std::vector<rad::FormFactorRow> rows(shooters.size());
+  for (std::size_t k = 0; k < shooters.size(); ++k) row_by_row.compute_row(shooters[k], rows[k]);
+  expect_same_rows(expected, rows);
+  EXPECT_EQ(row_by_row.exact_pairs_computed(), one.exact_pairs_computed());
 }
 
 // A batch may name a shooter twice; its rows are then the same, and its pairs computed once.
