@@ -20,9 +20,18 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// How long a solve may take to get somewhere: a minute, and four under ThreadSanitizer, which
+// slows this code (the hemicube's culling above all) by 5 to 10 times, so that the largest mesh
+// here (8,192 patches under a sky) took 53 s alone and over 60 s beside other tests.
+#if defined(__SANITIZE_THREAD__)
+constexpr std::chrono::seconds kPatience = 240s;
+#else
+constexpr std::chrono::seconds kPatience = 60s;
+#endif
+
 std::shared_ptr<const rad::app::SolverSnapshot> wait_for(const rad::app::SolverWorker& worker,
                                                          rad::app::WorkerState state,
-                                                         std::chrono::seconds timeout = 60s) {
+                                                         std::chrono::seconds timeout = kPatience) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     auto snapshot = worker.latest();
@@ -33,9 +42,9 @@ std::shared_ptr<const rad::app::SolverSnapshot> wait_for(const rad::app::SolverW
 
 // The first snapshot for which `done` holds, or the last one at the timeout.
 template <typename Predicate>
-std::shared_ptr<const rad::app::SolverSnapshot> wait_until(const rad::app::SolverWorker& worker,
-                                                           Predicate done,
-                                                           std::chrono::seconds timeout = 60s) {
+std::shared_ptr<const rad::app::SolverSnapshot> wait_until(
+    const rad::app::SolverWorker& worker, Predicate done,
+    std::chrono::seconds timeout = kPatience) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     auto snapshot = worker.latest();
@@ -62,7 +71,7 @@ TEST(SolverWorker, ConvergesAndPublishesConsistentSnapshots) {
   worker.open(RADIOSITY_ASSETS_DIR "/cornell_box.gltf");
   std::uint64_t last_generation = 0;
   std::shared_ptr<const rad::app::SolverSnapshot> snapshot;
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  const auto deadline = std::chrono::steady_clock::now() + kPatience;
   do {
     snapshot = worker.latest();
     ASSERT_GE(snapshot->generation, last_generation) << "snapshots only move forward";
@@ -131,7 +140,7 @@ TEST(SolverWorker, MaterialEditReSolvesFromCachedFormFactors) {
   // Material 0 is the white of the walls: make it darker.
   worker.set_material(0, glm::dvec3(0.3), glm::dvec3(0.0));
   std::shared_ptr<const rad::app::SolverSnapshot> second;
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  const auto deadline = std::chrono::steady_clock::now() + kPatience;
   do {
     second = worker.latest();
     std::this_thread::sleep_for(2ms);
@@ -179,7 +188,7 @@ void check_sky_on_a_lone_floor(const rad::app::SolverSettings& settings) {
 
   worker.set_sky(glm::dvec3(2.0, 1.0, 0.0));
   std::shared_ptr<const rad::app::SolverSnapshot> second;
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  const auto deadline = std::chrono::steady_clock::now() + kPatience;
   do {
     second = worker.latest();
     std::this_thread::sleep_for(2ms);
