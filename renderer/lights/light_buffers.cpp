@@ -32,7 +32,10 @@ glm::dvec3 perpendicular(glm::dvec3 v) {
 }  // namespace
 
 LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& options)
-    : mesh_(mesh), options_(options), program_({"hemicube.vert", "hemicube.frag"}) {
+    : mesh_(mesh),
+      options_(options),
+      program_({"hemicube.vert", "hemicube.frag"}),
+      depth_program_({"depth.vert", "depth.frag"}) {
   const int parallel = checked_resolution(options.parallel_resolution, "parallel view");
   glm::dvec3 low(INFINITY), high(-INFINITY);
   for (const glm::dvec3& p : mesh.vertex_position) {
@@ -66,6 +69,7 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
   view_projection_location_ = program_.uniform("view_projection");
   horizon_location_ = program_.uniform("horizon");
   first_triangle_location_ = program_.uniform("first_triangle");
+  depth_view_projection_location_ = depth_program_.uniform("view_projection");
 }
 
 LightBuffers::~LightBuffers() = default;
@@ -89,10 +93,15 @@ void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size,
   glEnable(GL_SCISSOR_TEST);
   glViewport(x, y, size, size);
   glScissor(x, y, size, size);
-  program_.use();
-  glUniformMatrix4fv(view_projection_location_, 1, GL_FALSE, &clip_from_mesh[0][0]);
-  glUniform4f(horizon_location_, 0.0f, 0.0f, 0.0f, 1.0f);  // clips nothing (and is off)
-  glUniform1ui(first_triangle_location_, 0);
+  if (items) {
+    program_.use();
+    glUniformMatrix4fv(view_projection_location_, 1, GL_FALSE, &clip_from_mesh[0][0]);
+    glUniform4f(horizon_location_, 0.0f, 0.0f, 0.0f, 1.0f);  // clips nothing (and is off)
+    glUniform1ui(first_triangle_location_, 0);
+  } else {
+    depth_program_.use();
+    glUniformMatrix4fv(depth_view_projection_location_, 1, GL_FALSE, &clip_from_mesh[0][0]);
+  }
   glBindVertexArray(geometry_->vertex_array());
   glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);

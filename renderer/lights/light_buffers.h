@@ -81,6 +81,8 @@ class LightBuffers {
   const ElementMesh& mesh_;
   LightBufferOptions options_;
   ShaderProgram program_;
+  ShaderProgram depth_program_;  // for passes of depths alone
+  GLint depth_view_projection_location_ = -1;
   glm::dvec3 origin_{0.0};
   glm::dvec3 low_{0.0}, high_{0.0};   // the mesh's bounds, relative to origin_
   std::vector<std::uint32_t> items_;  // read back: element id + 1, or 0
