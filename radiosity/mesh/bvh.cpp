@@ -109,6 +109,13 @@ class Builder {
 
 }  // namespace
 
+double ray_reach(const ElementMesh& mesh) {
+  if (mesh.vertex_count() == 0) return 1.0;
+  Box bounds;
+  for (const glm::dvec3& p : mesh.vertex_position) bounds.grow(p);
+  return 2.0 * bounds.diagonal() + 1.0;
+}
+
 Bvh::Bvh(const ElementMesh& mesh, std::uint32_t leaf_size) {
   const auto count = static_cast<std::uint32_t>(mesh.element_count());
   if (count == 0) return;

@@ -20,6 +20,11 @@ namespace rad {
 
 inline constexpr std::uint32_t no_element = std::numeric_limits<std::uint32_t>::max();
 
+// A length that takes a segment along a unit direction from any point within the mesh's bounds
+// out of them (a ray "to the sky" or "from a distant light"): twice the bounds' diagonal, plus
+// one; 1 for a mesh without vertices.
+double ray_reach(const ElementMesh& mesh);
+
 struct Hit {
   std::uint32_t element = no_element;
   double t = 0.0;             // the hit point is origin + t * direction

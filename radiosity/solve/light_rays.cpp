@@ -57,12 +57,7 @@ LightRays::LightRays(const ElementMesh& mesh, const LightRayOptions& options)
   }
   pieces_ = pieces_of(options.levels);
   threads_ = thread_count(options.threads);
-  glm::dvec3 low(INFINITY), high(-INFINITY);
-  for (const glm::dvec3& p : mesh.vertex_position) {
-    low = glm::min(low, p);
-    high = glm::max(high, p);
-  }
-  reach_ = mesh.vertex_count() ? 2.0 * glm::length(high - low) + 1.0 : 1.0;
+  reach_ = ray_reach(mesh);
 }
 
 glm::dvec3 LightRays::visibility(glm::dvec3 from, glm::dvec3 to, std::uint32_t receiver) const {

@@ -12,15 +12,9 @@
 #include <algorithm>
 
 #include "renderer/hemicube/hemicube.h"
+#include "renderer/hemicube/item_buffer.h"
 
 namespace rad::gl {
-
-namespace {
-
-// Set in a glass item where the pixel shows a pane's back (shaders/hemicube_glass.frag).
-constexpr std::uint32_t kBackSide = 0x80000000u;
-
-}  // namespace
 
 struct Hemicube::Glass {
   // Glass seen through a building (two windows of two faces each) is four layers deep.
@@ -221,9 +215,10 @@ void Hemicube::accumulate_through_glass(int slot, int slots, const HemicubeLayou
       for (int layer = 0; layer < glass.layers; ++layer) {
         const std::uint32_t item = glass.items[layer][row_start + x];
         if (item == 0) break;
-        // A pane's front receives its diffuse part, and so does the back of a two-sided one.
-        const std::uint32_t pane = glass.drawn[(item & ~kBackSide) - 1];
-        const std::uint32_t side = mesh_.side_of(pane, (item & kBackSide) != 0);
+        // A pane's front receives its diffuse part, and so does the back of a two-sided one
+        // (shaders/hemicube_glass.frag sets the opaque pass's back-face bit for a pane's back).
+        const std::uint32_t pane = glass.drawn[(item & ~kBackFaceBit) - 1];
+        const std::uint32_t side = mesh_.side_of(pane, (item & kBackFaceBit) != 0);
         if (side != ElementMesh::kNoBack) credit(side, deltas[x], weight);
         weight *= mesh_.transmittance[pane];
       }

@@ -82,8 +82,8 @@ void LightBuffers::clear() {
 void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size, bool items) {
   // State set and restored inside each pass.
   glBindFramebuffer(GL_FRAMEBUFFER, target_->framebuffer());
-  // A pass for its depths alone writes no items: with colour writes off the rasteriser can skip
-  // the fragment shader and write depth straight from its early test.
+  // A pass for its depths alone draws with depth_program_, whose fragment shader writes nothing;
+  // colour writes are off too, so the items attachment is left as cleared, not undefined.
   if (!items) glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_DEPTH_TEST);

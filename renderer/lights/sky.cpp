@@ -91,13 +91,7 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
     panes_ = std::make_unique<LightBuffers>(mesh, buffer_options);
     buffer_options.drawn = DrawnElements::opaque;
     bvh_ = std::make_unique<Bvh>(mesh);
-    // Far enough along w to leave the mesh's bounds from any point inside them.
-    glm::dvec3 low(INFINITY), high(-INFINITY);
-    for (const glm::dvec3& p : mesh.vertex_position) {
-      low = glm::min(low, p);
-      high = glm::max(high, p);
-    }
-    reach_ = 2.0 * glm::length(high - low) + 1.0;
+    reach_ = ray_reach(mesh);
     // The opaque map has already said that nothing opaque is in the way: the rays count the
     // panes alone, so the opaque elements pass all.
     pane_filter_ = mesh.transmittance;
@@ -171,10 +165,11 @@ void SkyPasses::render_one(glm::dvec3 w) {
       const int y = std::clamp(static_cast<int>((q.y - low.y) * pixels_per_unit), 0, m - 1);
       const glm::dvec2 centre = low + (glm::dvec2(x, y) + 0.5) / pixels_per_unit;
       const double own = q.z + glm::dot(slope, centre - glm::dvec2(q));
-      // Where the map shows nothing (its clear depth, 0) the point sees the sky, even when
-      // its plane, extended steeply to the pixel's centre, leaves the map's depth range.
       const std::size_t pixel = static_cast<std::size_t>(y) * m + x;
-      const auto in_front = [&](float depth) {  // of the point, in a map
+      // Whether a map shows something in front of the point. Where it shows nothing (its clear
+      // depth, 0) the point sees the sky, even when its plane, extended steeply to the pixel's
+      // centre, leaves the map's depth range.
+      const auto in_front = [&](float depth) {
         return depth != 0.0f && own > view.depth_low + (1.0 - depth) * view.depth_span + margin;
       };
       if (in_front(depths[pixel])) continue;
