@@ -1,11 +1,11 @@
 #version 450 core
 // One layer of the surfaces that let light through (glass), peeled front to back (Everitt's
 // depth peeling): of the fragments in front of the nearest opaque surface and behind the layer
-// before, the nearest wins. Writes the fragment's position in the shot's glass list, + 1, with
+// before, the nearest wins. Writes the pane's element id + 1 (hemicube.vert's triangle_item), with
 // kBackSide set where it shows its back (which passes light, and receives only on a two-sided
 // pane).
 
-uniform uint first_triangle;  // this draw's start in the batch's glass list
+flat in uint triangle_item;
 uniform bool first_layer;     // no layer in front to peel
 layout(binding = 0) uniform sampler2D opaque_depth;
 layout(binding = 1) uniform sampler2D nearer_depth;  // the layer before's
@@ -18,6 +18,5 @@ void main() {
   const ivec2 pixel = ivec2(gl_FragCoord.xy);
   if (gl_FragCoord.z <= texelFetch(opaque_depth, pixel, 0).r) discard;
   if (!first_layer && gl_FragCoord.z >= texelFetch(nearer_depth, pixel, 0).r) discard;
-  const uint item = first_triangle + uint(gl_PrimitiveID) + 1u;
-  item_out = gl_FrontFacing ? item : item | kBackSide;
+  item_out = gl_FrontFacing ? triangle_item : triangle_item | kBackSide;
 }

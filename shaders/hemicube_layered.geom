@@ -7,6 +7,8 @@ layout(triangles, invocations = 5) in;
 layout(triangle_strip, max_vertices = 3) out;
 
 in vec3 mesh_position[];
+in uint vertex_item[];  // the last corner's is the triangle's (item_buffer.h's ItemVertices)
+flat out uint triangle_item;
 
 uniform mat4 face_view_projection[5];  // reversed Z, no far plane
 uniform vec4 horizon;                  // the shooter's plane
@@ -28,7 +30,7 @@ void main() {
     gl_Position = face_view_projection[gl_InvocationID] * vec4(p, 1.0);
     gl_ClipDistance[0] = dot(horizon.xyz, p) + horizon.w;
     gl_ViewportIndex = gl_InvocationID;
-    gl_PrimitiveID = gl_PrimitiveIDIn;  // hemicube.frag writes it + 1 as the item
+    triangle_item = vertex_item[2];
     EmitVertex();
   }
   EndPrimitive();

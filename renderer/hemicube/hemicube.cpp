@@ -139,17 +139,18 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options)
   const int atlas_width = layout.width() * static_cast<int>(batch_);
   items_.resize(static_cast<std::size_t>(atlas_width) * layout.height());
 
-  geometry_ = std::make_unique<ItemGeometry>(vertex_positions_, std::span<const std::uint32_t>());
+  ItemVertices vertices = item_vertices(vertex_positions_, mesh.element_vertices);
+  geometry_ = std::make_unique<ItemGeometry>(vertices, std::span<const std::uint32_t>());
   target_ = std::make_unique<ItemBuffer>(atlas_width, layout.height(), "hemicube");
   view_projection_location_ =
       program_.uniform(options.single_draw ? "face_view_projection" : "view_projection");
   horizon_location_ = program_.uniform("horizon");
-  first_triangle_location_ = program_.uniform("first_triangle");
   if (options.single_draw) {
     glCreateBuffers(1, &face_masks_);
     face_mask_scratch_.assign(count, 0);
   }
-  if (!mesh.transmittance.empty()) make_glass(atlas_width, layout.height());
+  if (!mesh.transmittance.empty()) make_glass(vertices, atlas_width, layout.height());
+  item_corners_ = std::move(vertices.corners);
 }
 
 Hemicube::~Hemicube() {
@@ -297,7 +298,6 @@ void Hemicube::render_culled(const HemicubeLayout& layout, int slot, const glm::
     const auto viewport = layout.viewport(f);
     glViewport(column + viewport[0], viewport[1], viewport[2], viewport[3]);
     glScissor(column, face.first_row, layout.width(), face.rows);
-    glUniform1ui(first_triangle_location_, static_cast<GLuint>(first_triangle));
     glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * triangles), GL_UNSIGNED_INT,
                    reinterpret_cast<const void*>(3 * first_triangle * sizeof(std::uint32_t)));
     first_triangle += triangles;
@@ -309,7 +309,6 @@ void Hemicube::accumulate(int slot, int slots, const HemicubeLayout& layout, For
   const std::size_t width = layout.width();
   const std::size_t column_width = layouts_.front().width();
   const std::size_t stride = column_width * slots;
-  const std::vector<std::uint32_t>& drawn = drawn_elements_[slot];
   seen_elements_.clear();
   for (std::size_t y = 0; y < static_cast<std::size_t>(layout.height()); ++y) {
     const std::uint32_t* items = &items_[y * stride + slot * column_width];
@@ -319,7 +318,7 @@ void Hemicube::accumulate(int slot, int slots, const HemicubeLayout& layout, For
       if (item == 0 || deltas[x] == 0.0) continue;
       // The side seen: the element's front, or the back of a two-sided one (element_mesh.h).
       const std::uint32_t side =
-          mesh_.side_of(drawn[(item & ~kBackFaceBit) - 1], (item & kBackFaceBit) != 0);
+          mesh_.side_of((item & ~kBackFaceBit) - 1, (item & kBackFaceBit) != 0);
       if (side == ElementMesh::kNoBack) {
         row.blocked += deltas[x];
         continue;

@@ -137,7 +137,7 @@ class Hemicube final : public FormFactorSource {
     void operator()(Glass* glass) const;
   };
   std::unique_ptr<Glass, GlassDeleter> glass_;
-  void make_glass(int atlas_width, int atlas_height);
+  void make_glass(const ItemVertices& vertices, int atlas_width, int atlas_height);
   // After cull(): moves the slot's transmissive elements from its draw lists to the glass's,
   // and keeps the slot's view for the layers.
   void split_glass(int slot, const glm::dmat3& frame, glm::dvec3 eye, double near);
@@ -176,11 +176,13 @@ class Hemicube final : public FormFactorSource {
   double box_margin_ = 0.0;
   double cull_seconds_ = 0.0;
   HemicubePhaseSeconds phases_;
-  // Per slot of the batch: the elements drawn into each face, the faces one after another
-  // (an item-buffer value k + 1 is the k-th of these), and where each face's run ends.
+  // Per slot of the batch: the elements drawn into each face, the faces one after another, and
+  // where each face's run ends.
   std::vector<std::vector<std::uint32_t>> drawn_elements_;
   std::vector<std::array<std::size_t, 5>> face_ends_;
-  std::vector<std::uint32_t> drawn_indices_;  // scratch: the vertex indices of one slot
+  // Per element: its corners in geometry_, its own vertex (which carries its item) last.
+  std::vector<std::array<std::uint32_t, 3>> item_corners_;
+  std::vector<std::uint32_t> drawn_indices_;  // scratch: the item corners of one slot
   std::size_t drawn_triangles_ = 0;
   std::vector<std::uint32_t> items_;          // the read-back atlas (shaders/hemicube.frag)
   std::vector<double> factor_by_element_;     // scratch, per side, all zero between shots
@@ -193,7 +195,6 @@ class Hemicube final : public FormFactorSource {
   std::unique_ptr<ItemBuffer> target_;  // the batch's hemicubes side by side
   GLint view_projection_location_ = -1;
   GLint horizon_location_ = -1;
-  GLint first_triangle_location_ = -1;
   GLuint face_masks_ = 0;                        // single_draw: the shader's per-triangle faces
   std::vector<std::uint32_t> face_masks_list_;   // single_draw: one mask per drawn element
   std::vector<std::uint8_t> face_mask_scratch_;  // per element, zero between shots

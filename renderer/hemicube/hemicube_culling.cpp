@@ -76,7 +76,7 @@ void Hemicube::cull(const glm::dmat3& frame, glm::dvec3 eye, int slot) {
   const std::vector<std::uint32_t>& elements = drawn_elements_[slot];
   drawn_indices_.clear();
   for (std::uint32_t element : elements) {
-    const auto& corners = mesh_.element_vertices[element];
+    const auto& corners = item_corners_[element];
     drawn_indices_.insert(drawn_indices_.end(), corners.begin(), corners.end());
   }
   drawn_triangles_ = elements.size();
@@ -220,7 +220,7 @@ void Hemicube::merge_faces(int slot) {
   for (std::uint32_t element : elements) {
     face_masks_list_.push_back(face_mask_scratch_[element]);
     face_mask_scratch_[element] = 0;
-    const auto& corners = mesh_.element_vertices[element];
+    const auto& corners = item_corners_[element];
     drawn_indices_.insert(drawn_indices_.end(), corners.begin(), corners.end());
   }
 }

@@ -20,14 +20,13 @@ struct Hemicube::Glass {
   // Glass seen through a building (two windows of two faces each) is four layers deep.
   static constexpr int kMaxLayers = 8;
 
-  Glass(std::span<const glm::vec3> positions, int width, int height)
+  Glass(const ItemVertices& vertices, int width, int height)
       : program({"hemicube.vert", "hemicube_glass.frag"}),
-        geometry(positions, std::span<const std::uint32_t>()),
+        geometry(vertices, std::span<const std::uint32_t>()),
         targets{std::make_unique<ItemBuffer>(width, height, "hemicube glass"),
                 std::make_unique<ItemBuffer>(width, height, "hemicube glass")} {
     view_projection_location = program.uniform("view_projection");
     horizon_location = program.uniform("horizon");
-    first_triangle_location = program.uniform("first_triangle");
     first_layer_location = program.uniform("first_layer");
     glCreateQueries(GL_ANY_SAMPLES_PASSED, 1, &any_samples);
   }
@@ -47,7 +46,6 @@ struct Hemicube::Glass {
   std::array<std::unique_ptr<ItemBuffer>, 2> targets;  // layer k draws into k % 2
   GLint view_projection_location = -1;
   GLint horizon_location = -1;
-  GLint first_triangle_location = -1;
   GLint first_layer_location = -1;
   GLuint any_samples = 0;  // whether a layer shows any pane
 
@@ -56,8 +54,8 @@ struct Hemicube::Glass {
   std::vector<View> views;
   std::vector<std::vector<std::uint32_t>> elements;
   std::vector<std::array<std::size_t, 5>> face_ends;
-  // The batch's panes, every slot's lists one after another (a glass item k + 1 is the k-th),
-  // the slots' starts in it, and their vertex indices.
+  // The batch's panes, every slot's lists one after another, the slots' starts in it, and their
+  // vertex indices (item corners).
   std::vector<std::uint32_t> drawn;
   std::vector<std::size_t> slot_starts;
   std::vector<std::uint32_t> indices;
@@ -71,8 +69,8 @@ void Hemicube::GlassDeleter::operator()(Glass* glass) const {
   delete glass;
 }
 
-void Hemicube::make_glass(int atlas_width, int atlas_height) {
-  glass_.reset(new Glass(vertex_positions_, atlas_width, atlas_height));
+void Hemicube::make_glass(const ItemVertices& vertices, int atlas_width, int atlas_height) {
+  glass_.reset(new Glass(vertices, atlas_width, atlas_height));
   glass_->views.resize(batch_);
   glass_->elements.resize(batch_);
   glass_->face_ends.resize(batch_);
@@ -102,7 +100,7 @@ void Hemicube::split_glass(int slot, const glm::dmat3& frame, glm::dvec3 eye, do
   elements.resize(kept);
   drawn_indices_.clear();
   for (std::uint32_t element : elements) {
-    const auto& corners = mesh_.element_vertices[element];
+    const auto& corners = item_corners_[element];
     drawn_indices_.insert(drawn_indices_.end(), corners.begin(), corners.end());
   }
 }
@@ -123,7 +121,7 @@ void Hemicube::render_glass_layers(int slots) {
   if (glass.drawn.empty()) return;
   glass.indices.clear();
   for (std::uint32_t element : glass.drawn) {
-    const auto& corners = mesh_.element_vertices[element];
+    const auto& corners = item_corners_[element];
     glass.indices.insert(glass.indices.end(), corners.begin(), corners.end());
   }
   glNamedBufferData(glass.geometry.index_buffer(), glass.indices.size() * sizeof(std::uint32_t),
@@ -166,7 +164,6 @@ void Hemicube::render_glass_layers(int slots) {
         const int column = slot * column_width;
         glViewport(column + viewport[0], viewport[1], viewport[2], viewport[3]);
         glScissor(column, face.first_row, layout.width(), face.rows);
-        glUniform1ui(glass.first_triangle_location, static_cast<GLuint>(start + first));
         glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * triangles), GL_UNSIGNED_INT,
                        reinterpret_cast<const void*>(3 * (start + first) * sizeof(std::uint32_t)));
         first += triangles;
@@ -195,7 +192,6 @@ void Hemicube::accumulate_through_glass(int slot, int slots, const HemicubeLayou
   const std::size_t width = layout.width();
   const std::size_t column_width = layouts_.front().width();
   const std::size_t stride = column_width * slots;
-  const std::vector<std::uint32_t>& drawn = drawn_elements_[slot];
   std::vector<glm::dvec3>& tint_by_element = glass_->tint_by_element;
   seen_elements_.clear();
   // Each side's factor as seen (its geometric share of the hemisphere) and as weighted.
@@ -217,7 +213,7 @@ void Hemicube::accumulate_through_glass(int slot, int slots, const HemicubeLayou
         if (item == 0) break;
         // A pane's front receives its diffuse part, and so does the back of a two-sided one
         // (shaders/hemicube_glass.frag sets the opaque pass's back-face bit for a pane's back).
-        const std::uint32_t pane = glass.drawn[(item & ~kBackFaceBit) - 1];
+        const std::uint32_t pane = (item & ~kBackFaceBit) - 1;
         const std::uint32_t side = mesh_.side_of(pane, (item & kBackFaceBit) != 0);
         if (side != ElementMesh::kNoBack) credit(side, deltas[x], weight);
         weight *= mesh_.transmittance[pane];
@@ -228,7 +224,7 @@ void Hemicube::accumulate_through_glass(int slot, int slots, const HemicubeLayou
         continue;
       }
       const std::uint32_t side =
-          mesh_.side_of(drawn[(item & ~kBackFaceBit) - 1], (item & kBackFaceBit) != 0);
+          mesh_.side_of((item & ~kBackFaceBit) - 1, (item & kBackFaceBit) != 0);
       if (side == ElementMesh::kNoBack) {
         row.blocked += deltas[x];
       } else if (weight != glm::dvec3(0.0)) {

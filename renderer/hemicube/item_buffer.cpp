@@ -7,11 +7,37 @@
 
 namespace rad::gl {
 
-ItemGeometry::ItemGeometry(std::span<const glm::vec3> positions,
-                           std::span<const std::uint32_t> indices) {
+ItemVertices item_vertices(std::span<const glm::vec3> welded,
+                           std::span<const std::array<std::uint32_t, 3>> elements) {
+  ItemVertices vertices;
+  vertices.positions.assign(welded.begin(), welded.end());
+  vertices.items.assign(welded.size(), 0);
+  vertices.corners.resize(elements.size());
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const std::array<std::uint32_t, 3>& corners = elements[e];
+    int own = 0;
+    while (own < 3 && vertices.items[corners[own]] != 0) ++own;
+    std::uint32_t vertex = 0;
+    if (own < 3) {
+      vertex = corners[own];
+    } else {
+      own = 0;
+      vertex = static_cast<std::uint32_t>(vertices.positions.size());
+      vertices.positions.push_back(welded[corners[0]]);
+      vertices.items.push_back(0);
+    }
+    vertices.items[vertex] = static_cast<std::uint32_t>(e + 1);
+    vertices.corners[e] = {corners[(own + 1) % 3], corners[(own + 2) % 3], vertex};
+  }
+  return vertices;
+}
+
+ItemGeometry::ItemGeometry(const ItemVertices& vertices, std::span<const std::uint32_t> indices) {
+  const std::size_t count = std::max<std::size_t>(1, vertices.positions.size());
   glCreateBuffers(1, &positions_);
-  glNamedBufferStorage(positions_, std::max<std::size_t>(1, positions.size()) * sizeof(glm::vec3),
-                       positions.data(), 0);
+  glNamedBufferStorage(positions_, count * sizeof(glm::vec3), vertices.positions.data(), 0);
+  glCreateBuffers(1, &items_);
+  glNamedBufferStorage(items_, count * sizeof(std::uint32_t), vertices.items.data(), 0);
   glCreateBuffers(1, &indices_);
   if (!indices.empty()) {
     glNamedBufferStorage(indices_, indices.size() * sizeof(std::uint32_t), indices.data(), 0);
@@ -22,12 +48,16 @@ ItemGeometry::ItemGeometry(std::span<const glm::vec3> positions,
   glEnableVertexArrayAttrib(vertex_array_, 0);
   glVertexArrayAttribFormat(vertex_array_, 0, 3, GL_FLOAT, GL_FALSE, 0);
   glVertexArrayAttribBinding(vertex_array_, 0, 0);
+  glVertexArrayVertexBuffer(vertex_array_, 1, items_, 0, sizeof(std::uint32_t));
+  glEnableVertexArrayAttrib(vertex_array_, 1);
+  glVertexArrayAttribIFormat(vertex_array_, 1, 1, GL_UNSIGNED_INT, 0);
+  glVertexArrayAttribBinding(vertex_array_, 1, 1);
 }
 
 ItemGeometry::~ItemGeometry() {
   glDeleteVertexArrays(1, &vertex_array_);
-  const GLuint buffers[] = {positions_, indices_};
-  glDeleteBuffers(2, buffers);
+  const GLuint buffers[] = {positions_, items_, indices_};
+  glDeleteBuffers(3, buffers);
 }
 
 ItemBuffer::ItemBuffer(int width, int height, std::string_view user)

@@ -46,12 +46,23 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
   low_ = mesh.vertex_count() ? low - origin_ : glm::dvec3(0.0);
   high_ = mesh.vertex_count() ? high - origin_ : glm::dvec3(0.0);
 
-  std::vector<glm::vec3> positions(mesh.vertex_count());
-  for (std::size_t v = 0; v < positions.size(); ++v) {
-    positions[v] = glm::vec3(mesh.vertex_position[v] - origin_);
+  std::vector<glm::vec3> welded(mesh.vertex_count());
+  for (std::size_t v = 0; v < welded.size(); ++v) {
+    welded[v] = glm::vec3(mesh.vertex_position[v] - origin_);
   }
-  // With every element drawn, element e is triangle e of the draw, so an item value is the
-  // element id + 1.
+  if (options.items && options.drawn != DrawnElements::all) {
+    throw std::logic_error(
+        "light buffers: items are element ids only where every element is drawn");
+  }
+  // Passes of depths alone draw the welded corners (fewer vertices to shade); item passes the
+  // corners that end with each element's own vertex.
+  ItemVertices vertices;
+  if (options.items) {
+    vertices = item_vertices(welded, mesh.element_vertices);
+  } else {
+    vertices.items.assign(welded.size(), 0);
+    vertices.positions = std::move(welded);
+  }
   std::vector<std::uint32_t> indices;
   indices.reserve(3 * mesh.element_count());
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
@@ -61,18 +72,28 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
     if (drawn) indices.insert(indices.end(), corners.begin(), corners.end());
   }
   index_count_ = static_cast<GLsizei>(indices.size());
-  geometry_ = std::make_unique<ItemGeometry>(positions, indices);
+  geometry_ = std::make_unique<ItemGeometry>(vertices, indices);
+  if (options.items) {
+    indices.clear();
+    for (const auto& corners : vertices.corners) {
+      indices.insert(indices.end(), corners.begin(), corners.end());
+    }
+    glCreateBuffers(1, &item_indices_);
+    glNamedBufferStorage(item_indices_, std::max<std::size_t>(1, indices.size()) * sizeof(GLuint),
+                         indices.data(), 0);
+  }
 
   atlas_width_ = parallel;
   atlas_height_ = parallel;
   target_ = std::make_unique<ItemBuffer>(atlas_width_, atlas_height_, "light buffers");
   view_projection_location_ = program_.uniform("view_projection");
   horizon_location_ = program_.uniform("horizon");
-  first_triangle_location_ = program_.uniform("first_triangle");
   depth_view_projection_location_ = depth_program_.uniform("view_projection");
 }
 
-LightBuffers::~LightBuffers() = default;
+LightBuffers::~LightBuffers() {
+  if (item_indices_ != 0) glDeleteBuffers(1, &item_indices_);
+}
 
 void LightBuffers::clear() {
   target_->bind_and_clear();
@@ -97,12 +118,13 @@ void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size,
     program_.use();
     glUniformMatrix4fv(view_projection_location_, 1, GL_FALSE, &clip_from_mesh[0][0]);
     glUniform4f(horizon_location_, 0.0f, 0.0f, 0.0f, 1.0f);  // clips nothing (and is off)
-    glUniform1ui(first_triangle_location_, 0);
   } else {
     depth_program_.use();
     glUniformMatrix4fv(depth_view_projection_location_, 1, GL_FALSE, &clip_from_mesh[0][0]);
   }
-  glBindVertexArray(geometry_->vertex_array());
+  const GLuint vertex_array = geometry_->vertex_array();
+  glVertexArrayElementBuffer(vertex_array, items ? item_indices_ : geometry_->index_buffer());
+  glBindVertexArray(vertex_array);
   glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
   glUseProgram(0);
@@ -129,9 +151,8 @@ void LightBuffers::read_back(int width, int height, bool with_items, bool with_d
 }
 
 ParallelView LightBuffers::render_parallel(glm::dvec3 direction, bool items, bool depths) {
-  if (items && options_.drawn != DrawnElements::all) {
-    throw std::logic_error(
-        "light buffers: items are element ids only where every element is drawn");
+  if (items && !options_.items) {
+    throw std::logic_error("light buffers: item passes were not asked for (LightBufferOptions)");
   }
   const int m = options_.parallel_resolution;
   ParallelView view;

@@ -34,6 +34,9 @@ enum class DrawnElements { all, opaque, transmissive };
 struct LightBufferOptions {
   int parallel_resolution = 1024;  // M: a view along a direction sees the scene in M x M pixels
   DrawnElements drawn = DrawnElements::all;
+  // Whether item passes will be asked for (every element drawn): they need each element's item
+  // corners (item_buffer.h), which passes of depths alone do without.
+  bool items = false;
 };
 
 // An orthographic view along a direction, square, a little wider than the mesh's bounds across
@@ -64,7 +67,8 @@ class LightBuffers {
   // Renders the elements orthographically along unit `direction` into M x M pixels and reads back
   // their items (items()) or their depths (depths()), row-major from the bottom left. One pass:
   // parallel_passes() counts them. The view depends on the direction and the mesh alone, not on
-  // the elements drawn. Items only where every element is drawn (std::logic_error otherwise).
+  // the elements drawn. Items only where the options asked for them (std::logic_error
+  // otherwise).
   ParallelView render_parallel(glm::dvec3 direction, bool items, bool depths);
   std::span<const std::uint32_t> items() const { return items_; }
   std::span<const float> depths() const { return depths_; }
@@ -91,12 +95,13 @@ class LightBuffers {
   int atlas_width_ = 0, atlas_height_ = 0;
   std::uint64_t parallel_passes_ = 0;
 
-  // Every element drawn: element e is triangle e, item e + 1.
+  // The elements drawn, by their welded corners (depth passes); with every element drawn also
+  // item_indices_, by their item corners (item_buffer.h), for item passes.
   std::unique_ptr<ItemGeometry> geometry_;
+  GLuint item_indices_ = 0;
   std::unique_ptr<ItemBuffer> target_;
   GLint view_projection_location_ = -1;
   GLint horizon_location_ = -1;
-  GLint first_triangle_location_ = -1;
 };
 
 // The irradiance (program units, radiosity/solve/lights.h) every side receives directly from

@@ -66,6 +66,7 @@ std::vector<double> pass_fractions(const rad::ElementMesh& mesh,
 
 std::vector<double> counted_fractions(const rad::ElementMesh& mesh, int directions) {
   rad::gl::LightBufferOptions options;
+  options.items = true;
   rad::gl::LightBuffers buffers(mesh, options);
   std::vector<dvec3> flux(mesh.element_count(), dvec3(0.0));
   std::vector<double> weight(mesh.element_count(), 0.0);

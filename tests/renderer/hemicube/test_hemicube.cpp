@@ -181,6 +181,44 @@ TEST_F(HemicubeTest, NothingLeaksOutOfAClosedBox) {
   EXPECT_EQ(hemicube.rows_computed(), mesh.element_count());
 }
 
+TEST(ItemVertices, EveryElementEndsWithAVertexOfItsOwnThatCarriesItsItem) {
+  // The item shaders write the provoking (last) vertex's item: each element's must be its own,
+  // at one of its own corners, with its front unchanged.
+  rad::Scene scene;
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0, 0.7, 1.3),
+                            {add_material(scene, "wall", dvec3(0.5))});
+  const auto mesh = mesh_with_edge(scene, 0.2);
+  std::vector<glm::vec3> welded;
+  for (const dvec3& p : mesh.vertex_position) welded.emplace_back(p);
+  const rad::gl::ItemVertices vertices = rad::gl::item_vertices(welded, mesh.element_vertices);
+  ASSERT_EQ(vertices.corners.size(), mesh.element_count());
+  ASSERT_EQ(vertices.items.size(), vertices.positions.size());
+  // The welded vertices first, unchanged, so that the mesh's own indices still draw depths.
+  ASSERT_GE(vertices.positions.size(), welded.size());
+  for (std::size_t v = 0; v < welded.size(); ++v) ASSERT_EQ(vertices.positions[v], welded[v]);
+  std::size_t copies = 0;
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    const auto& own = vertices.corners[e];
+    ASSERT_EQ(vertices.items[own[2]], e + 1) << "element " << e;
+    // The same corners in the same turn (the same front), whichever comes last.
+    const auto& corners = mesh.element_vertices[e];
+    int turn = 0;
+    while (turn < 3 && vertices.positions[own[2]] != welded[corners[turn]]) ++turn;
+    ASSERT_LT(turn, 3) << "element " << e;
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(vertices.positions[own[k]], welded[corners[(turn + 1 + k) % 3]]) << "element " << e;
+    }
+    if (own[2] >= welded.size()) ++copies;
+  }
+  // A copy only where all three corners were taken. Each element needs a vertex of its own, so
+  // at least elements - welded copies; taking corners greedily in element order stays close.
+  EXPECT_EQ(vertices.positions.size(), welded.size() + copies);
+  // (Here 366 copies for 896 elements on 534 vertices; a million-triangle model takes 496,093
+  // where 495,917 is the least.)
+  EXPECT_GE(copies, mesh.element_count() - welded.size());
+  EXPECT_LE(copies, mesh.element_count() - welded.size() + mesh.element_count() / 100);
+}
+
 TEST_F(HemicubeTest, BacksBlockLightButReceiveNone) {
   rad::Scene scene;
   const auto floor = add_material(scene, "floor", dvec3(0.5));
