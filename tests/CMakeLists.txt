@@ -112,6 +112,8 @@ radiosity_test(test_bake_framing LABEL cli SOURCES app/cli/test_bake_framing.cpp
   LIBS radiosity_output nlohmann_json::nlohmann_json NEEDS radiosity-bake)
 radiosity_test(test_worker_solve LABEL gl SOURCES app/worker/test_worker_solve.cpp
   LIBS radiosity_worker)
+radiosity_test(test_driver_lock LABEL unit SOURCES app/worker/test_driver_lock.cpp
+  LIBS radiosity_worker)
 radiosity_test(test_worker_command_sequence LABEL gl
   SOURCES app/worker/test_worker_command_sequence.cpp LIBS radiosity_worker)
 radiosity_test(test_viewer_screenshot LABEL cli SOURCES app/viewer/test_viewer_screenshot.cpp

@@ -3,15 +3,17 @@
 // own context (seen in the viewer: the worker's hemicubes against the window's frames, about one
 // run in six; never with the calls serialised). So the viewer, and only the viewer, serialises
 // its two threads' GL work with this lock: the window holds it for each frame, the worker for
-// each batch of form-factor rows (DriverLockedRows below) and around each other piece of GL work
-// (building and dropping the hemicube, the lights' passes). The library below knows nothing of
-// it. It is switched on only for software rasterisers: with a GPU driver hold() locks nothing.
+// each batch of hemicubes (DriverLockedRows below) and around each other piece of GL work
+// (building and dropping the hemicube, each of the sky's passes, but not their sampling). The
+// library below knows nothing of it. It is switched on only for software rasterisers: with a GPU
+// driver hold() locks nothing.
 
 #include <cstddef>
 #include <functional>
 #include <mutex>
 #include <span>
 #include <string_view>
+#include <utility>
 
 #include "radiosity/form_factors/form_factors.h"
 
@@ -21,15 +23,54 @@ class DriverLock {
  public:
   // Switches the lock on if `renderer` (GL_RENDERER) names a driver that needs it.
   static void configure_for(std::string_view renderer);
-  // Held until the returned lock goes out of scope; empty when the lock is off.
-  static std::unique_lock<std::mutex> hold();
+
+  // The lock held, until it goes out of scope; holds nothing when the lock is off.
+  class Held {
+   public:
+    Held() = default;
+    Held(Held&& other) noexcept : holding_(std::exchange(other.holding_, false)) {}
+    Held& operator=(Held&&) = delete;
+    Held(const Held&) = delete;
+    ~Held();
+
+   private:
+    friend class DriverLock;
+    explicit Held(bool holding) : holding_(holding) {}
+    bool holding_ = false;
+  };
+  // Waits for the lock in turn: whoever asked first gets it first. A plain mutex would let the
+  // worker, which lets go and asks again at once between its batches, take it back before the
+  // window's waiting frame wakes, and a frame could wait for several batches.
+  static Held hold();
+  // For the holder alone: lets whoever waits have the lock first, then takes it back in turn;
+  // nothing where no one waits or the lock is off. Between the draws of a long piece of GL work
+  // (a hemicube's faces), so that a frame of the window's waits for one draw, not for all.
+  static void yield();
 };
 
-// The worker's form factors: each batch of rows computed under the driver lock, so that a frame
-// of the window's waits at most for one batch of hemicubes, not for a whole solve or sky.
+// The hemicube's rows, each batch of them computed under the driver lock (put around the
+// hemicube alone: gl::HemicubeWrapper), so that a frame of the window's waits at most for one
+// batch of hemicubes, not for a whole solve or sky, nor for the CPU work on the rows.
 class DriverLockedRows final : public FormFactorSource {
  public:
   explicit DriverLockedRows(FormFactorSource& inner) : inner_(inner), traits_(inner.traits()) {}
+  FormFactorTraits traits() const override { return traits_; }
+
+ private:
+  void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
+                       std::span<const double> importance) override {
+    const auto lock = DriverLock::hold();
+    inner_.compute_rows(shooters, rows, importance);
+  }
+  FormFactorSource& inner_;
+  FormFactorTraits traits_;
+};
+
+// The worker's form factors as the solver and the sky ask for them: as given, or, while a hook
+// is set, one row at a time with the hook called before each.
+class HookedRows final : public FormFactorSource {
+ public:
+  explicit HookedRows(FormFactorSource& inner) : inner_(inner), traits_(inner.traits()) {}
   FormFactorTraits traits() const override { return traits_; }
 
   // Called before each row with the rows computed since it was set (empty: none, and rows go
@@ -44,7 +85,6 @@ class DriverLockedRows final : public FormFactorSource {
   void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
                        std::span<const double> importance) override {
     if (!between_batches_) {
-      const auto lock = DriverLock::hold();
       inner_.compute_rows(shooters, rows, importance);
       return;
     }
@@ -52,7 +92,6 @@ class DriverLockedRows final : public FormFactorSource {
     // llvmpipe (they draw some 200,000 triangles at once), too long to wait for a cancel.
     for (std::size_t k = 0; k < shooters.size(); ++k) {
       between_batches_(rows_done_);
-      const auto lock = DriverLock::hold();
       inner_.compute_rows(shooters.subspan(k, 1), rows.subspan(k, 1),
                           importance.empty() ? importance : importance.subspan(k, 1));
       ++rows_done_;

@@ -70,15 +70,22 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
   gl::HemicubeOptions hemicube;
   hemicube.resolution = settings.hemicube;
   hemicube.random_rotation = settings.rotate_hemicube;
+  hemicube.between_draws = [] { DriverLock::yield(); };
   {
     const auto lock = DriverLock::hold();
     // Its long part, the near field's search for coincident faces, reports and can be
     // cancelled; the Hemicube made before it is then dropped, still under the lock.
+    // The lock goes around the hemicube alone; the near field's exact factors, the receivers'
+    // and the cache take it only when they ask for a hemicube.
     solve->form_factors_ = std::make_unique<gl::HemicubeFormFactors>(
         *solve->geometry_, hemicube, FormFactorCache::kDefaultBudget,
-        [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); });
+        [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); },
+        ReceiverSideOptions{},
+        [](FormFactorSource& rows) -> std::unique_ptr<FormFactorSource> {
+          return std::make_unique<DriverLockedRows>(rows);
+        });
   }
-  solve->locked_rows_ = std::make_unique<DriverLockedRows>(*solve->form_factors_);
+  solve->rows_ = std::make_unique<HookedRows>(*solve->form_factors_);
   progress.begin("lights", 0.5);
   {
     const auto lock = DriverLock::hold();
@@ -91,7 +98,7 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
 
 Solve::~Solve() {
   solver_.reset();
-  locked_rows_.reset();
+  rows_.reset();
   const auto lock = DriverLock::hold();
   sky_passes_.reset();
   form_factors_.reset();
@@ -107,8 +114,11 @@ std::vector<glm::dvec3> Solve::sky_fractions_in_stages(const gl::SkyOptions& opt
   try {
     while (!sky->complete()) {
       progress.begin("sky", 0.6 + 0.3 * sky->done() / sky->total());
-      const auto lock = DriverLock::hold();
-      sky->render(kSkyPassesPerHold);
+      {
+        const auto lock = DriverLock::hold();  // its GL buffers go with the last pass
+        sky->draw_next();
+      }
+      sky->sample_drawn();  // no GL: the window may draw meanwhile
     }
   } catch (...) {
     const auto lock = DriverLock::hold();  // its GL buffers go under the lock
@@ -122,8 +132,9 @@ bool Solve::refine_sky() {
   if (!sky_passes_) return false;
   {
     const auto lock = DriverLock::hold();
-    sky_passes_->render(1);  // its GL buffers go with the last pass
+    sky_passes_->draw_next();  // its GL buffers go with the last pass
   }
+  sky_passes_->sample_drawn();
   if (!sky_passes_->complete()) return false;
   // The full sky replaces the coarse one in a single correction.
   std::vector<glm::dvec3> fractions = sky_passes_->fractions();
@@ -162,25 +173,27 @@ std::vector<glm::dvec3> Solve::irradiance_under(std::optional<glm::dvec3> sky,
     // renders hemicubes only for the rest.
     const double patches =
         static_cast<double>(std::max<std::size_t>(geometry_->shooter_count(), 1));
-    locked_rows_->set_between_batches(
+    rows_->set_between_batches(
         [&](std::size_t done) { progress.begin("sky", 0.6 + 0.3 * double(done) / patches); });
     try {
-      add_sky_irradiance(*geometry_, *sky, *locked_rows_, irradiance);
+      add_sky_irradiance(*geometry_, *sky, *rows_, irradiance);
     } catch (...) {
-      locked_rows_->set_between_batches({});
+      rows_->set_between_batches({});
       throw;
     }
-    locked_rows_->set_between_batches({});
+    rows_->set_between_batches({});
   } else {
     if (sky_fractions_.empty()) {
       // The passes are GL work outside the rows, each under the lock, as the lights' passes
       // are. The first picture comes from a coarser sky of kCoarseSkyDirections; refine_sky()
       // renders the full one while the solver shoots.
-      gl::SkyOptions coarse;
+      gl::SkyOptions full;
+      full.between_draws = [] { DriverLock::yield(); };  // a frame waits for one draw
+      gl::SkyOptions coarse = full;
       coarse.directions = kCoarseSkyDirections;
       sky_fractions_ = sky_fractions_in_stages(coarse, progress);
       const auto lock = DriverLock::hold();
-      sky_passes_ = std::make_unique<gl::SkyPasses>(*geometry_);
+      sky_passes_ = std::make_unique<gl::SkyPasses>(*geometry_, full);
     }
     gl::add_sky_fractions(*sky, sky_fractions_, irradiance);
   }
@@ -212,8 +225,8 @@ void Solve::resurface(const SurfaceEdits& edits) {
 }
 
 void Solve::make_solver(std::vector<glm::dvec3> irradiance) {
-  auto solver = std::make_unique<ProgressiveSolver>(surfaced(), *locked_rows_, settings_.overshoot,
-                                                    irradiance);
+  auto solver =
+      std::make_unique<ProgressiveSolver>(surfaced(), *rows_, settings_.overshoot, irradiance);
   solver_ = std::move(solver);
   irradiance_ = std::move(irradiance);
   hemicubes_at_restart_ = hemicubes();

@@ -85,15 +85,15 @@ class Solve {
   void restart();
   // A sky by parallel passes starts from a coarser sky of kCoarseSkyDirections (about 1/8 of
   // the time) so that the first picture does not wait for the whole one; each call renders one
-  // more pass of the full sky, and the last gives the solver the difference in light
-  // (ProgressiveSolver::add_direct_irradiance). Returns whether the solver got new light.
+  // more pass of the full sky (its GL under the driver lock, its sampling outside it), and the last
+  // gives the solver the difference in light (ProgressiveSolver::add_direct_irradiance). Returns
+  // whether the solver got new light.
   bool refine_sky();
   // (passes done, passes in all) of the full sky while it is being rendered; (0, 0) otherwise.
   std::pair<int, int> sky_passes() const;
   // A spherical Fibonacci set of 32: +4.7% on the open box's floor where the full sky's 256
   // give -0.89% (BENCHMARKS.md, "The sky by parallel passes").
   static constexpr int kCoarseSkyDirections = 32;
-  static constexpr int kSkyPassesPerHold = 4;  // between checks for cancellation
 
   const std::shared_ptr<const Scene>& scene() const { return scene_; }
   const std::shared_ptr<const ElementMesh>& geometry() const { return geometry_; }
@@ -115,8 +115,8 @@ class Solve {
   void make_solver(std::vector<glm::dvec3> irradiance);
   std::vector<glm::dvec3> irradiance_under(std::optional<glm::dvec3> sky,
                                            const BuildProgress& progress);
-  // gl::sky_fractions with these options, its passes a few at a time under the driver lock,
-  // reporting and cancellable between them.
+  // gl::sky_fractions with these options, one pass at a time: each one drawn under the driver
+  // lock and sampled outside it, reporting and cancellable between them.
   std::vector<glm::dvec3> sky_fractions_in_stages(const gl::SkyOptions& options,
                                                   const BuildProgress& progress);
 
@@ -125,8 +125,8 @@ class Solve {
   std::unique_ptr<ElementMesh> surfaced_;        // null until the first edit after the build
   SolverSettings settings_;
   std::unique_ptr<gl::HemicubeFormFactors> form_factors_;
-  std::unique_ptr<DriverLockedRows> locked_rows_;  // what the solver and the sky ask for rows
-  std::vector<glm::dvec3> light_irradiance_;       // from the punctual lights, per element
+  std::unique_ptr<HookedRows> rows_;          // what the solver and the sky ask for rows
+  std::vector<glm::dvec3> light_irradiance_;  // from the punctual lights, per element
   // The part of each side's hemisphere that sees the sky, per channel (gl::sky_fractions: tinted
   // through glass), on a mesh of many patches: found once per solve at the first sky (then
   // refined), so a sky edit renders none.

@@ -200,6 +200,7 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
 
   PhaseClock clock(options_.measure_phases);
   for (int slot = 0; slot < slots; ++slot) {
+    if (slot > 0 && options_.between_draws) options_.between_draws();
     render(shooters[slot], layouts_[slot_level_[slot]], slot, clock);
     // Start rasterising this hemicube while the next one is culled and submitted.
     glFlush();
@@ -291,6 +292,7 @@ void Hemicube::render_culled(const HemicubeLayout& layout, int slot, const glm::
   for (int f = 0; f < 5; ++f) {
     const std::size_t triangles = face_ends_[slot][f] - first_triangle;
     if (triangles == 0) continue;
+    if (first_triangle > 0 && options_.between_draws) options_.between_draws();
     const HemicubeFace& face = layout.faces()[f];
     const glm::mat4 clip_from_mesh =
         face_view_projection(frame * face.forward, frame * face.up, eye, near);

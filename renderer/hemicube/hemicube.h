@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -59,6 +60,11 @@ struct HemicubeOptions {
   // read-back to tell them apart: for the benchmarks, which compare a hemicube with the bare
   // rasterising of its triangles. Off, nothing waits.
   bool measure_phases = false;
+  // Called between the draws of a batch (a face, or a shot with single_draw), none of whose GL
+  // state another context can touch: a caller that serialises GL work across threads may let
+  // another thread draw there (the viewer's driver lock), so that it never waits for a whole
+  // hemicube. Empty: nothing is called.
+  std::function<void()> between_draws;
   static constexpr int kSmallestAdaptiveResolution = 32;
 };
 

@@ -5,6 +5,8 @@
 // (radiosity/form_factors/form_factor_cache.h). The GL context must be current while it is used.
 
 #include <cstddef>
+#include <functional>
+#include <memory>
 
 #include "radiosity/form_factors/form_factor_cache.h"
 #include "radiosity/form_factors/near_field.h"
@@ -14,15 +16,24 @@
 
 namespace rad::gl {
 
+// Puts another source around the hemicube's own rows, the only part of the stack that draws: a
+// caller that must hold a lock around GL work (the viewer's worker) holds it there alone, and
+// the near field, the receivers' factors and the cache run outside it.
+using HemicubeWrapper =
+    std::function<std::unique_ptr<FormFactorSource>(FormFactorSource& hemicube)>;
+
 class HemicubeFormFactors final : public FormFactorSource {
  public:
   // `progress` follows the near field's set-up, the long part (coincident_faces.h).
   HemicubeFormFactors(const ElementMesh& mesh, const HemicubeOptions& options,
                       std::size_t cache_budget_bytes = FormFactorCache::kDefaultBudget,
                       const SetupProgress& progress = {},
-                      const ReceiverSideOptions& receiver_side = {})
+                      const ReceiverSideOptions& receiver_side = {},
+                      const HemicubeWrapper& wrap_hemicube = {})
       : hemicube_(mesh, options),
-        near_field_(mesh, hemicube_, NearFieldCorrection::kDefaultReach, progress),
+        wrapped_(wrap_hemicube ? wrap_hemicube(hemicube_) : nullptr),
+        near_field_(mesh, wrapped_ ? *wrapped_ : static_cast<FormFactorSource&>(hemicube_),
+                    NearFieldCorrection::kDefaultReach, progress),
         receiver_side_(mesh, near_field_, &near_field_.coincident_faces(), receiver_side),
         cache_(receiver_side_, mesh.shooter_count(), cache_budget_bytes) {}
 
@@ -41,6 +52,7 @@ class HemicubeFormFactors final : public FormFactorSource {
   }
 
   Hemicube hemicube_;
+  std::unique_ptr<FormFactorSource> wrapped_;  // around hemicube_; null for none
   NearFieldCorrection near_field_;
   ReceiverSideFormFactors receiver_side_;
   FormFactorCache cache_;

@@ -7,7 +7,9 @@
 // id (the back of a surface blocks but shows none), as in the hemicube. The caller owns the
 // context and any lock around its use.
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -37,6 +39,10 @@ struct LightBufferOptions {
   // Whether item passes will be asked for (every element drawn): they need each element's item
   // corners (item_buffer.h), which passes of depths alone do without.
   bool items = false;
+  // Called between the draws of a pass, which then draws its triangles kTrianglesPerDraw at a
+  // time (HemicubeOptions::between_draws has the why). Empty: one draw a pass.
+  std::function<void()> between_draws;
+  static constexpr std::size_t kTrianglesPerDraw = std::size_t{1} << 16;
 };
 
 // An orthographic view along a direction, square, a little wider than the mesh's bounds across
@@ -72,6 +78,9 @@ class LightBuffers {
   ParallelView render_parallel(glm::dvec3 direction, bool items, bool depths);
   std::span<const std::uint32_t> items() const { return items_; }
   std::span<const float> depths() const { return depths_; }
+  // Hands the last pass's depths to the caller in exchange for `other`, whose storage the next
+  // read-back reuses: a caller can keep one pass's depths while the next is drawn.
+  void swap_depths(std::vector<float>& other) { depths_.swap(other); }
   glm::dvec3 origin() const { return origin_; }
   int parallel_resolution() const { return options_.parallel_resolution; }
   std::uint64_t parallel_passes() const { return parallel_passes_; }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include <glm/gtc/quaternion.hpp>
@@ -69,6 +70,13 @@ std::vector<glm::dvec3> sky_directions(int count, std::uint64_t seed) {
   return directions;
 }
 
+struct SkyPasses::Maps {
+  glm::dvec3 w{0.0};  // the sky's light travels along -w
+  ParallelView view;
+  std::vector<float> depths;       // of the opaque elements
+  std::vector<float> pane_depths;  // of the panes; empty without glass
+};
+
 SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
     : mesh_(mesh), options_(options) {
   check(options.directions >= 1 && options.directions <= 65536,
@@ -84,6 +92,7 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
   }
   LightBufferOptions buffer_options;
   buffer_options.parallel_resolution = options.resolution;
+  buffer_options.between_draws = options.between_draws;
   bool glass = false;
   for (std::size_t e = 0; e < mesh.element_count() && !glass; ++e) glass = mesh.transmissive(e);
   if (glass) {
@@ -100,38 +109,58 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
     }
   }
   buffers_ = std::make_unique<LightBuffers>(mesh, buffer_options);
+  origin_ = buffers_->origin();
 }
 
 SkyPasses::~SkyPasses() = default;
 
 void SkyPasses::render(int passes) {
-  for (; passes > 0 && done_ < directions_.size(); --passes) render_one(directions_[done_++]);
-  if (done_ == directions_.size()) {  // their GL buffers are no longer needed
+  for (; passes > 0 && !complete(); --passes) {
+    draw_next();
+    sample_drawn();
+  }
+}
+
+void SkyPasses::draw_next() {
+  if (drawn_ > sampled_) throw std::logic_error("SkyPasses: a pass drawn is not yet sampled");
+  if (drawn_ == directions_.size()) return;
+  if (!drawn_maps_) drawn_maps_ = std::make_unique<Maps>();
+  Maps& maps = *drawn_maps_;
+  maps.w = directions_[drawn_++];
+  maps.view = buffers_->render_parallel(-maps.w, false, true);
+  buffers_->swap_depths(maps.depths);
+  // The panes' map is in the same view (it depends on the mesh's bounds alone).
+  if (panes_) {
+    panes_->render_parallel(-maps.w, false, true);
+    panes_->swap_depths(maps.pane_depths);
+  }
+  if (drawn_ == directions_.size()) {  // their GL buffers are no longer needed
     buffers_.reset();
     panes_.reset();
   }
+}
+
+void SkyPasses::sample_drawn() {
+  if (sampled_ == drawn_) return;
+  sample(*drawn_maps_);
+  ++sampled_;
+  if (complete()) drawn_maps_.reset();
 }
 
 glm::dvec3 SkyPasses::through_panes(glm::dvec3 point, glm::dvec3 w, std::uint32_t e) const {
   return bvh_->transmittance(point, point + reach_ * w, pane_filter_, e);
 }
 
-void SkyPasses::render_one(glm::dvec3 w) {
-  LightBuffers& buffers = *buffers_;
-  const int m = buffers.parallel_resolution();
-  const glm::dvec3 origin = buffers.origin();
+void SkyPasses::sample(const Maps& maps) {
+  const glm::dvec3 w = maps.w;
+  const ParallelView& view = maps.view;
+  const std::span<const float> depths = maps.depths;
+  const std::span<const float> pane_depths = maps.pane_depths;
+  const int m = options_.resolution;
+  const glm::dvec3 origin = origin_;
   const std::span<const glm::dvec3> points =
       options_.samples == 1 ? std::span<const glm::dvec3>(kCentroid) : kThreePoints;
   const double share = 1.0 / static_cast<double>(points.size());
-  // The sky's light travels along -w.
-  const ParallelView view = buffers.render_parallel(-w, false, true);
-  const std::span<const float> depths = buffers.depths();
-  // The panes' map is in the same view (it depends on the mesh's bounds alone).
-  std::span<const float> pane_depths;
-  if (panes_) {
-    panes_->render_parallel(-w, false, true);
-    pane_depths = panes_->depths();
-  }
   const double pixels_per_unit = m / (2.0 * view.half);
   const glm::dvec2 low = view.centre - view.half;
   const double bias = kDepthBias * view.depth_span;

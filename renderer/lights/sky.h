@@ -27,6 +27,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -56,6 +57,8 @@ struct SkyOptions {
   // rows would hold back the first picture for minutes (a 250k-triangle atrium's 1,498 rows
   // took 190 s, its K passes 15 s; BENCHMARKS.md, "Where a hemicube's time goes").
   std::size_t row_triangles = std::size_t{1} << 25;
+  // Called between the draws of a pass (LightBufferOptions::between_draws).
+  std::function<void()> between_draws;
 };
 
 // Whether the sky on `mesh` comes from its patches' rows rather than from parallel passes.
@@ -88,24 +91,37 @@ class SkyPasses {
   SkyPasses& operator=(const SkyPasses&) = delete;
 
   int total() const { return static_cast<int>(directions_.size()); }
-  int done() const { return static_cast<int>(done_); }
-  bool complete() const { return done_ == directions_.size(); }
-  // Renders the next `passes` directions (fewer where fewer are left); the GL buffers go with
-  // the last.
+  // Passes drawn and sampled.
+  int done() const { return static_cast<int>(sampled_); }
+  bool complete() const { return sampled_ == directions_.size(); }
+  // Renders and samples the next `passes` directions (fewer where fewer are left); the GL
+  // buffers go with the last.
   void render(int passes);
+  // One pass of render() in its two halves, for a caller that holds a lock around GL work
+  // alone (the viewer's worker): draw_next() renders the next direction's maps and reads them
+  // back (GL; nothing where every pass is drawn), sample_drawn() adds their samples (no GL:
+  // a quarter of a pass's time on a million triangles). Each drawn pass is sampled before the
+  // next one is drawn.
+  void draw_next();
+  void sample_drawn();
   // The sky_fractions() estimate from the passes done so far (all 0 before the first).
   std::vector<glm::dvec3> fractions();
 
  private:
-  void render_one(glm::dvec3 direction);
+  // One direction's maps, read back (sky.cpp).
+  struct Maps;
+  // Adds every side's samples of the maps to seen_ and weight_.
+  void sample(const Maps& maps);
   // What of each channel reaches `point` of element e from the sky along -w, through the panes.
   glm::dvec3 through_panes(glm::dvec3 point, glm::dvec3 w, std::uint32_t e) const;
 
   const ElementMesh& mesh_;
   SkyOptions options_;
   std::vector<glm::dvec3> directions_;
-  std::size_t done_ = 0;
+  std::size_t drawn_ = 0, sampled_ = 0;
+  std::unique_ptr<Maps> drawn_maps_;             // those drawn and not yet sampled
   std::unique_ptr<LightBuffers> buffers_;        // the opaque elements (all of them without glass)
+  glm::dvec3 origin_{0.0};                       // the maps' (buffers_->origin())
   std::unique_ptr<LightBuffers> panes_;          // the transmissive ones; none without glass
   std::unique_ptr<Bvh> bvh_;                     // for the rays through panes, where there is glass
   double reach_ = 0.0;                           // and their length, past the mesh's bounds

@@ -348,6 +348,32 @@ TEST_F(HemicubeTest, OneDrawPerHemicubeGivesTheSameRowsBitForBit) {
   expect_same_rows(box, box_single, box_per_face);
 }
 
+TEST_F(HemicubeTest, ACallBetweenTheDrawsKeepsTheRowsBitForBit) {
+  // The viewer lets its window draw between a hemicube's faces (HemicubeOptions::between_draws).
+  rad::Scene scene;
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0, 0.7, 1.3),
+                            {add_material(scene, "wall", dvec3(0.5))});
+  const auto mesh = mesh_with_edge(scene, 0.2);
+  rad::gl::HemicubeOptions options;
+  options.resolution = 64;
+  options.random_rotation = true;
+  rad::gl::Hemicube plain(mesh, options);
+  int between = 0;
+  options.between_draws = [&] { ++between; };
+  rad::gl::Hemicube called(mesh, options);
+  const std::vector<std::uint32_t> shooters = {0, 5, 17, 40};
+  std::vector<rad::FormFactorRow> expected(4), rows(4);
+  plain.compute_rows(shooters, expected);
+  called.compute_rows(shooters, rows);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k].receivers, expected[k].receivers) << "shooter " << shooters[k];
+    EXPECT_EQ(rows[k].factors, expected[k].factors) << "shooter " << shooters[k];
+  }
+  // Inside a box every face sees walls: four calls between each shot's five faces, three between
+  // the batch's four shots.
+  EXPECT_EQ(between, 4 * 4 + 3);
+}
+
 TEST_F(HemicubeTest, HierarchicalCullingDrawsNoMoreTriangles) {
   // A shooter in the middle of a closed box's floor: the walls' triangles near the floor that
   // the per-element test sends to the top face (their corners outside different planes) lie

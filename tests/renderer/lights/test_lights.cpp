@@ -11,6 +11,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -456,6 +457,41 @@ TEST(Sky, PassesAFewAtATimeGiveExactlyTheWholeSky) {
   sky.render(1);  // and no more
   EXPECT_EQ(sky.done(), 256);
   EXPECT_EQ(sky.fractions(), rad::gl::sky_fractions(mesh));
+}
+
+TEST(Sky, PassesDrawnAndSampledApartOrInManyDrawsGiveTheSameSky) {
+  // The viewer's worker draws each pass under its driver lock and samples it outside, and lets
+  // the window draw between a pass's draws of kTrianglesPerDraw triangles: the same sky, bit for
+  // bit, as one render() of single draws.
+  rad::test::shared_gl_context();
+  rad::Scene scene = floor_scene(2.0);
+  rad::test::add_block_outside(scene, dvec3(-0.3, -0.3, 0.0), dvec3(0.3, 0.3, 0.5),
+                               rad::test::add_material(scene, "block", dvec3(0.5)));
+  const rad::ElementMesh mesh = mesh_of(scene, 0.008);
+  ASSERT_GT(mesh.element_count(), 2 * rad::gl::LightBufferOptions::kTrianglesPerDraw);
+  rad::gl::SkyOptions options;
+  options.directions = 6;
+  options.resolution = 256;
+  const std::vector<dvec3> whole = rad::gl::sky_fractions(mesh, options);
+
+  int between = 0;
+  options.between_draws = [&] { ++between; };
+  rad::gl::SkyPasses sky(mesh, options);
+  while (!sky.complete()) {
+    sky.draw_next();
+    EXPECT_THROW(sky.draw_next(), std::logic_error) << "the pass drawn is not sampled yet";
+    sky.sample_drawn();
+    sky.sample_drawn();  // nothing drawn to sample: nothing happens
+  }
+  EXPECT_EQ(sky.done(), 6);
+  const auto draws_per_pass =
+      (mesh.element_count() + rad::gl::LightBufferOptions::kTrianglesPerDraw - 1) /
+      rad::gl::LightBufferOptions::kTrianglesPerDraw;
+  EXPECT_EQ(between, 6 * static_cast<int>(draws_per_pass - 1));
+  EXPECT_EQ(sky.fractions(), whole);
+  int shaded = 0;
+  for (const dvec3& f : whole) shaded += f.x < 0.9;
+  EXPECT_GT(shaded, 100) << "the block shades the floor round it";
 }
 
 TEST(Sky, ParallelPassesAreTheSameForASeedAndTurnWithIt) {
