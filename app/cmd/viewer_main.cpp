@@ -45,10 +45,12 @@ rad::Image read_window(int width, int height) {
   return image;
 }
 
-double median_ms(std::vector<double> seconds) {
+// The p-quantile (0..1) of `seconds`, the nearest rank's, in milliseconds; 0 for none.
+double quantile_ms(std::vector<double> seconds, double p) {
   if (seconds.empty()) return 0.0;
-  std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
-  return 1e3 * seconds[seconds.size() / 2];
+  const auto rank = static_cast<std::size_t>(p * static_cast<double>(seconds.size() - 1) + 0.5);
+  std::nth_element(seconds.begin(), seconds.begin() + rank, seconds.end());
+  return 1e3 * seconds[rank];
 }
 
 // The UI's time per frame, solving and idle apart, for --frame-stats. Only then does each frame
@@ -64,9 +66,11 @@ class FrameStats {
   void print(const rad::app::SolverSnapshot& shown) const {
     if (!enabled_) return;
     std::fprintf(stderr,
-                 "radiosity-viewer: UI time per frame: median %.2f ms while solving (%zu frames), "
-                 "%.2f ms idle (%zu frames); solver: %s after %.2f s\n",
-                 median_ms(solving_), solving_.size(), median_ms(idle_), idle_.size(),
+                 "radiosity-viewer: UI time per frame: median %.2f ms while solving (90th "
+                 "percentile %.2f ms, worst %.2f ms; %zu frames), %.2f ms idle (%zu frames); "
+                 "solver: %s after %.2f s\n",
+                 quantile_ms(solving_, 0.5), quantile_ms(solving_, 0.9), quantile_ms(solving_, 1.0),
+                 solving_.size(), quantile_ms(idle_, 0.5), idle_.size(),
                  rad::app::to_string(shown.state), shown.seconds);
   }
 

@@ -195,9 +195,12 @@ void Viewer::frame(int framebuffer_width, int framebuffer_height, double seconds
   // A frame that drew the scene again tells what a redraw costs (frame_finished()): with a
   // dense file on a software rasteriser about a hundred milliseconds (a 259k-triangle atrium),
   // while the solver streams a new snapshot for nearly every frame. New colours are then taken
-  // at most once every kRedrawSpacing redraws' worth of time, so that most frames only copy the
-  // last picture; a change of view or display is still drawn at once.
-  if (glfwGetTime() - last_redraw_start_ >= kRedrawSpacing * redraw_seconds_) take_snapshot();
+  // at most once every kRedrawSpacing redraws' worth of time, and never while a redraw is spread
+  // over frames (draw_scene()), so that most frames only copy the last picture; a change of view
+  // or display is still drawn at once.
+  if (!part_redraw_ && glfwGetTime() - last_redraw_start_ >= kRedrawSpacing * redraw_seconds_) {
+    take_snapshot();
+  }
   upload_colors();
   handle_input(seconds, framebuffer_height);
   draw_scene(framebuffer_width, framebuffer_height);
@@ -206,15 +209,27 @@ void Viewer::frame(int framebuffer_width, int framebuffer_height, double seconds
 
 void Viewer::frame_finished(double seconds) {
   if (rendered_last_frame_) redraw_seconds_ = seconds;
+  if (part_drawn_ > 0) {
+    // What an element costs, this frame's other work included (a bound from above).
+    seconds_per_element_ = seconds / static_cast<double>(part_drawn_);
+    if (part_redraw_) {
+      part_redraw_->seconds += seconds;
+    } else {
+      redraw_seconds_ = part_seconds_done_ + seconds;  // the whole redraw's, for the pacing
+    }
+  }
 }
 
 void Viewer::draw_scene(int width, int height) {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, width, height);
+  rendered_last_frame_ = false;
+  part_drawn_ = 0;
   if (!gpu_mesh_ || width == 0 || height == 0) {
     glClearColor(display_settings_.background.r, display_settings_.background.g,
                  display_settings_.background.b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
+    part_redraw_.reset();
     return;
   }
   // The scene is drawn again only when something it shows has changed (a snapshot arrives at
@@ -232,8 +247,19 @@ void Viewer::draw_scene(int width, int height) {
                      display_settings_.tone_map,
                      width,
                      height};
-  rendered_last_frame_ = !(key == shown_key_);
-  if (rendered_last_frame_) {
+  // New colours alone for the picture on screen (and the automatic exposure that follows
+  // them): where one redraw would take more than a frame's budget, it is drawn kFrameBudget at
+  // a time into a picture of its own while the window shows the last one. Anything else changed
+  // (the view, a setting) is drawn at once.
+  SceneKey same_picture = key;
+  same_picture.generation = shown_key_.generation;
+  if (auto_exposure_) same_picture.exposure = shown_key_.exposure;
+  const bool new_colors = scene_picture_ && !(key == shown_key_) && same_picture == shown_key_;
+  if (part_redraw_ && !(part_redraw_->key == key)) part_redraw_.reset();
+  if (part_redraw_ || (new_colors && redraw_seconds_ > kFrameBudget)) {
+    draw_part(key);
+  } else if (!(key == shown_key_)) {
+    rendered_last_frame_ = true;
     last_redraw_start_ = glfwGetTime();
     render_scene(key);
   }
@@ -242,18 +268,63 @@ void Viewer::draw_scene(int width, int height) {
   glViewport(0, 0, width, height);
 }
 
-void Viewer::render_scene(const SceneKey& key) {
-  if (!scene_picture_ || scene_picture_->width() != key.width ||
-      scene_picture_->height() != key.height) {
-    scene_picture_ = std::make_unique<gl::Framebuffer>(key.width, key.height);
+namespace {
+
+void fit(std::unique_ptr<gl::Framebuffer>& picture, int width, int height) {
+  if (!picture || picture->width() != width || picture->height() != height) {
+    picture = std::make_unique<gl::Framebuffer>(width, height);
   }
-  scene_picture_->bind();
-  const double aspect = static_cast<double>(key.width) / key.height;
-  const View view = current_view();
+}
+
+}  // namespace
+
+gl::DisplaySettings Viewer::settings_for_mode() const {
   gl::DisplaySettings settings = display_settings_;
   if (mode_ == DisplayMode::Surface) settings.headlight = 0.6f;
   if (mode_ == DisplayMode::Unshot) settings.exposure = 1.0f;
-  display_.draw(*gpu_mesh_, view, aspect, settings);
+  return settings;
+}
+
+void Viewer::render_scene(const SceneKey& key) {
+  fit(scene_picture_, key.width, key.height);
+  scene_picture_->bind();
+  const double aspect = static_cast<double>(key.width) / key.height;
+  display_.draw(*gpu_mesh_, key.view, aspect, settings_for_mode());
+  draw_overlays(key.view, aspect);
+  shown_key_ = key;
+}
+
+void Viewer::draw_part(const SceneKey& key) {
+  if (!part_redraw_) {
+    part_redraw_ = PartRedraw{key};
+    last_redraw_start_ = glfwGetTime();
+    if (seconds_per_element_ <= 0.0) {
+      seconds_per_element_ = redraw_seconds_ / static_cast<double>(std::max<std::size_t>(
+                                                   1, gpu_mesh_->opaque_count()));
+    }
+  }
+  PartRedraw& part = *part_redraw_;
+  fit(pending_picture_, key.width, key.height);
+  pending_picture_->bind();
+  const double aspect = static_cast<double>(key.width) / key.height;
+  const gl::DisplaySettings settings = settings_for_mode();
+  const std::size_t opaque = gpu_mesh_->opaque_count();
+  const auto budgeted =
+      static_cast<std::size_t>(kFrameBudget / std::max(seconds_per_element_, 1e-12));
+  const std::size_t count = std::min(opaque - part.next, std::max(kSmallestPart, budgeted));
+  display_.draw_opaque_part(*gpu_mesh_, key.view, aspect, settings, part.next, count);
+  part.next += count;
+  part_drawn_ = std::max<std::size_t>(count, 1);
+  if (part.next < opaque) return;
+  display_.draw_transmissive_part(*gpu_mesh_, key.view, aspect, settings);
+  draw_overlays(key.view, aspect);
+  std::swap(pending_picture_, scene_picture_);
+  shown_key_ = key;
+  part_seconds_done_ = part.seconds;
+  part_redraw_.reset();
+}
+
+void Viewer::draw_overlays(const View& view, double aspect) {
   if (wireframe_) display_.draw_wireframe(*gpu_mesh_, view, aspect, {0.0f, 0.0f, 0.0f, 0.35f});
   const std::int64_t shooter = snapshot_->last_shooter;
   if (highlight_shooter_ && shooter >= 0 && snapshot_->state == WorkerState::Running &&
@@ -265,7 +336,6 @@ void Viewer::render_scene(const SceneKey& key) {
                            first_element[patch + 1] - first_element[patch], view, aspect,
                            {1.0f, 0.1f, 0.9f, 1.0f});
   }
-  shown_key_ = key;
 }
 
 void Viewer::update_exposure(const View& view, int width, int height) {

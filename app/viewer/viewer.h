@@ -6,6 +6,7 @@
 #include <deque>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -79,7 +80,15 @@ class Viewer {
     int width = 0, height = 0;
     bool operator==(const SceneKey&) const = default;
   };
+  // Draws the scene for `key` into scene_picture_ at once.
   void render_scene(const SceneKey& key);
+  // The next part of a redraw spread over frames (draw_scene()): about kFrameBudget of elements
+  // into pending_picture_, which becomes scene_picture_ once all are drawn.
+  void draw_part(const SceneKey& key);
+  // The wireframe and the shooter's highlight, over a picture drawn for `view`.
+  void draw_overlays(const View& view, double aspect);
+  // display_settings_ as the display mode draws them.
+  gl::DisplaySettings settings_for_mode() const;
 
   GLFWwindow* window_;
   SolverWorker& worker_;
@@ -111,6 +120,20 @@ class Viewer {
   double last_redraw_start_ = -1e9;
   double redraw_seconds_ = 0.0;
   bool rendered_last_frame_ = false;
+  // A redraw of new colours spread over frames: for the key it draws, the opaque elements drawn
+  // so far and the frames' time so far. The window shows scene_picture_ until it is done.
+  struct PartRedraw {
+    SceneKey key;
+    std::size_t next = 0;
+    double seconds = 0.0;
+  };
+  static constexpr double kFrameBudget = 0.025;       // seconds of drawing a frame
+  static constexpr std::size_t kSmallestPart = 4096;  // elements, whatever the estimate
+  std::optional<PartRedraw> part_redraw_;
+  std::unique_ptr<gl::Framebuffer> pending_picture_;
+  std::size_t part_drawn_ = 0;        // elements the last frame drew as a part, 0 for none
+  double seconds_per_element_ = 0.0;  // measured on the parts' frames
+  double part_seconds_done_ = 0.0;    // the last finished part redraw's frames' time
   DisplayMode uploaded_mode_ = DisplayMode::RadiosityAmbient;
   std::uint64_t uploaded_generation_ = 0;
   std::vector<std::pair<glm::vec3, glm::vec3>> material_edits_;  // reflectance, emission

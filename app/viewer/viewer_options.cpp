@@ -54,8 +54,8 @@ Scripted runs:
                       (or after --frames N frames), then exit
   --frames N          with --screenshot: save after N frames instead (default 0: once the
                       solver stops)
-  --frame-stats       on exit, print the median time the UI spent on a frame while the solver
-                      ran and while it was idle
+  --frame-stats       on exit, print the time the UI spent on a frame while the solver ran
+                      (median, 90th percentile, worst) and while it was idle (median)
 
   --help              show this help
 

@@ -25,17 +25,13 @@ void DisplayPass::set_view(const GpuMesh& mesh, const View& view, double aspect)
   glUniform3fv(program_.uniform("eye"), 1, glm::value_ptr(eye));
 }
 
-void DisplayPass::draw(const GpuMesh& mesh, const View& view, double aspect,
-                       const DisplaySettings& settings) const {
-  glClearColor(settings.background.r, settings.background.g, settings.background.b, 1.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+void DisplayPass::begin(const GpuMesh& mesh, const View& view, double aspect,
+                        const DisplaySettings& settings) const {
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   // The fixed-function cull would take every surface alike: the shaders cull the backs of
   // one-sided materials only (GpuMesh), and doubleSided ones show from both sides.
   glDisable(GL_CULL_FACE);
-
   program_.use();
   set_view(mesh, view, aspect);
   glUniform1f(program_.uniform("exposure"), settings.exposure);
@@ -43,12 +39,32 @@ void DisplayPass::draw(const GpuMesh& mesh, const View& view, double aspect,
   glUniform1f(program_.uniform("gamma"), settings.gamma);
   glUniform1f(program_.uniform("headlight"), settings.headlight);
   glUniform4f(program_.uniform("overlay"), 0.0f, 0.0f, 0.0f, 0.0f);
-  if (!mesh.has_transmissive()) {
-    mesh.draw();
-  } else {
-    mesh.draw_opaque();
-    draw_transmissive(mesh, view.position - mesh.origin());
+}
+
+void DisplayPass::draw(const GpuMesh& mesh, const View& view, double aspect,
+                       const DisplaySettings& settings) const {
+  draw_opaque_part(mesh, view, aspect, settings, 0, mesh.opaque_count());
+  draw_transmissive_part(mesh, view, aspect, settings);
+}
+
+void DisplayPass::draw_opaque_part(const GpuMesh& mesh, const View& view, double aspect,
+                                   const DisplaySettings& settings, std::size_t first,
+                                   std::size_t count) const {
+  if (first == 0) {
+    glClearColor(settings.background.r, settings.background.g, settings.background.b, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   }
+  begin(mesh, view, aspect, settings);
+  mesh.draw_opaque_part(first, count);
+  glUseProgram(0);
+}
+
+void DisplayPass::draw_transmissive_part(const GpuMesh& mesh, const View& view, double aspect,
+                                         const DisplaySettings& settings) const {
+  if (!mesh.has_transmissive()) return;
+  begin(mesh, view, aspect, settings);
+  draw_transmissive(mesh, view.position - mesh.origin());
   glUseProgram(0);
 }
 

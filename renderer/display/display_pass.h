@@ -29,6 +29,16 @@ class DisplayPass {
   // Clears the bound framebuffer and draws the mesh seen from `view`.
   void draw(const GpuMesh& mesh, const View& view, double aspect,
             const DisplaySettings& settings) const;
+  // draw() in parts, for a caller that spreads one redraw over several frames:
+  // draw_opaque_part() draws the opaque elements [first, first + count) of
+  // GpuMesh::opaque_count() (clearing the framebuffer where first is 0), then
+  // draw_transmissive_part() the rest. With the same arguments, the parts in order make exactly
+  // draw()'s picture.
+  void draw_opaque_part(const GpuMesh& mesh, const View& view, double aspect,
+                        const DisplaySettings& settings, std::size_t first,
+                        std::size_t count) const;
+  void draw_transmissive_part(const GpuMesh& mesh, const View& view, double aspect,
+                              const DisplaySettings& settings) const;
   // Over what draw() left: the element edges as lines, in one colour.
   void draw_wireframe(const GpuMesh& mesh, const View& view, double aspect, glm::vec4 color) const;
   // Over what draw() left: the elements first .. first + count - 1 (a patch) in one colour.
@@ -37,6 +47,9 @@ class DisplayPass {
 
  private:
   void set_view(const GpuMesh& mesh, const View& view, double aspect) const;
+  // The program, its uniforms and the depth state every part of draw() draws with.
+  void begin(const GpuMesh& mesh, const View& view, double aspect,
+             const DisplaySettings& settings) const;
   void draw_transmissive(const GpuMesh& mesh, glm::dvec3 eye) const;  // eye: mesh-relative
 
   ShaderProgram program_;

@@ -137,8 +137,15 @@ void GpuMesh::draw_elements(std::size_t first, std::size_t count) const {
 }
 
 void GpuMesh::draw_opaque() const {
-  const std::size_t count = static_cast<std::size_t>(index_count_) / 3;
-  draw_ordered(0, count - transmissive_count_);
+  draw_opaque_part(0, opaque_count());
+}
+
+void GpuMesh::draw_opaque_part(std::size_t first, std::size_t count) const {
+  if (has_transmissive()) {
+    draw_ordered(first, count);
+  } else {
+    draw_elements(first, count);
+  }
 }
 
 void GpuMesh::draw_transmissive(glm::dvec3 eye) const {

@@ -37,6 +37,12 @@ class GpuMesh {
   // draw_transmissive() them. Without any, draw() is all there is.
   bool has_transmissive() const { return transmissive_count_ > 0; }
   void draw_opaque() const;
+  // The opaque elements (all of them without transmissive ones), and draw_opaque() in parts:
+  // [first, first + count) of them in the same order.
+  std::size_t opaque_count() const {
+    return static_cast<std::size_t>(index_count_) / 3 - transmissive_count_;
+  }
+  void draw_opaque_part(std::size_t first, std::size_t count) const;
   // Farthest from `eye` (relative to origin()) first, so that where panes overlap each one
   // blends over those behind it; sorted again only when the eye moves.
   void draw_transmissive(glm::dvec3 eye) const;

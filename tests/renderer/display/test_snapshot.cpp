@@ -1,5 +1,7 @@
 // Headless pictures of the Cornell box: the bake's PNG against a golden image, and the two
 // headless backends against each other.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
@@ -12,6 +14,7 @@
 #include "renderer/display/display_pass.h"
 #include "renderer/display/gpu_mesh.h"
 #include "renderer/display/snapshot.h"
+#include "renderer/gl/framebuffer.h"
 #include "renderer/gl/gl_context.h"
 #include "tests/support/image_compare.h"
 #include "tests/support/run_command.h"
@@ -156,6 +159,49 @@ TEST(Snapshot, OverlappingPanesBlendBackToFrontFromEitherSide) {
   EXPECT_NEAR(back.r, back.g / 2.0, 1.5) << back.r << " " << back.g;
   EXPECT_GT(front.r, 150);
   EXPECT_EQ(front.r, back.g);
+}
+
+// The viewer spreads a redraw of a large scene over frames: the opaque elements in parts, then
+// the panes. The parts make exactly the picture of one draw, however they are cut.
+TEST(Snapshot, ARedrawInPartsIsTheSamePictureAsOneDraw) {
+  rad::Scene scene;
+  const auto wall = rad::test::add_material(scene, "wall", glm::dvec3(0.8, 0.6, 0.3));
+  const auto glass = rad::test::add_material(scene, "glass", glm::dvec3(0.2, 0.9, 0.9));
+  scene.materials[glass].transmission = 0.6;
+  scene.materials[glass].double_sided = true;
+  rad::test::add_box_inside(scene, glm::dvec3(-1.0), glm::dvec3(1.0),
+                            {wall, wall, wall, wall, wall, glass});
+  rad::MeshingOptions meshing;
+  meshing.max_edge = 0.2;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  std::vector<glm::dvec3> shown(mesh.side_count());
+  for (std::size_t s = 0; s < shown.size(); ++s) {
+    shown[s] = mesh.reflectance[mesh.side_element(s)] * (0.5 + 0.5 * std::sin(0.37 * double(s)));
+  }
+  const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
+  rad::gl::GpuMesh gpu_mesh(mesh, glm::dvec3(0.0), scene.materials);
+  gpu_mesh.set_colors(rad::element_to_vertex_colors(mesh, shown));
+  ASSERT_TRUE(gpu_mesh.has_transmissive());
+  ASSERT_GT(gpu_mesh.opaque_count(), 100u);
+  rad::View view;
+  view.position = glm::dvec3(0.3, 0.4, 4.0);
+  view.forward = glm::normalize(glm::dvec3(-0.1, -0.1, -1.0));
+  view.znear = 0.1;
+  view.zfar = 20.0;
+  const rad::gl::DisplayPass pass;
+  const rad::Image whole = rad::gl::render_snapshot(pass, gpu_mesh, view, {}, 64, 64);
+  for (const std::size_t part : {std::size_t{1}, std::size_t{37}, gpu_mesh.opaque_count()}) {
+    rad::gl::Framebuffer target(64, 64, 4);
+    target.bind();
+    for (std::size_t first = 0; first < gpu_mesh.opaque_count(); first += part) {
+      pass.draw_opaque_part(gpu_mesh, view, 1.0, {}, first,
+                            std::min(part, gpu_mesh.opaque_count() - first));
+    }
+    pass.draw_transmissive_part(gpu_mesh, view, 1.0, {});
+    EXPECT_EQ(target.read_rgba(), whole.rgba) << "parts of " << part;
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
+  EXPECT_GT(rad::test::mean_channel(whole, 0), 20.0) << "not black";
 }
 
 TEST(Snapshot, OneSidedBacksAreCulledAndDoubleSidedOnesShow) {
