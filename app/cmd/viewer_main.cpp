@@ -229,10 +229,13 @@ void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
   double last = glfwGetTime();
   while (!glfwWindowShouldClose(window)) {
     // At most about 60 frames a second even where vsync does nothing (Xvfb, llvmpipe), 30
-    // while the solver runs: every frame the UI draws is CPU the solver does not get, and the
+    // while the worker solves or builds: every frame the UI draws is CPU the worker does not
+    // get (and on llvmpipe the worker lets a waiting frame draw between its draws), and the
     // picture changes only 25 times a second then anyway.
-    const bool was_solving = viewer.shown().state == rad::app::WorkerState::Running;
-    const double period = was_solving ? 1.0 / 30.0 : 1.0 / 60.0;
+    const rad::app::SolverSnapshot& shown = viewer.shown();
+    const bool worker_busy = shown.state == rad::app::WorkerState::Running ||
+                             shown.state == rad::app::WorkerState::Loading || !shown.phase.empty();
+    const double period = worker_busy ? 1.0 / 30.0 : 1.0 / 60.0;
     glfwWaitEventsTimeout(std::max(1e-3, period - (glfwGetTime() - last)));
     const double now = glfwGetTime();
     const bool solving = viewer.shown().state == rad::app::WorkerState::Running;
