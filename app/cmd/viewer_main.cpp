@@ -241,19 +241,21 @@ void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
     const bool solving = viewer.shown().state == rad::app::WorkerState::Running;
     int width = 0, height = 0;
     glfwGetFramebufferSize(window, &width, &height);
+    bool last_frame = false;
     {
       const auto driver = rad::app::DriverLock::hold();
       draw_frame(viewer, width, height, now - last);
       last = now;
       ++frames;
-      if (save_pictures(options, viewer, frames, width, height)) {
-        glfwSetWindowShouldClose(window, GLFW_TRUE);
-      }
+      last_frame = save_pictures(options, viewer, frames, width, height);
+      if (last_frame) glfwSetWindowShouldClose(window, GLFW_TRUE);
       glfwSwapBuffers(window);
       if (stats.enabled()) glFinish();
     }
     viewer.frame_finished(glfwGetTime() - now);
-    stats.add(solving, glfwGetTime() - now);
+    // The scripted run's last frame reads the window back and writes the PNG: not a frame a
+    // user waits for, so not one the statistics count.
+    if (!last_frame) stats.add(solving, glfwGetTime() - now);
   }
   stats.print(viewer.shown());
 }
