@@ -50,6 +50,14 @@ rad::ElementMesh mesh_with_edge(const rad::Scene& scene, double max_edge) {
   return rad::mesh_scene(scene, options);
 }
 
+// A closed grey box, 1 x 0.7 x 1.3, in elements of at most 0.2.
+rad::ElementMesh closed_box_mesh() {
+  rad::Scene scene;
+  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0, 0.7, 1.3),
+                            {add_material(scene, "wall", dvec3(0.5))});
+  return mesh_with_edge(scene, 0.2);
+}
+
 class HemicubeTest : public testing::Test {
  protected:
   void SetUp() override { rad::test::shared_gl_context(); }
@@ -158,10 +166,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST_F(HemicubeTest, NothingLeaksOutOfAClosedBox) {
   // Every hemicube pixel inside a closed box sees a wall, corners and junctions included, so
   // each row sums to exactly the table's sum: 1.
-  rad::Scene scene;
-  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0, 0.7, 1.3),
-                            {add_material(scene, "wall", dvec3(0.5))});
-  const auto mesh = mesh_with_edge(scene, 0.2);
+  const auto mesh = closed_box_mesh();
   rad::gl::HemicubeOptions options;
   options.resolution = 64;
   rad::gl::Hemicube hemicube(mesh, options);
@@ -184,10 +189,7 @@ TEST_F(HemicubeTest, NothingLeaksOutOfAClosedBox) {
 TEST(ItemVertices, EveryElementEndsWithAVertexOfItsOwnThatCarriesItsItem) {
   // The item shaders write the provoking (last) vertex's item: each element's must be its own,
   // at one of its own corners, with its front unchanged.
-  rad::Scene scene;
-  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0, 0.7, 1.3),
-                            {add_material(scene, "wall", dvec3(0.5))});
-  const auto mesh = mesh_with_edge(scene, 0.2);
+  const auto mesh = closed_box_mesh();
   std::vector<glm::vec3> welded;
   for (const dvec3& p : mesh.vertex_position) welded.emplace_back(p);
   const rad::gl::ItemVertices vertices = rad::gl::item_vertices(welded, mesh.element_vertices);
@@ -350,10 +352,7 @@ TEST_F(HemicubeTest, OneDrawPerHemicubeGivesTheSameRowsBitForBit) {
 
 TEST_F(HemicubeTest, ACallBetweenTheDrawsKeepsTheRowsBitForBit) {
   // The viewer lets its window draw between a hemicube's faces (HemicubeOptions::between_draws).
-  rad::Scene scene;
-  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0, 0.7, 1.3),
-                            {add_material(scene, "wall", dvec3(0.5))});
-  const auto mesh = mesh_with_edge(scene, 0.2);
+  const auto mesh = closed_box_mesh();
   rad::gl::HemicubeOptions options;
   options.resolution = 64;
   options.random_rotation = true;
@@ -401,10 +400,7 @@ TEST_F(HemicubeTest, HierarchicalCullingDrawsNoMoreTriangles) {
 TEST_F(HemicubeTest, AdaptiveResolutionRowsOfAClosedBoxSumToOne) {
   // Each resolution's table sums to 1, so a closed box's rows do at every level, mixed in one
   // batch; the full-resolution row is the fixed hemicube's, bit for bit.
-  rad::Scene scene;
-  rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0, 0.7, 1.3),
-                            {add_material(scene, "wall", dvec3(0.5))});
-  const auto mesh = mesh_with_edge(scene, 0.2);
+  const auto mesh = closed_box_mesh();
   rad::gl::HemicubeOptions options;
   options.resolution = 128;
   rad::gl::Hemicube fixed(mesh, options);
