@@ -44,7 +44,8 @@ class DriverLock {
   static Held hold();
   // For the holder alone: lets whoever waits have the lock first, then takes it back in turn;
   // nothing where no one waits or the lock is off. Between the draws of a long piece of GL work
-  // (a hemicube's faces), so that a frame of the window's waits for one draw, not for all.
+  // (a hemicube's faces, a sky pass's parts), so that a frame of the window's waits for one
+  // draw, not for all.
   static void yield();
 };
 

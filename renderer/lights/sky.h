@@ -101,7 +101,7 @@ class SkyPasses {
   // alone (the viewer's worker): draw_next() renders the next direction's maps and reads them
   // back (GL; nothing where every pass is drawn), sample_drawn() adds their samples (no GL:
   // a quarter of a pass's time on a million triangles). Each drawn pass is sampled before the
-  // next one is drawn.
+  // next one is drawn (draw_next() throws std::logic_error otherwise).
   void draw_next();
   void sample_drawn();
   // The sky_fractions() estimate from the passes done so far (all 0 before the first).
