@@ -27,9 +27,8 @@ glm::dvec3 textured_value(const Scene& scene, const glm::dvec3& factor, int text
   return factor * texture_mean(scene.textures[texture], uv);
 }
 
-// The mean of the per-corner colours over the element: colours interpolate linearly across the
-// triangle, so their mean over any piece is the mean of the piece's three corner values.
-// The mean over a piece of a value interpolated linearly from its triangle's three corners.
+// The mean over a piece of a value interpolated linearly from its triangle's three corners
+// (vertex colours, vertex alphas): the mean of the piece's three corner values.
 template <typename Value>
 Value mean_over_piece(const Value* corner, const SubTriangle& piece) {
   Value sum(0.0);

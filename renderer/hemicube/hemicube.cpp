@@ -255,6 +255,7 @@ void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int s
   cull(frame, eye, slot);
   if (glass_) split_glass(slot, frame, eye, near);
   if (options_.single_draw) merge_faces(slot);
+  list_item_corners(drawn_elements_[slot], drawn_indices_);
   clock.lap(phases_.cull);
   render_culled(layout, slot, frame, eye, near);
   clock.lap(phases_.submit);

@@ -14,6 +14,7 @@
 #include <memory>
 #include <numbers>
 #include <random>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -130,8 +131,11 @@ class Hemicube final : public FormFactorSource {
   void render_culled(const HemicubeLayout& layout, int slot, const glm::dmat3& frame,
                      glm::dvec3 eye, double near);
   // single_draw: the slot's per-face lists become one list in element order, each element with
-  // the faces it goes to (face_masks_list_), and the draw's indices follow it.
+  // the faces it goes to (face_masks_list_).
   void merge_faces(int slot);
+  // The item corners of `elements`, one after another: the indices that draw them.
+  void list_item_corners(std::span<const std::uint32_t> elements,
+                         std::vector<std::uint32_t>& indices) const;
   void accumulate(int slot, int slots, const HemicubeLayout& layout, FormFactorRow& row);
 
   // Surfaces that let light through (hemicube_glass.cpp). The opaque pass draws the rest, so

@@ -73,13 +73,7 @@ void Hemicube::cull(const glm::dmat3& frame, glm::dvec3 eye, int slot) {
   } else {
     cull_every_element(frame, eye, slot);
   }
-  const std::vector<std::uint32_t>& elements = drawn_elements_[slot];
-  drawn_indices_.clear();
-  for (std::uint32_t element : elements) {
-    const auto& corners = item_corners_[element];
-    drawn_indices_.insert(drawn_indices_.end(), corners.begin(), corners.end());
-  }
-  drawn_triangles_ = elements.size();
+  drawn_triangles_ = drawn_elements_[slot].size();
   cull_seconds_ += thread_seconds() - start;
 }
 
@@ -216,12 +210,18 @@ void Hemicube::merge_faces(int slot) {
   std::sort(elements.begin(), elements.end());
   elements.erase(std::unique(elements.begin(), elements.end()), elements.end());
   face_masks_list_.clear();
-  drawn_indices_.clear();
   for (std::uint32_t element : elements) {
     face_masks_list_.push_back(face_mask_scratch_[element]);
     face_mask_scratch_[element] = 0;
+  }
+}
+
+void Hemicube::list_item_corners(std::span<const std::uint32_t> elements,
+                                 std::vector<std::uint32_t>& indices) const {
+  indices.clear();
+  for (const std::uint32_t element : elements) {
     const auto& corners = item_corners_[element];
-    drawn_indices_.insert(drawn_indices_.end(), corners.begin(), corners.end());
+    indices.insert(indices.end(), corners.begin(), corners.end());
   }
 }
 

@@ -98,11 +98,6 @@ void Hemicube::split_glass(int slot, const glm::dmat3& frame, glm::dvec3 eye, do
     glass_->face_ends[slot][f] = panes.size();
   }
   elements.resize(kept);
-  drawn_indices_.clear();
-  for (std::uint32_t element : elements) {
-    const auto& corners = item_corners_[element];
-    drawn_indices_.insert(drawn_indices_.end(), corners.begin(), corners.end());
-  }
 }
 
 bool Hemicube::slot_sees_glass(int slot) const {
@@ -119,11 +114,7 @@ void Hemicube::render_glass_layers(int slots) {
     glass.drawn.insert(glass.drawn.end(), glass.elements[slot].begin(), glass.elements[slot].end());
   }
   if (glass.drawn.empty()) return;
-  glass.indices.clear();
-  for (std::uint32_t element : glass.drawn) {
-    const auto& corners = item_corners_[element];
-    glass.indices.insert(glass.indices.end(), corners.begin(), corners.end());
-  }
+  list_item_corners(glass.drawn, glass.indices);
   glNamedBufferData(glass.geometry.index_buffer(), glass.indices.size() * sizeof(std::uint32_t),
                     glass.indices.data(), GL_STREAM_DRAW);
 
