@@ -18,7 +18,8 @@ radiosity_add_library(radiosity_gl
   context_egl.cpp
   context_glfw.cpp
   shader_program.cpp
-  framebuffer.cpp)
+  framebuffer.cpp
+  gl_turns.cpp)
 target_link_libraries(radiosity_gl
   PUBLIC radiosity_glad radiosity_common
   PRIVATE radiosity_shaders PkgConfig::OSMESA PkgConfig::EGL PkgConfig::GLFW)

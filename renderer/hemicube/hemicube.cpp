@@ -8,6 +8,7 @@
 #include <string>
 
 #include "radiosity/common/errors.h"
+#include "renderer/gl/gl_turns.h"
 #include "renderer/gl/gl_context.h"
 
 namespace rad::gl {
@@ -97,6 +98,10 @@ struct Hemicube::PhaseClock {
 };
 
 Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options)
+    : Hemicube(mesh, options, nullptr) {}
+
+Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options,
+                   std::unique_ptr<Bvh> hierarchy)
     : mesh_(mesh),
       options_(options),
       layouts_(make_layouts(options)),
@@ -119,7 +124,7 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options)
   }
   vertex_outside_.resize(mesh.vertex_count());
   if (options.hierarchical_culling) {
-    hierarchy_ = std::make_unique<Bvh>(mesh, kCullingLeafSize);
+    hierarchy_ = hierarchy ? std::move(hierarchy) : culling_hierarchy(mesh);
     vertex_stamp_.assign(mesh.vertex_count(), 0);
     for (auto& bits : face_bits_) bits.assign((count + 63) / 64, 0);
     const double diagonal = mesh.vertex_count() ? glm::length(high - low) : 0.0;
@@ -218,6 +223,7 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
   glDepthFunc(GL_LESS);
   glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
 
+  finish_in_turns(options_.between_draws);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, items_.data());
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -301,8 +307,16 @@ void Hemicube::render_culled(const HemicubeLayout& layout, int slot, const glm::
     const auto viewport = layout.viewport(f);
     glViewport(column + viewport[0], viewport[1], viewport[2], viewport[3]);
     glScissor(column, face.first_row, layout.width(), face.rows);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * triangles), GL_UNSIGNED_INT,
-                   reinterpret_cast<const void*>(3 * first_triangle * sizeof(std::uint32_t)));
+    // With a caller between the draws, a face of many triangles is drawn in parts.
+    const std::size_t step =
+        options_.between_draws ? std::max<std::size_t>(options_.triangles_per_draw, 1) : triangles;
+    for (std::size_t drawn = 0; drawn < triangles; drawn += step) {
+      if (drawn > 0) options_.between_draws();
+      glDrawElements(
+          GL_TRIANGLES, static_cast<GLsizei>(3 * std::min(step, triangles - drawn)),
+          GL_UNSIGNED_INT,
+          reinterpret_cast<const void*>(3 * (first_triangle + drawn) * sizeof(std::uint32_t)));
+    }
     first_triangle += triangles;
   }
 }

@@ -9,6 +9,7 @@
 // owns the context and any lock around its use (the viewer's: app/worker/driver_lock.h).
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -64,8 +65,11 @@ struct HemicubeOptions {
   // Called between the draws of a batch (a face, or a shot with single_draw), none of whose GL
   // state another context can touch: a caller that serialises GL work across threads may let
   // another thread draw there (the viewer's driver lock), so that it never waits for a whole
-  // hemicube. Empty: nothing is called.
+  // hemicube. A face's triangles are then drawn `triangles_per_draw` at a time, and the wait for
+  // the rasteriser before the read-back calls it too (renderer/gl/gl_turns.h). Empty:
+  // nothing is called, and each face is one draw.
   std::function<void()> between_draws;
+  std::size_t triangles_per_draw = std::size_t{1} << 15;  // about 6 ms of llvmpipe's binning
   static constexpr int kSmallestAdaptiveResolution = 32;
 };
 
@@ -90,6 +94,13 @@ class Hemicube final : public FormFactorSource {
  public:
   // Throws InputError when the resolution is outside 16..1024.
   Hemicube(const ElementMesh& mesh, const HemicubeOptions& options);
+  // With its culling hierarchy built before (culling_hierarchy(mesh), no GL): a caller that
+  // holds a lock around GL work need not hold it while the hierarchy is built, a tenth of a
+  // second on a large scene. Null builds it here, as does the constructor above.
+  Hemicube(const ElementMesh& mesh, const HemicubeOptions& options, std::unique_ptr<Bvh> hierarchy);
+  static std::unique_ptr<Bvh> culling_hierarchy(const ElementMesh& mesh) {
+    return std::make_unique<Bvh>(mesh, kCullingLeafSize);
+  }
   ~Hemicube() override;
   Hemicube(const Hemicube&) = delete;
   Hemicube& operator=(const Hemicube&) = delete;

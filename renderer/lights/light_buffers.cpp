@@ -7,6 +7,7 @@
 #include <string>
 
 #include "radiosity/common/errors.h"
+#include "renderer/gl/gl_turns.h"
 #include "renderer/gl/gl_context.h"
 
 namespace rad::gl {
@@ -147,6 +148,7 @@ void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size,
 
 void LightBuffers::read_back(int width, int height, bool with_items, bool with_depth) {
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
+  finish_in_turns(options_.between_draws);
   glBindFramebuffer(GL_FRAMEBUFFER, target_->framebuffer());
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   if (with_items) {

@@ -40,9 +40,10 @@ struct LightBufferOptions {
   // corners (item_buffer.h), which passes of depths alone do without.
   bool items = false;
   // Called between the draws of a pass, which then draws its triangles kTrianglesPerDraw at a
-  // time (HemicubeOptions::between_draws has the why). Empty: one draw a pass.
+  // time, and while the read-back waits for the rasteriser (HemicubeOptions::between_draws has
+  // the why). Empty: one draw a pass.
   std::function<void()> between_draws;
-  static constexpr std::size_t kTrianglesPerDraw = std::size_t{1} << 16;
+  static constexpr std::size_t kTrianglesPerDraw = std::size_t{1} << 15;
 };
 
 // An orthographic view along a direction, square, a little wider than the mesh's bounds across

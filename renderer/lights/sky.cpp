@@ -95,9 +95,20 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
   buffer_options.between_draws = options.between_draws;
   bool glass = false;
   for (std::size_t e = 0; e < mesh.element_count() && !glass; ++e) glass = mesh.transmissive(e);
+  try {
+    make_buffers(mesh, buffer_options, glass);
+  } catch (...) {
+    run_gl(options.gl_section, [&] { panes_.reset(); });  // its GL buffers go as they came
+    throw;
+  }
+}
+
+void SkyPasses::make_buffers(const ElementMesh& mesh, LightBufferOptions buffer_options,
+                             bool glass) {
   if (glass) {
     buffer_options.drawn = DrawnElements::transmissive;
-    panes_ = std::make_unique<LightBuffers>(mesh, buffer_options);
+    run_gl(options_.gl_section,
+           [&] { panes_ = std::make_unique<LightBuffers>(mesh, buffer_options); });
     buffer_options.drawn = DrawnElements::opaque;
     bvh_ = std::make_unique<Bvh>(mesh);
     reach_ = ray_reach(mesh);
@@ -108,7 +119,8 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
       if (!mesh.transmissive(e)) pane_filter_[e] = glm::dvec3(1.0);
     }
   }
-  buffers_ = std::make_unique<LightBuffers>(mesh, buffer_options);
+  run_gl(options_.gl_section,
+         [&] { buffers_ = std::make_unique<LightBuffers>(mesh, buffer_options); });
   origin_ = buffers_->origin();
 }
 

@@ -37,10 +37,12 @@
 #include "radiosity/form_factors/coincident_faces.h"
 #include "radiosity/mesh/bvh.h"
 #include "radiosity/mesh/element_mesh.h"
+#include "renderer/gl/gl_turns.h"
 
 namespace rad::gl {
 
 class LightBuffers;
+struct LightBufferOptions;
 
 struct SkyOptions {
   // K, over the whole sphere (about half of them above any one element). The default from the
@@ -59,6 +61,9 @@ struct SkyOptions {
   std::size_t row_triangles = std::size_t{1} << 25;
   // Called between the draws of a pass (LightBufferOptions::between_draws).
   std::function<void()> between_draws;
+  // SkyPasses makes its GL buffers through it (renderer/gl/gl_turns.h); the rest of its set-up
+  // (with glass, a BVH for the rays through the panes) runs outside it.
+  GlSection gl_section;
 };
 
 // Whether the sky on `mesh` comes from its patches' rows rather than from parallel passes.
@@ -84,7 +89,8 @@ std::vector<glm::dvec3> sky_fractions(const ElementMesh& mesh, const SkyOptions&
 // Once every pass is done, fractions() is exactly sky_fractions()'s.
 class SkyPasses {
  public:
-  // Throws InputError for options out of range.
+  // Throws InputError for options out of range. Its GL buffers are made through
+  // options.gl_section; the caller drops them, with the passes, under its own lock.
   SkyPasses(const ElementMesh& mesh, const SkyOptions& options = {});
   ~SkyPasses();
   SkyPasses(const SkyPasses&) = delete;
@@ -110,6 +116,8 @@ class SkyPasses {
  private:
   // One direction's maps, read back (sky.cpp).
   struct Maps;
+  // The constructor's buffers, and with glass the panes' ray structures.
+  void make_buffers(const ElementMesh& mesh, LightBufferOptions buffer_options, bool glass);
   // Adds every side's samples of the maps to seen_ and weight_.
   void sample(const Maps& maps);
   // What of each channel reaches `point` of element e from the sky along -w, through the panes.

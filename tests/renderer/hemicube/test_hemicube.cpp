@@ -369,8 +369,26 @@ TEST_F(HemicubeTest, ACallBetweenTheDrawsKeepsTheRowsBitForBit) {
     EXPECT_EQ(rows[k].factors, expected[k].factors) << "shooter " << shooters[k];
   }
   // Inside a box every face sees walls: four calls between each shot's five faces, three between
-  // the batch's four shots.
-  EXPECT_EQ(between, 4 * 4 + 3);
+  // the batch's four shots, and any while the read-back waits for the rasteriser.
+  EXPECT_GE(between, 4 * 4 + 3);
+
+  // Faces drawn in parts of a few triangles, as the viewer's are on a large scene.
+  options.triangles_per_draw = 7;
+  rad::gl::Hemicube parts(mesh, options);
+  options.between_draws = {};
+  rad::gl::Hemicube whole(mesh, options);
+  for (const std::uint32_t shooter : shooters) {
+    between = 0;
+    rad::FormFactorRow row, other;
+    parts.compute_row(shooter, row);
+    whole.compute_row(shooter, other);
+    EXPECT_EQ(row.receivers, other.receivers) << "shooter " << shooter;
+    EXPECT_EQ(row.factors, other.factors) << "shooter " << shooter;
+    // ceil(t / 7) draws of a face of t triangles, one call between each two.
+    const std::size_t drawn = parts.last_drawn_triangles();
+    ASSERT_GT(drawn, 100u);
+    EXPECT_GE(static_cast<std::size_t>(between), drawn / 7 - 5) << "shooter " << shooter;
+  }
 }
 
 TEST_F(HemicubeTest, HierarchicalCullingDrawsNoMoreTriangles) {

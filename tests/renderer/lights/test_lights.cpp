@@ -461,8 +461,8 @@ TEST(Sky, PassesAFewAtATimeGiveExactlyTheWholeSky) {
 
 TEST(Sky, PassesDrawnAndSampledApartOrInManyDrawsGiveTheSameSky) {
   // The viewer's worker draws each pass under its driver lock and samples it outside, and lets
-  // the window draw between a pass's draws of kTrianglesPerDraw triangles: the same sky, bit for
-  // bit, as one render() of single draws.
+  // the window draw between a pass's draws of kTrianglesPerDraw triangles and while it waits for
+  // the rasteriser: the same sky, bit for bit, as one render() of single draws.
   rad::test::shared_gl_context();
   rad::Scene scene = floor_scene(2.0);
   rad::test::add_block_outside(scene, dvec3(-0.3, -0.3, 0.0), dvec3(0.3, 0.3, 0.5),
@@ -487,7 +487,8 @@ TEST(Sky, PassesDrawnAndSampledApartOrInManyDrawsGiveTheSameSky) {
   const auto draws_per_pass =
       (mesh.element_count() + rad::gl::LightBufferOptions::kTrianglesPerDraw - 1) /
       rad::gl::LightBufferOptions::kTrianglesPerDraw;
-  EXPECT_EQ(between, 6 * static_cast<int>(draws_per_pass - 1));
+  // One call between each two draws, and any while the read-back waits for the rasteriser.
+  EXPECT_GE(between, 6 * static_cast<int>(draws_per_pass - 1));
   EXPECT_EQ(sky.fractions(), whole);
   int shaded = 0;
   for (const dvec3& f : whole) shaded += f.x < 0.9;
