@@ -1,6 +1,7 @@
 // radiosity-viewer: watch progressive refinement radiosity converge. The solver runs on a worker
 // thread with its own GL context; this thread draws the newest snapshot every frame.
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -53,30 +54,37 @@ double quantile_ms(std::vector<double> seconds, double p) {
   return 1e3 * seconds[rank];
 }
 
-// The UI's time per frame, solving and idle apart, for --frame-stats. Only then does each frame
-// end in glFinish, so that the time counts the frame's rendering and not only its submission:
-// otherwise the driver is left to overlap it with the next frame.
+// The UI's time per frame, for --frame-stats: while the worker loads or rebuilds a scene, while
+// it solves, and while it is idle. Only then does each frame end in glFinish, so that the time
+// counts the frame's rendering and not only its submission: otherwise the driver is left to
+// overlap it with the next frame.
 class FrameStats {
  public:
+  enum class Worker { Building, Solving, Idle };
   explicit FrameStats(bool enabled) : enabled_(enabled) {}
   bool enabled() const { return enabled_; }
-  void add(bool solving, double seconds) {
-    if (enabled_) (solving ? solving_ : idle_).push_back(seconds);
+  void add(Worker worker, double seconds) {
+    if (enabled_) frames_[static_cast<int>(worker)].push_back(seconds);
   }
   void print(const rad::app::SolverSnapshot& shown) const {
     if (!enabled_) return;
+    const auto& building = frames_[static_cast<int>(Worker::Building)];
+    const auto& solving = frames_[static_cast<int>(Worker::Solving)];
+    const auto& idle = frames_[static_cast<int>(Worker::Idle)];
     std::fprintf(stderr,
                  "radiosity-viewer: UI time per frame: median %.2f ms while solving (90th "
+                 "percentile %.2f ms, worst %.2f ms; %zu frames), %.2f ms while loading (90th "
                  "percentile %.2f ms, worst %.2f ms; %zu frames), %.2f ms idle (%zu frames); "
                  "solver: %s after %.2f s\n",
-                 quantile_ms(solving_, 0.5), quantile_ms(solving_, 0.9), quantile_ms(solving_, 1.0),
-                 solving_.size(), quantile_ms(idle_, 0.5), idle_.size(),
+                 quantile_ms(solving, 0.5), quantile_ms(solving, 0.9), quantile_ms(solving, 1.0),
+                 solving.size(), quantile_ms(building, 0.5), quantile_ms(building, 0.9),
+                 quantile_ms(building, 1.0), building.size(), quantile_ms(idle, 0.5), idle.size(),
                  rad::app::to_string(shown.state), shown.seconds);
   }
 
  private:
   bool enabled_;
-  std::vector<double> solving_, idle_;  // seconds of UI work per frame
+  std::array<std::vector<double>, 3> frames_;  // seconds of UI work per frame, by Worker
 };
 
 void on_key(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
@@ -172,19 +180,29 @@ class ViewerCallbacks {
   GLFWwindow* window_;
 };
 
-// The worker's own context. EGL without a surface keeps the worker away from the X connection
-// the window uses (two threads on one Xlib display crash llvmpipe's GLX); with glvnd both hand
-// out the same dispatching entry points, so one glad table serves both. Where EGL is missing, a
-// hidden GLFW window does the job. Leaves no context current.
-std::unique_ptr<rad::gl::Context> make_worker_context() {
-  std::unique_ptr<rad::gl::Context> context;
+// The worker, with a context of its own. EGL without a surface keeps the worker away from the
+// X connection the window uses (two threads on one Xlib display crash llvmpipe's GLX); with
+// glvnd both hand out the same dispatching entry points, so one glad table serves both. It is
+// made on the worker's thread (SolverWorker's factory). Where EGL is missing, a hidden GLFW
+// window does the job, made here since GLFW makes windows on the main thread alone; `window` is
+// current again on return.
+std::unique_ptr<rad::app::SolverWorker> start_worker(rad::gl::GlfwContext& window,
+                                                     const rad::app::SolverSettings& settings) {
   try {
-    context = rad::gl::create_egl_context();
+    return std::make_unique<rad::app::SolverWorker>(
+        [] {
+          auto context = rad::gl::create_egl_context();
+          context->release_current();
+          return context;
+        },
+        settings);
   } catch (const rad::gl::GlError&) {
-    context = std::make_unique<rad::gl::GlfwContext>("radiosity worker", 16, 16, /*visible=*/false);
+    auto context =
+        std::make_unique<rad::gl::GlfwContext>("radiosity worker", 16, 16, /*visible=*/false);
+    context->release_current();
+    window.make_current();
+    return std::make_unique<rad::app::SolverWorker>(std::move(context), settings);
   }
-  context->release_current();
-  return context;
 }
 
 // One frame's GL work, all of it under the driver lock (a no-op on GPU drivers), up to but not
@@ -233,17 +251,22 @@ void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
     // get (and on llvmpipe the worker lets a waiting frame draw between its draws), and the
     // picture changes only 25 times a second then anyway.
     const rad::app::SolverSnapshot& shown = viewer.shown();
-    const bool worker_busy = shown.state == rad::app::WorkerState::Running ||
-                             shown.state == rad::app::WorkerState::Loading || !shown.phase.empty();
+    const bool building = shown.state == rad::app::WorkerState::Loading || !shown.phase.empty();
+    const bool worker_busy = building || shown.state == rad::app::WorkerState::Running;
     const double period = worker_busy ? 1.0 / 30.0 : 1.0 / 60.0;
     glfwWaitEventsTimeout(std::max(1e-3, period - (glfwGetTime() - last)));
     const double now = glfwGetTime();
-    const bool solving = viewer.shown().state == rad::app::WorkerState::Running;
+    const auto worker = building ? FrameStats::Worker::Building
+                        : shown.state == rad::app::WorkerState::Running
+                            ? FrameStats::Worker::Solving
+                            : FrameStats::Worker::Idle;
     int width = 0, height = 0;
     glfwGetFramebufferSize(window, &width, &height);
     bool last_frame = false;
+    double held = now;  // when the frame's own work began, after any wait for the lock
     {
       const auto driver = rad::app::DriverLock::hold();
+      held = glfwGetTime();
       draw_frame(viewer, width, height, now - last);
       last = now;
       ++frames;
@@ -252,10 +275,10 @@ void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
       glfwSwapBuffers(window);
       if (stats.enabled()) glFinish();
     }
-    viewer.frame_finished(glfwGetTime() - now);
+    viewer.frame_finished(glfwGetTime() - held);
     // The scripted run's last frame reads the window back and writes the PNG: not a frame a
     // user waits for, so not one the statistics count.
-    if (!last_frame) stats.add(solving, glfwGetTime() - now);
+    if (!last_frame) stats.add(worker, glfwGetTime() - now);
   }
   stats.print(viewer.shown());
 }
@@ -266,14 +289,13 @@ int run_viewer(const rad::app::ViewerOptions& options) {
   rad::gl::GlfwContext window("radiosity", options.width, options.height, /*visible=*/true);
   glfwSwapInterval(1);
   rad::app::DriverLock::configure_for(rad::gl::Context::describe_current());
-  std::unique_ptr<rad::gl::Context> worker_context = make_worker_context();
-  window.make_current();
   const ImGuiSession imgui(window.window());
   const ImGuiGlfwBackend imgui_glfw(window.window());
   const ImGuiOpenGlBackend imgui_opengl;
 
-  rad::app::SolverWorker worker(std::move(worker_context), options.solver);
-  rad::app::Viewer viewer(window.window(), worker, options.solver, options.view, options.wireframe);
+  const auto worker = start_worker(window, options.solver);
+  rad::app::Viewer viewer(window.window(), *worker, options.solver, options.view,
+                          options.wireframe);
   const ViewerCallbacks callbacks(window.window(), viewer);
   const std::filesystem::path scene =
       options.scene.empty() ? rad::app::bundled_asset("cornell_box.gltf") : options.scene;

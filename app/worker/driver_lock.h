@@ -4,8 +4,9 @@
 // run in six; never with the calls serialised). So the viewer, and only the viewer, serialises
 // its two threads' GL work with this lock: the window holds it for each frame, the worker for
 // each batch of hemicubes (DriverLockedRows below) and around each other piece of GL work
-// (building and dropping the hemicube, each of the sky's passes, but not their sampling). The
-// library below knows nothing of it. It is switched on only for software rasterisers: with a GPU
+// (making and dropping the hemicube and the sky's buffers, but not the CPU work of their set-up;
+// each of the sky's passes, but not their sampling), letting a waiting frame in between its
+// draws and while it waits for the rasteriser (yield()). The library below knows nothing of it. It is switched on only for software rasterisers: with a GPU
 // driver hold() locks nothing.
 
 #include <cstddef>

@@ -1,6 +1,7 @@
 #include "app/worker/solver_worker.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <exception>
 #include <future>
@@ -16,7 +17,18 @@
 
 namespace rad::app {
 namespace {
-constexpr int kNiceness = 5;
+
+// Lowers the calling thread's priority by kWorkerNiceness below the thread that started it (as
+// far as the lowest, 19). Linux applies nice values per thread, and a thread inherits its
+// creator's.
+void lower_this_threads_priority() {
+  const auto self = static_cast<id_t>(::gettid());
+  errno = 0;
+  const int inherited = getpriority(PRIO_PROCESS, self);
+  if (errno != 0) return;
+  setpriority(PRIO_PROCESS, self, std::min(inherited + SolverWorker::kWorkerNiceness, 19));
+}
+
 }  // namespace
 
 const char* to_string(WorkerState state) {
@@ -37,11 +49,42 @@ const char* to_string(WorkerState state) {
   return "?";
 }
 
-SolverWorker::SolverWorker(std::unique_ptr<gl::Context> context, SolverSettings settings)
-    : context_(std::move(context)), state_(NoScene{false}), settings_(settings) {
+SolverWorker::SolverWorker(ContextFactory make_context, SolverSettings settings)
+    : state_(NoScene{false}), settings_(settings) {
   snapshot_ = std::make_shared<const SolverSnapshot>();
-  thread_ = std::thread([this] { loop(); });
+  std::promise<void> started;
+  std::future<void> has_context = started.get_future();
+  thread_ = std::thread([this, &make_context, &started] {
+    // Below the UI thread: on a machine with few cores the window stays responsive, and the
+    // solver still gets every cycle the UI leaves.
+    lower_this_threads_priority();
+    try {
+      const auto lock = DriverLock::hold();
+      context_ = make_context();
+      context_->make_current();
+    } catch (...) {
+      started.set_exception(std::current_exception());
+      return;
+    }
+    started.set_value();  // the constructor's locals are not touched after this
+    loop();
+  });
+  try {
+    has_context.get();
+  } catch (...) {
+    thread_.join();
+    throw;
+  }
 }
+
+SolverWorker::SolverWorker(std::unique_ptr<gl::Context> context, SolverSettings settings)
+    : SolverWorker(
+          [&context]() -> std::unique_ptr<gl::Context> {
+            // The context was made on the calling thread: its driver threads keep that one's
+            // priority.
+            return std::move(context);
+          },
+          settings) {}
 
 SolverWorker::~SolverWorker() {
   quitting_ = true;  // a build under way stops at its next phase
@@ -376,13 +419,6 @@ void SolverWorker::publish() {
 }
 
 void SolverWorker::loop() {
-  // Below the UI thread: on a machine with few cores the window stays responsive, and the
-  // solver still gets every cycle the UI leaves (Linux applies nice values per thread).
-  setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), kNiceness);
-  {
-    const auto lock = DriverLock::hold();
-    context_->make_current();
-  }
   for (;;) {
     std::deque<std::function<void()>> commands;
     {

@@ -2,9 +2,10 @@
 // The viewer's threading model, all of it:
 // - The worker thread (this class) owns the scene, the element mesh, the GPU hemicube and the
 //   progressive solver, together one Solve (worker_solve.h), built whole or not at all. Its GL
-//   context is its own (EGL surfaceless, else a hidden GLFW window) and shares no objects with
-//   the window's: what the window needs travels as data. The mesh geometry it shares is never
-//   written once published; the surface values the solver reads are the worker's own.
+//   context is its own (EGL surfaceless, made on the worker's thread at its lower priority, else
+//   a hidden GLFW window) and shares no objects with the window's: what the window needs
+//   travels as data. The mesh geometry it shares is never written once published; the surface
+//   values the solver reads are the worker's own.
 // - It is in one of three states (NoScene, Unlit, Lit below), and every command is either
 //   valid in the state it finds or refused with a message.
 // - It publishes immutable snapshots (colours per vertex, statistics) by swapping a shared_ptr
@@ -86,6 +87,16 @@ struct SolverSnapshot {
 
 class SolverWorker {
  public:
+  // Makes the worker's context on the worker's own thread, after that thread has lowered its
+  // priority, and waits for it: a software driver's threads for the context (llvmpipe's
+  // rasterisers) then share the worker's priority, so its rasterising does not slow the
+  // window's frames. Rethrows what `make_context` throws.
+  using ContextFactory = std::function<std::unique_ptr<gl::Context>()>;
+  // How far below the constructing thread's priority the worker's runs, in nice steps. At 10,
+  // Linux gives a busy window nine tenths of a shared core; at 5, which let the worker's
+  // rasterising slow the window's frames past 50 ms on the atrium, three quarters.
+  static constexpr int kWorkerNiceness = 10;
+  SolverWorker(ContextFactory make_context, SolverSettings settings);
   // `context` must be current on no thread; the worker makes it current on its own.
   SolverWorker(std::unique_ptr<gl::Context> context, SolverSettings settings);
   ~SolverWorker();

@@ -11,6 +11,14 @@
 namespace rad::app {
 namespace {
 
+// GL work under the driver lock, for the renderer's set-up that needs long CPU work besides.
+gl::GlSection under_driver_lock() {
+  return [](const std::function<void()>& work) {
+    const auto lock = DriverLock::hold();
+    work();
+  };
+}
+
 bool any_nonzero(const std::vector<glm::dvec3>& values) {
   return std::any_of(values.begin(), values.end(),
                      [](const glm::dvec3& v) { return v != glm::dvec3(0.0); });
@@ -71,27 +79,22 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
   hemicube.resolution = settings.hemicube;
   hemicube.random_rotation = settings.rotate_hemicube;
   hemicube.between_draws = [] { DriverLock::yield(); };
-  {
-    const auto lock = DriverLock::hold();
-    // Its long part, the near field's search for coincident faces, reports and can be
-    // cancelled; the Hemicube made before it is then dropped, still under the lock.
-    // The lock goes around the hemicube alone; the near field's exact factors, the receivers'
-    // and the cache take it only when they ask for a hemicube.
-    solve->form_factors_ = std::make_unique<gl::HemicubeFormFactors>(
-        *solve->geometry_, hemicube, FormFactorCache::kDefaultBudget,
-        [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); },
-        ReceiverSideOptions{},
-        [](FormFactorSource& rows) -> std::unique_ptr<FormFactorSource> {
-          return std::make_unique<DriverLockedRows>(rows);
-        });
-  }
+  // The lock goes around the hemicube alone: its making and dropping, and its rows, each batch
+  // (DriverLockedRows). The near field's set-up, its long part (the search for coincident
+  // faces, which reports and can be cancelled), runs outside it, and so do the near field's
+  // exact factors, the receivers' and the cache.
+  solve->form_factors_ = std::make_unique<gl::HemicubeFormFactors>(
+      *solve->geometry_, hemicube, FormFactorCache::kDefaultBudget,
+      [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); }, ReceiverSideOptions{},
+      [](FormFactorSource& rows) -> std::unique_ptr<FormFactorSource> {
+        return std::make_unique<DriverLockedRows>(rows);
+      },
+      under_driver_lock());
   solve->rows_ = std::make_unique<HookedRows>(*solve->form_factors_);
   progress.begin("lights", 0.5);
-  {
-    const auto lock = DriverLock::hold();
-    solve->light_irradiance_ = gl::direct_irradiance(*solve->geometry_, solve->scene_->lights,
-                                                     std::nullopt, *solve->form_factors_);
-  }
+  // The lights' direct light is shadow rays through the BVH: no GL, so no lock.
+  solve->light_irradiance_ = gl::direct_irradiance(*solve->geometry_, solve->scene_->lights,
+                                                   std::nullopt, *solve->form_factors_);
   solve->relight(sky, progress);
   return solve;
 }
@@ -99,18 +102,14 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
 Solve::~Solve() {
   solver_.reset();
   rows_.reset();
+  form_factors_.reset();  // drops its hemicube under the lock itself
   const auto lock = DriverLock::hold();
   sky_passes_.reset();
-  form_factors_.reset();
 }
 
 std::vector<glm::dvec3> Solve::sky_fractions_in_stages(const gl::SkyOptions& options,
                                                        const BuildProgress& progress) {
-  std::unique_ptr<gl::SkyPasses> sky;
-  {
-    const auto lock = DriverLock::hold();
-    sky = std::make_unique<gl::SkyPasses>(*geometry_, options);
-  }
+  auto sky = std::make_unique<gl::SkyPasses>(*geometry_, options);
   try {
     while (!sky->complete()) {
       progress.begin("sky", 0.6 + 0.3 * sky->done() / sky->total());
@@ -184,15 +183,15 @@ std::vector<glm::dvec3> Solve::irradiance_under(std::optional<glm::dvec3> sky,
     rows_->set_between_batches({});
   } else {
     if (sky_fractions_.empty()) {
-      // The passes are GL work outside the rows, each under the lock, as the lights' passes
-      // are. The first picture comes from a coarser sky of kCoarseSkyDirections; refine_sky()
-      // renders the full one while the solver shoots.
+      // The passes are GL work outside the rows, each drawn under the lock. The first picture
+      // comes from a coarser sky of kCoarseSkyDirections; refine_sky() renders the full one
+      // while the solver shoots.
       gl::SkyOptions full;
       full.between_draws = [] { DriverLock::yield(); };  // a frame waits for one draw
+      full.gl_section = under_driver_lock();
       gl::SkyOptions coarse = full;
       coarse.directions = kCoarseSkyDirections;
       sky_fractions_ = sky_fractions_in_stages(coarse, progress);
-      const auto lock = DriverLock::hold();
       sky_passes_ = std::make_unique<gl::SkyPasses>(*geometry_, full);
     }
     gl::add_sky_fractions(*sky, sky_fractions_, irradiance);

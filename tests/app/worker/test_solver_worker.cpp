@@ -3,6 +3,7 @@
 // one so no display is needed. CTest runs it twice: as is (label gl), and built with
 // -fsanitize=thread in a tree of its own (ThreadSanitizer.SolverWorker, label tsan).
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "app/worker/solver_worker.h"
 #include "renderer/gl/gl_context.h"
@@ -88,6 +91,37 @@ TEST(SolverWorker, ConvergesAndPublishesConsistentSnapshots) {
   EXPECT_EQ(snapshot->state, rad::app::WorkerState::Converged);
   EXPECT_LE(snapshot->unshot_fraction, 1e-3);
   EXPECT_GT(snapshot->history.size(), 2u);
+}
+
+TEST(SolverWorker, MakesItsContextOnItsOwnThreadBelowTheCallersPriority) {
+  // A software driver starts its threads for a context (llvmpipe's rasterisers) where the
+  // context is made, at that thread's nice value: the worker's, so that its rasterising gives
+  // way to the window's frames.
+  errno = 0;
+  const int caller = getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+  ASSERT_EQ(errno, 0);
+  std::thread::id made_on;
+  int made_at = caller;
+  rad::app::SolverWorker worker(
+      [&] {
+        made_on = std::this_thread::get_id();
+        made_at = getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+        return worker_context();
+      },
+      coarse());
+  EXPECT_NE(made_on, std::this_thread::get_id());
+  EXPECT_EQ(made_at, std::min(caller + rad::app::SolverWorker::kWorkerNiceness, 19));
+  EXPECT_EQ(getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid())), caller) << "unchanged";
+  // The context made there works: the worker solves with it.
+  worker.open(RADIOSITY_ASSETS_DIR "/cornell_box.gltf");
+  EXPECT_NE(wait_for(worker, rad::app::WorkerState::Converged)->mesh, nullptr);
+}
+
+TEST(SolverWorker, AContextThatCannotBeMadeIsTheConstructorsError) {
+  const auto no_context = []() -> std::unique_ptr<rad::gl::Context> {
+    throw rad::gl::GlError("no EGL display");
+  };
+  EXPECT_THROW(rad::app::SolverWorker(no_context, coarse()), rad::gl::GlError);
 }
 
 TEST(SolverWorker, SurvivesACommandStorm) {
