@@ -108,6 +108,8 @@ radiosity_test(test_bake_lighting LABEL cli SOURCES app/cli/test_bake_lighting.c
 radiosity_test(test_solver_worker LABEL gl SOURCES app/worker/test_solver_worker.cpp
   LIBS radiosity_worker)
 radiosity_test(test_cameras LABEL unit SOURCES app/viewer/test_cameras.cpp LIBS radiosity_cameras)
+radiosity_test(test_redraw_parts LABEL unit SOURCES app/viewer/test_redraw_parts.cpp
+  LIBS radiosity_redraw_parts)
 radiosity_test(test_bake_framing LABEL cli SOURCES app/cli/test_bake_framing.cpp
   LIBS radiosity_output nlohmann_json::nlohmann_json NEEDS radiosity-bake)
 radiosity_test(test_worker_solve LABEL gl SOURCES app/worker/test_worker_solve.cpp

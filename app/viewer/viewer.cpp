@@ -209,9 +209,9 @@ void Viewer::frame(int framebuffer_width, int framebuffer_height, double seconds
 
 void Viewer::frame_finished(double seconds) {
   if (rendered_last_frame_) redraw_seconds_ = seconds;
-  if (part_drawn_ > 0) {
-    // What an element costs, this frame's other work included (a bound from above).
-    seconds_per_element_ = seconds / static_cast<double>(part_drawn_);
+  if (drew_part_) {
+    // What the part's elements cost, this frame's other work included (a bound from above).
+    redraw_parts_.drawn(part_first_, part_count_, seconds);
     if (part_redraw_) {
       part_redraw_->seconds += seconds;
     } else {
@@ -224,7 +224,7 @@ void Viewer::draw_scene(int width, int height) {
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, width, height);
   rendered_last_frame_ = false;
-  part_drawn_ = 0;
+  drew_part_ = false;
   if (!gpu_mesh_ || width == 0 || height == 0) {
     glClearColor(display_settings_.background.r, display_settings_.background.g,
                  display_settings_.background.b, 1.0f);
@@ -295,26 +295,29 @@ void Viewer::render_scene(const SceneKey& key) {
 }
 
 void Viewer::draw_part(const SceneKey& key) {
+  const std::size_t opaque = gpu_mesh_->opaque_count();
   if (!part_redraw_) {
     part_redraw_ = PartRedraw{key};
     last_redraw_start_ = glfwGetTime();
-    if (seconds_per_element_ <= 0.0) {
-      seconds_per_element_ = redraw_seconds_ / static_cast<double>(std::max<std::size_t>(
-                                                   1, gpu_mesh_->opaque_count()));
-    }
+    // The costs measured on the last redraw in parts hold for the same picture in new colours.
+    SceneKey picture = key;
+    picture.generation = 0;
+    picture.exposure = 0.0f;
+    redraw_parts_.start(opaque, picture == parts_picture_,
+                        redraw_seconds_ / static_cast<double>(std::max<std::size_t>(1, opaque)));
+    parts_picture_ = picture;
   }
   PartRedraw& part = *part_redraw_;
   fit(pending_picture_, key.width, key.height);
   pending_picture_->bind();
   const double aspect = static_cast<double>(key.width) / key.height;
   const gl::DisplaySettings settings = settings_for_mode();
-  const std::size_t opaque = gpu_mesh_->opaque_count();
-  const auto budgeted =
-      static_cast<std::size_t>(kFrameBudget / std::max(seconds_per_element_, 1e-12));
-  const std::size_t count = std::min(opaque - part.next, std::max(kSmallestPart, budgeted));
+  const std::size_t count = redraw_parts_.next_count(part.next, kFrameBudget, kSmallestPart);
   display_.draw_opaque_part(*gpu_mesh_, key.view, aspect, settings, part.next, count);
+  drew_part_ = true;
+  part_first_ = part.next;
+  part_count_ = count;
   part.next += count;
-  part_drawn_ = std::max<std::size_t>(count, 1);
   if (part.next < opaque) return;
   display_.draw_transmissive_part(*gpu_mesh_, key.view, aspect, settings);
   draw_overlays(key.view, aspect);

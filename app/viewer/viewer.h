@@ -14,6 +14,7 @@
 
 #include "app/viewer/fly_camera.h"
 #include "app/viewer/orbit_camera.h"
+#include "app/viewer/redraw_parts.h"
 #include "app/viewer/viewer_options.h"
 #include "app/worker/solver_worker.h"
 #include "radiosity/scene/gltf/gltf_loader.h"
@@ -127,13 +128,15 @@ class Viewer {
     std::size_t next = 0;
     double seconds = 0.0;
   };
-  static constexpr double kFrameBudget = 0.025;       // seconds of drawing a frame
-  static constexpr std::size_t kSmallestPart = 4096;  // elements, whatever the estimate
+  static constexpr double kFrameBudget = 0.015;       // seconds a frame, its other work included
+  static constexpr std::size_t kSmallestPart = 1024;  // elements, whatever the estimate
   std::optional<PartRedraw> part_redraw_;
   std::unique_ptr<gl::Framebuffer> pending_picture_;
-  std::size_t part_drawn_ = 0;        // elements the last frame drew as a part, 0 for none
-  double seconds_per_element_ = 0.0;  // measured on the parts' frames
-  double part_seconds_done_ = 0.0;    // the last finished part redraw's frames' time
+  RedrawParts redraw_parts_;  // where the parts are cut, from the costs measured
+  SceneKey parts_picture_;    // the picture (its key less colours) those costs were measured on
+  bool drew_part_ = false;    // whether the last frame drew a part: [part_first_, + part_count_)
+  std::size_t part_first_ = 0, part_count_ = 0;
+  double part_seconds_done_ = 0.0;  // the last finished part redraw's frames' time
   DisplayMode uploaded_mode_ = DisplayMode::RadiosityAmbient;
   std::uint64_t uploaded_generation_ = 0;
   std::vector<std::pair<glm::vec3, glm::vec3>> material_edits_;  // reflectance, emission

@@ -55,7 +55,8 @@ Scripted runs:
   --frames N          with --screenshot: save after N frames instead (default 0: once the
                       solver stops)
   --frame-stats       on exit, print the time the UI spent on a frame while the solver ran
-                      (median, 90th percentile, worst) and while it was idle (median)
+                      and while it loaded (median, 90th percentile, worst), and while it was
+                      idle (median)
 
   --help              show this help
 
