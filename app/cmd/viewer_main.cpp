@@ -221,7 +221,8 @@ void draw_frame(rad::app::Viewer& viewer, int width, int height, double seconds)
 bool save_pictures(const rad::app::ViewerOptions& options, rad::app::Viewer& viewer,
                    std::uint64_t frames, int width, int height) {
   const rad::app::SolverSnapshot& shown = viewer.shown();
-  const bool stopped = shown.state == rad::app::WorkerState::Converged;
+  // Stopped, and its last colours drawn whole (a large scene's are drawn over a few frames).
+  const bool stopped = shown.state == rad::app::WorkerState::Converged && viewer.picture_current();
   const bool failed = shown.state == rad::app::WorkerState::Failed;
   if (!options.screenshot.empty() &&
       (options.frames > 0 ? frames >= options.frames : stopped || failed)) {

@@ -46,6 +46,7 @@ void Viewer::take_snapshot() {
                                                 snapshot_->scene->materials);
     }
     mesh_on_gpu_ = snapshot_->mesh;
+    ++mesh_serial_;
     uploaded_generation_ = 0;
   }
   if (snapshot_->scene != scene_shown_ && snapshot_->scene) {
@@ -225,11 +226,15 @@ void Viewer::draw_scene(int width, int height) {
   glViewport(0, 0, width, height);
   rendered_last_frame_ = false;
   drew_part_ = false;
-  if (!gpu_mesh_ || width == 0 || height == 0) {
-    glClearColor(display_settings_.background.r, display_settings_.background.g,
-                 display_settings_.background.b, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+  if (width == 0 || height == 0) {
     part_redraw_.reset();
+    return;
+  }
+  if (!gpu_mesh_) {
+    // An empty picture, copied to the window as a scene's will be: a software driver compiles
+    // the copy at its first use (about 0.1 s), here rather than in the frame of a first scene.
+    part_redraw_.reset();
+    show_empty_picture(width, height);
     return;
   }
   // The scene is drawn again only when something it shows has changed (a snapshot arrives at
@@ -254,10 +259,20 @@ void Viewer::draw_scene(int width, int height) {
   SceneKey same_picture = key;
   same_picture.generation = shown_key_.generation;
   if (auto_exposure_) same_picture.exposure = shown_key_.exposure;
-  const bool new_colors = scene_picture_ && !(key == shown_key_) && same_picture == shown_key_;
+  const bool new_mesh = picture_mesh_ != mesh_serial_;
+  const bool new_colors =
+      scene_picture_ && !new_mesh && !(key == shown_key_) && same_picture == shown_key_;
+  // A new mesh (a scene opened, a re-mesh) is drawn in parts too where the cost per element
+  // measured so far says it would take more than a frame; the last picture stays meanwhile.
+  const double per_element = redraw_parts_.seconds_per_element() > 0.0
+                                 ? redraw_parts_.seconds_per_element()
+                                 : kFirstSecondsPerElement;
+  const double new_mesh_seconds = per_element * static_cast<double>(gpu_mesh_->opaque_count());
   if (part_redraw_ && !(part_redraw_->key == key)) part_redraw_.reset();
-  if (part_redraw_ || (new_colors && redraw_seconds_ > kFrameBudget)) {
-    draw_part(key);
+  if (part_redraw_ || (new_colors && redraw_seconds_ > kFrameBudget) ||
+      (new_mesh && new_mesh_seconds > kFrameBudget)) {
+    if (!scene_picture_) show_empty_picture(width, height);
+    draw_part(key, new_mesh);
   } else if (!(key == shown_key_)) {
     rendered_last_frame_ = true;
     last_redraw_start_ = glfwGetTime();
@@ -292,9 +307,23 @@ void Viewer::render_scene(const SceneKey& key) {
   display_.draw(*gpu_mesh_, key.view, aspect, settings_for_mode());
   draw_overlays(key.view, aspect);
   shown_key_ = key;
+  picture_mesh_ = mesh_serial_;
 }
 
-void Viewer::draw_part(const SceneKey& key) {
+void Viewer::show_empty_picture(int width, int height) {
+  fit(scene_picture_, width, height);
+  scene_picture_->bind();
+  glClearColor(display_settings_.background.r, display_settings_.background.g,
+               display_settings_.background.b, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  scene_picture_->blit_to_window();
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, width, height);
+  shown_key_ = SceneKey{};
+  picture_mesh_ = 0;
+}
+
+void Viewer::draw_part(const SceneKey& key, bool new_mesh) {
   const std::size_t opaque = gpu_mesh_->opaque_count();
   if (!part_redraw_) {
     part_redraw_ = PartRedraw{key};
@@ -303,7 +332,7 @@ void Viewer::draw_part(const SceneKey& key) {
     SceneKey picture = key;
     picture.generation = 0;
     picture.exposure = 0.0f;
-    redraw_parts_.start(opaque, picture == parts_picture_,
+    redraw_parts_.start(opaque, !new_mesh && picture == parts_picture_,
                         redraw_seconds_ / static_cast<double>(std::max<std::size_t>(1, opaque)));
     parts_picture_ = picture;
   }
@@ -323,6 +352,7 @@ void Viewer::draw_part(const SceneKey& key) {
   draw_overlays(key.view, aspect);
   std::swap(pending_picture_, scene_picture_);
   shown_key_ = key;
+  picture_mesh_ = mesh_serial_;
   part_seconds_done_ = part.seconds;
   part_redraw_.reset();
 }

@@ -43,6 +43,12 @@ class Viewer {
 
   // The snapshot on screen now (never null).
   const SolverSnapshot& shown() const { return *snapshot_; }
+  // Whether the window's picture shows shown() whole, not an older one while a redraw goes on
+  // in parts.
+  bool picture_current() const {
+    return !part_redraw_ && picture_mesh_ == mesh_serial_ &&
+           shown_key_.generation == snapshot_->generation;
+  }
   bool screenshot_requested() { return std::exchange(screenshot_requested_, false); }
   const std::string& screenshot_path() const { return screenshot_path_; }
   void report(std::string message) { notice_ = std::move(message); }
@@ -85,7 +91,9 @@ class Viewer {
   void render_scene(const SceneKey& key);
   // The next part of a redraw spread over frames (draw_scene()): about kFrameBudget of elements
   // into pending_picture_, which becomes scene_picture_ once all are drawn.
-  void draw_part(const SceneKey& key);
+  void draw_part(const SceneKey& key, bool new_mesh);
+  // A picture of the background alone, shown until a scene's is drawn.
+  void show_empty_picture(int width, int height);
   // The wireframe and the shooter's highlight, over a picture drawn for `view`.
   void draw_overlays(const View& view, double aspect);
   // display_settings_ as the display mode draws them.
@@ -115,6 +123,8 @@ class Viewer {
   std::unique_ptr<gl::GpuMesh> gpu_mesh_;
   std::unique_ptr<gl::Framebuffer> scene_picture_;
   SceneKey shown_key_;
+  // Which mesh on the GPU scene_picture_ shows (mesh_serial_ counts them), 0 for none.
+  std::uint64_t mesh_serial_ = 0, picture_mesh_ = 0;
   // Redraw pacing (frame()): when the last redraw started, what its frame took, and whether
   // the last frame drew the scene again.
   static constexpr double kRedrawSpacing = 4.0;
@@ -130,6 +140,10 @@ class Viewer {
   };
   static constexpr double kFrameBudget = 0.015;       // seconds a frame, its other work included
   static constexpr std::size_t kSmallestPart = 1024;  // elements, whatever the estimate
+  // Until a part has been timed, what an element is taken to cost (llvmpipe's order, on 2 cores:
+  // about 0.3 us measured on the atrium); a faster driver's first part shows it, and the next
+  // takes the rest.
+  static constexpr double kFirstSecondsPerElement = 1e-6;
   std::optional<PartRedraw> part_redraw_;
   std::unique_ptr<gl::Framebuffer> pending_picture_;
   RedrawParts redraw_parts_;  // where the parts are cut, from the costs measured

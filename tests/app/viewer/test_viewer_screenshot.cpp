@@ -57,6 +57,32 @@ TEST(ViewerScreenshot, ShowsTheConvergedBakeUnderXvfb) {
   EXPECT_LT(difference.fraction_over, 0.02);
 }
 
+TEST(ViewerScreenshot, ADenseMeshDrawnInPartsEndsAsTheBakesPicture) {
+  // 27,760 elements: on llvmpipe the window draws this mesh's first picture, and its new
+  // colours, a part per frame, and the screenshot waits for the last colours drawn whole. The
+  // picture of the colours before them, which a screenshot taken at once shows, is 1.5 to 2.7
+  // levels off on average, a third of its pixels by more than 3; this one 0.17, and 0.6% (the
+  // edges, which the bake multisamples).
+  const std::string settings =
+      " --max-edge 20 --patch-max-edge 200 --hemicube 32 --stop-unshot 0.2";
+  const fs::path dir = rad::test::scratch_directory("viewer-parts-test");
+  const fs::path shot = dir / "viewer.png", baked = dir / "bake.png";
+  const auto viewer =
+      rad::test::run_command(std::string(RADIOSITY_XVFB_RUN) + " -a -s '-screen 0 1400x900x24' " +
+                             RADIOSITY_VIEWER_EXECUTABLE + settings +
+                             " --width 1280 --height 800 --screenshot " + shot.string());
+  ASSERT_EQ(viewer.exit_code, 0) << viewer.err;
+  const auto bake = rad::test::run_command(
+      std::string(RADIOSITY_BAKE_EXECUTABLE) + " " + RADIOSITY_ASSETS_DIR "/cornell_box.gltf" +
+      settings + " --width 800 --height 800 --quiet --out-png " + baked.string());
+  ASSERT_EQ(bake.exit_code, 0) << bake.err;
+  const auto difference = rad::test::compare_images(centre(rad::read_png(shot), 300),
+                                                    centre(rad::read_png(baked), 300), 3);
+  ASSERT_TRUE(difference.same_size);
+  EXPECT_LT(difference.mean_abs, 0.5);
+  EXPECT_LT(difference.fraction_over, 0.02);
+}
+
 TEST(ViewerScreenshot, StartsFromTheChosenOrthographicCamera) {
   // tests/data/coverage/orthographic.gltf: the "Plan" camera's orthographic view is exactly the
   // floor (2:1, as the window), so it fills the window to its edges; the perspective camera at
