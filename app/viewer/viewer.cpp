@@ -231,10 +231,16 @@ void Viewer::draw_scene(int width, int height) {
     return;
   }
   if (!gpu_mesh_) {
-    // An empty picture, copied to the window as a scene's will be: a software driver compiles
-    // the copy at its first use (about 0.1 s), here rather than in the frame of a first scene.
     part_redraw_.reset();
-    show_empty_picture(width, height);
+    if (!scene_picture_) {
+      // An empty picture, copied to the window as a scene's will be: a software driver compiles
+      // the copy at its first use (about 0.1 s), here rather than in the frame of a first scene.
+      show_empty_picture(width, height);
+    } else {
+      glClearColor(display_settings_.background.r, display_settings_.background.g,
+                   display_settings_.background.b, 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT);
+    }
     return;
   }
   // The scene is drawn again only when something it shows has changed (a snapshot arrives at
