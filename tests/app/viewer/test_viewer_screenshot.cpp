@@ -30,28 +30,36 @@ rad::Image centre(const rad::Image& image, int size) {
   return part;
 }
 
-TEST(ViewerScreenshot, ShowsTheConvergedBakeUnderXvfb) {
-  const fs::path dir = rad::test::scratch_directory("viewer-test");
+// The viewer's window (1280 x 800) once it has converged on the bundled box with `settings`,
+// and the bake's 800 x 800 picture of it with the same settings.
+struct WindowAndBake {
+  rad::Image window, baked;
+};
+WindowAndBake window_and_bake(const std::string& settings, const std::string& scratch) {
+  const fs::path dir = rad::test::scratch_directory(scratch);
   const fs::path shot = dir / "viewer.png", baked = dir / "bake.png";
   const auto viewer =
       rad::test::run_command(std::string(RADIOSITY_XVFB_RUN) + " -a -s '-screen 0 1400x900x24' " +
-                             RADIOSITY_VIEWER_EXECUTABLE + kSettings +
+                             RADIOSITY_VIEWER_EXECUTABLE + settings +
                              " --width 1280 --height 800 --screenshot " + shot.string());
-  ASSERT_EQ(viewer.exit_code, 0) << viewer.err;
+  EXPECT_EQ(viewer.exit_code, 0) << viewer.err;
   const auto bake = rad::test::run_command(
       std::string(RADIOSITY_BAKE_EXECUTABLE) + " " + RADIOSITY_ASSETS_DIR "/cornell_box.gltf" +
-      kSettings + " --width 800 --height 800 --quiet --out-png " + baked.string());
-  ASSERT_EQ(bake.exit_code, 0) << bake.err;
+      settings + " --width 800 --height 800 --quiet --out-png " + baked.string());
+  EXPECT_EQ(bake.exit_code, 0) << bake.err;
+  if (viewer.exit_code != 0 || bake.exit_code != 0) return {};
+  return {rad::read_png(shot), rad::read_png(baked)};
+}
 
-  const rad::Image window = rad::read_png(shot);
+TEST(ViewerScreenshot, ShowsTheConvergedBakeUnderXvfb) {
+  const auto [window, baked] = window_and_bake(kSettings, "viewer-test");
   ASSERT_EQ(window.width, 1280);
   ASSERT_EQ(window.height, 800);
   EXPECT_GT(rad::test::mean_channel(window, 0), 40.0) << "not black";
   // Same camera, same vertical field of view, same height: the middle of the window shows
   // what the middle of the bake shows (the back wall and the blocks), pixel for pixel but for
   // anti-aliasing on edges (the bake multisamples).
-  const auto difference =
-      rad::test::compare_images(centre(window, 300), centre(rad::read_png(baked), 300), 12);
+  const auto difference = rad::test::compare_images(centre(window, 300), centre(baked, 300), 12);
   ASSERT_TRUE(difference.same_size);
   EXPECT_LT(difference.mean_abs, 2.0);
   EXPECT_LT(difference.fraction_over, 0.02);
@@ -63,21 +71,10 @@ TEST(ViewerScreenshot, ADenseMeshDrawnInPartsEndsAsTheBakesPicture) {
   // picture of the colours before them, which a screenshot taken at once shows, is 1.5 to 2.7
   // levels off on average, a third of its pixels by more than 3; this one 0.17, and 0.6% (the
   // edges, which the bake multisamples).
-  const std::string settings =
-      " --max-edge 20 --patch-max-edge 200 --hemicube 32 --stop-unshot 0.2";
-  const fs::path dir = rad::test::scratch_directory("viewer-parts-test");
-  const fs::path shot = dir / "viewer.png", baked = dir / "bake.png";
-  const auto viewer =
-      rad::test::run_command(std::string(RADIOSITY_XVFB_RUN) + " -a -s '-screen 0 1400x900x24' " +
-                             RADIOSITY_VIEWER_EXECUTABLE + settings +
-                             " --width 1280 --height 800 --screenshot " + shot.string());
-  ASSERT_EQ(viewer.exit_code, 0) << viewer.err;
-  const auto bake = rad::test::run_command(
-      std::string(RADIOSITY_BAKE_EXECUTABLE) + " " + RADIOSITY_ASSETS_DIR "/cornell_box.gltf" +
-      settings + " --width 800 --height 800 --quiet --out-png " + baked.string());
-  ASSERT_EQ(bake.exit_code, 0) << bake.err;
-  const auto difference = rad::test::compare_images(centre(rad::read_png(shot), 300),
-                                                    centre(rad::read_png(baked), 300), 3);
+  const auto [window, baked] = window_and_bake(
+      " --max-edge 20 --patch-max-edge 200 --hemicube 32 --stop-unshot 0.2", "viewer-parts-test");
+  ASSERT_EQ(window.width, 1280);
+  const auto difference = rad::test::compare_images(centre(window, 300), centre(baked, 300), 3);
   ASSERT_TRUE(difference.same_size);
   EXPECT_LT(difference.mean_abs, 0.5);
   EXPECT_LT(difference.fraction_over, 0.02);
