@@ -6,8 +6,8 @@
 // each batch of hemicubes (DriverLockedRows below) and around each other piece of GL work
 // (making and dropping the hemicube and the sky's buffers, but not the CPU work of their set-up;
 // each of the sky's passes, but not their sampling), letting a waiting frame in between its
-// draws and while it waits for the rasteriser (yield()). The library below knows nothing of it. It is switched on only for software rasterisers: with a GPU
-// driver hold() locks nothing.
+// draws and while it waits for the rasteriser (yield()). The library below knows nothing of it. It
+// is switched on only for software rasterisers: with a GPU driver hold() locks nothing.
 
 #include <cstddef>
 #include <functional>

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "radiosity/common/errors.h"
-#include "renderer/gl/gl_turns.h"
 #include "renderer/gl/gl_context.h"
+#include "renderer/gl/gl_turns.h"
 
 namespace rad::gl {
 
