@@ -237,9 +237,7 @@ void Viewer::draw_scene(int width, int height) {
       // the copy at its first use (about 0.1 s), here rather than in the frame of a first scene.
       show_empty_picture(width, height);
     } else {
-      glClearColor(display_settings_.background.r, display_settings_.background.g,
-                   display_settings_.background.b, 1.0f);
-      glClear(GL_COLOR_BUFFER_BIT);
+      clear_to_background();
     }
     return;
   }
@@ -316,12 +314,16 @@ void Viewer::render_scene(const SceneKey& key) {
   picture_mesh_ = mesh_serial_;
 }
 
-void Viewer::show_empty_picture(int width, int height) {
-  fit(scene_picture_, width, height);
-  scene_picture_->bind();
+void Viewer::clear_to_background() const {
   glClearColor(display_settings_.background.r, display_settings_.background.g,
                display_settings_.background.b, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT);
+}
+
+void Viewer::show_empty_picture(int width, int height) {
+  fit(scene_picture_, width, height);
+  scene_picture_->bind();
+  clear_to_background();
   scene_picture_->blit_to_window();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glViewport(0, 0, width, height);

@@ -94,6 +94,8 @@ class Viewer {
   void draw_part(const SceneKey& key, bool new_mesh);
   // A picture of the background alone, shown until a scene's is drawn.
   void show_empty_picture(int width, int height);
+  // The bound framebuffer's colour cleared to the background.
+  void clear_to_background() const;
   // The wireframe and the shooter's highlight, over a picture drawn for `view`.
   void draw_overlays(const View& view, double aspect);
   // display_settings_ as the display mode draws them.

@@ -3,6 +3,7 @@
 // work (the viewer's driver lock): sections of GL work it runs under its lock, and a wait for the
 // rasteriser that hands the turn on. The renderer knows nothing of the lock itself.
 
+#include <cstddef>
 #include <functional>
 
 namespace rad::gl {
@@ -19,6 +20,16 @@ inline void run_gl(const GlSection& section, const std::function<void()>& work) 
     work();
   }
 }
+
+// Triangles a draw takes when a caller lets another thread draw between draws: about 6 ms of
+// llvmpipe's binning on 2 cores.
+inline constexpr std::size_t kTrianglesPerTurn = std::size_t{1} << 15;
+
+// Draws `triangles` indexed triangles from `first_triangle` of the bound element buffer (32-bit
+// indices): in one draw where `between_draws` is empty, else `per_draw` (at least 1) at a time,
+// calling `between_draws` between them.
+void draw_triangles_in_turns(std::size_t first_triangle, std::size_t triangles,
+                             std::size_t per_draw, const std::function<void()>& between_draws);
 
 // A read-back waits for the rasteriser to finish everything submitted before it, which on a
 // software driver is most of the work (tens of milliseconds a hemicube batch on a large scene).

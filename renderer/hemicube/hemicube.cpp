@@ -308,15 +308,8 @@ void Hemicube::render_culled(const HemicubeLayout& layout, int slot, const glm::
     glViewport(column + viewport[0], viewport[1], viewport[2], viewport[3]);
     glScissor(column, face.first_row, layout.width(), face.rows);
     // With a caller between the draws, a face of many triangles is drawn in parts.
-    const std::size_t step =
-        options_.between_draws ? std::max<std::size_t>(options_.triangles_per_draw, 1) : triangles;
-    for (std::size_t drawn = 0; drawn < triangles; drawn += step) {
-      if (drawn > 0) options_.between_draws();
-      glDrawElements(
-          GL_TRIANGLES, static_cast<GLsizei>(3 * std::min(step, triangles - drawn)),
-          GL_UNSIGNED_INT,
-          reinterpret_cast<const void*>(3 * (first_triangle + drawn) * sizeof(std::uint32_t)));
-    }
+    draw_triangles_in_turns(first_triangle, triangles, options_.triangles_per_draw,
+                            options_.between_draws);
     first_triangle += triangles;
   }
 }

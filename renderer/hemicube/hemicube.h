@@ -25,6 +25,7 @@
 #include "radiosity/mesh/bvh.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "renderer/gl/gl.h"
+#include "renderer/gl/gl_turns.h"
 #include "renderer/gl/shader_program.h"
 #include "renderer/hemicube/item_buffer.h"
 
@@ -69,7 +70,7 @@ struct HemicubeOptions {
   // the rasteriser before the read-back calls it too (renderer/gl/gl_turns.h). Empty:
   // nothing is called, and each face is one draw.
   std::function<void()> between_draws;
-  std::size_t triangles_per_draw = std::size_t{1} << 15;  // about 6 ms of llvmpipe's binning
+  std::size_t triangles_per_draw = kTrianglesPerTurn;
   static constexpr int kSmallestAdaptiveResolution = 32;
 };
 

@@ -126,17 +126,8 @@ void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size,
   const GLuint vertex_array = geometry_->vertex_array();
   glVertexArrayElementBuffer(vertex_array, items ? item_indices_ : geometry_->index_buffer());
   glBindVertexArray(vertex_array);
-  if (!options_.between_draws) {
-    glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_INT, nullptr);
-  } else {
-    const std::size_t indices = static_cast<std::size_t>(index_count_);
-    const std::size_t step = 3 * LightBufferOptions::kTrianglesPerDraw;
-    for (std::size_t first = 0; first < indices; first += step) {
-      if (first > 0) options_.between_draws();
-      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(std::min(step, indices - first)),
-                     GL_UNSIGNED_INT, reinterpret_cast<const void*>(first * sizeof(GLuint)));
-    }
-  }
+  draw_triangles_in_turns(0, static_cast<std::size_t>(index_count_) / 3,
+                          LightBufferOptions::kTrianglesPerDraw, options_.between_draws);
   glBindVertexArray(0);
   glUseProgram(0);
   glDisable(GL_SCISSOR_TEST);

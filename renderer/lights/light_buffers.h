@@ -22,6 +22,7 @@
 #include "radiosity/solve/light_rays.h"
 #include "radiosity/solve/lights.h"
 #include "renderer/gl/gl.h"
+#include "renderer/gl/gl_turns.h"
 #include "renderer/gl/shader_program.h"
 #include "renderer/hemicube/item_buffer.h"
 #include "renderer/lights/sky.h"
@@ -43,7 +44,7 @@ struct LightBufferOptions {
   // time, and while the read-back waits for the rasteriser (HemicubeOptions::between_draws has
   // the why). Empty: one draw a pass.
   std::function<void()> between_draws;
-  static constexpr std::size_t kTrianglesPerDraw = std::size_t{1} << 15;
+  static constexpr std::size_t kTrianglesPerDraw = kTrianglesPerTurn;
 };
 
 // An orthographic view along a direction, square, a little wider than the mesh's bounds across
