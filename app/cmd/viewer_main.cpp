@@ -66,7 +66,8 @@ class FrameStats {
   void add(Worker worker, double seconds) {
     if (enabled_) frames_[static_cast<int>(worker)].push_back(seconds);
   }
-  void print(const rad::app::SolverSnapshot& shown) const {
+  void print(const rad::app::SolverSnapshot& shown,
+             const rad::app::Viewer::RedrawCounts& redraws) const {
     if (!enabled_) return;
     const auto& building = frames_[static_cast<int>(Worker::Building)];
     const auto& solving = frames_[static_cast<int>(Worker::Solving)];
@@ -75,11 +76,16 @@ class FrameStats {
                  "radiosity-viewer: UI time per frame: median %.2f ms while solving (90th "
                  "percentile %.2f ms, worst %.2f ms; %zu frames), %.2f ms while loading (90th "
                  "percentile %.2f ms, worst %.2f ms; %zu frames), %.2f ms idle (%zu frames); "
-                 "solver: %s after %.2f s\n",
+                 "solver: %s after %.2f s; scene pictures: %llu drawn at once, %llu over "
+                 "%llu to %llu frames each\n",
                  quantile_ms(solving, 0.5), quantile_ms(solving, 0.9), quantile_ms(solving, 1.0),
                  solving.size(), quantile_ms(building, 0.5), quantile_ms(building, 0.9),
                  quantile_ms(building, 1.0), building.size(), quantile_ms(idle, 0.5), idle.size(),
-                 rad::app::to_string(shown.state), shown.seconds);
+                 rad::app::to_string(shown.state), shown.seconds,
+                 static_cast<unsigned long long>(redraws.whole),
+                 static_cast<unsigned long long>(redraws.in_parts),
+                 static_cast<unsigned long long>(redraws.fewest_parts),
+                 static_cast<unsigned long long>(redraws.most_parts));
   }
 
  private:
@@ -243,6 +249,18 @@ bool save_pictures(const rad::app::ViewerOptions& options, rad::app::Viewer& vie
 
 void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
                 rad::app::Viewer& viewer) {
+  {
+    // Everything frames draw is drawn once before the window shows: a driver that compiles its
+    // shaders at their first draw (llvmpipe: the picture's copy to the window, ImGui's and the
+    // scene's, 0.1 s together) does so out of sight, not in the first frames a user watches.
+    const auto driver = rad::app::DriverLock::hold();
+    viewer.warm_up();
+    int width = 0, height = 0;
+    glfwGetFramebufferSize(window, &width, &height);
+    draw_frame(viewer, width, height, 0.0);
+    glFinish();
+  }
+  glfwShowWindow(window);
   FrameStats stats(options.frame_stats);
   std::uint64_t frames = 0;
   double last = glfwGetTime();
@@ -281,13 +299,14 @@ void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
     // user waits for, so not one the statistics count.
     if (!last_frame) stats.add(worker, glfwGetTime() - now);
   }
-  stats.print(viewer.shown());
+  stats.print(viewer.shown(), viewer.redraw_counts());
 }
 
 int run_viewer(const rad::app::ViewerOptions& options) {
   if (!options.screenshot.empty()) rad::check_writable(options.screenshot);
   const GlfwLibrary glfw;
-  rad::gl::GlfwContext window("radiosity", options.width, options.height, /*visible=*/true);
+  // Shown once the first frame is drawn (frame_loop).
+  rad::gl::GlfwContext window("radiosity", options.width, options.height, /*visible=*/false);
   glfwSwapInterval(1);
   rad::app::DriverLock::configure_for(rad::gl::Context::describe_current());
   const ImGuiSession imgui(window.window());

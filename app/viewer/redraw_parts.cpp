@@ -9,7 +9,11 @@ void RedrawParts::start(std::size_t elements, bool same_picture, double seconds_
   if (!same_picture || elements != elements_) measured_.clear();
   elements_ = elements;
   drawing_.clear();
-  if (seconds_per_element > 0.0) seconds_per_element_ = seconds_per_element;
+  if (seconds_per_element > 0.0) {
+    seconds_per_element_ = seconds_per_element;
+  } else if (!same_picture) {
+    seconds_per_element_ = 0.0;  // another picture, whose costs nothing tells
+  }
 }
 
 std::size_t RedrawParts::next_count(std::size_t first, double budget, std::size_t smallest) const {
@@ -17,7 +21,7 @@ std::size_t RedrawParts::next_count(std::size_t first, double budget, std::size_
   const std::size_t left = elements_ - first;
   std::size_t fit = 0;
   if (measured_.empty()) {
-    if (!(seconds_per_element_ > 0.0)) return left;  // nothing measured yet: one part
+    if (!(seconds_per_element_ > 0.0)) return std::min(left, smallest);  // to measure it
     fit = static_cast<std::size_t>(std::min(budget / seconds_per_element_, double(left)));
   } else {
     // The measured parts tile [0, elements_): walk them from the one holding `first`, each at

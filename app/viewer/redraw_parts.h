@@ -16,7 +16,8 @@ class RedrawParts {
  public:
   // A redraw of `elements` elements starts. With `same_picture`, the one before drew the same
   // view at the same size, and its costs are kept; otherwise they are forgotten.
-  // `seconds_per_element` is what an element costs where nothing was measured.
+  // `seconds_per_element` is what an element costs where nothing was measured; 0 where that is
+  // not known either (a new mesh), and then until a part is measured parts are the smallest.
   void start(std::size_t elements, bool same_picture, double seconds_per_element);
   // How many elements from `first` fit in `budget` seconds by the costs measured: at least
   // `smallest`, at most those left.
@@ -25,8 +26,6 @@ class RedrawParts {
   // element 0; the one that ends at the last element completes the redraw, whose costs then
   // apply to the next. A part out of that order starts the record afresh.
   void drawn(std::size_t first, std::size_t count, double seconds);
-  // Seconds per element over the parts measured last (the redraw under way, else the last one).
-  double seconds_per_element() const { return seconds_per_element_; }
 
  private:
   struct Range {
@@ -35,9 +34,9 @@ class RedrawParts {
   };
 
   std::size_t elements_ = 0;
-  std::vector<Range> measured_;  // the last finished redraw's parts: [0, elements_) in order
-  std::vector<Range> drawing_;   // the parts of the one under way, from 0, so far
-  double seconds_per_element_ = 0.0;
+  std::vector<Range> measured_;       // the last finished redraw's parts: [0, elements_) in order
+  std::vector<Range> drawing_;        // the parts of the one under way, from 0, so far
+  double seconds_per_element_ = 0.0;  // the last part measured's, or the caller's guess
 };
 
 }  // namespace rad::app

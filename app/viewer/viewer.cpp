@@ -193,6 +193,7 @@ void Viewer::key(int key) {
 }
 
 void Viewer::frame(int framebuffer_width, int framebuffer_height, double seconds) {
+  frame_started_ = glfwGetTime();
   // A frame that drew the scene again tells what a redraw costs (frame_finished()): with a
   // dense file on a software rasteriser about a hundred milliseconds (a 259k-triangle atrium),
   // while the solver streams a new snapshot for nearly every frame. New colours are then taken
@@ -266,15 +267,13 @@ void Viewer::draw_scene(int width, int height) {
   const bool new_mesh = picture_mesh_ != mesh_serial_;
   const bool new_colors =
       scene_picture_ && !new_mesh && !(key == shown_key_) && same_picture == shown_key_;
-  // A new mesh (a scene opened, a re-mesh) is drawn in parts too where the cost per element
-  // measured so far says it would take more than a frame; the last picture stays meanwhile.
-  const double per_element = redraw_parts_.seconds_per_element() > 0.0
-                                 ? redraw_parts_.seconds_per_element()
-                                 : kFirstSecondsPerElement;
-  const double new_mesh_seconds = per_element * static_cast<double>(gpu_mesh_->opaque_count());
+  // A new mesh (a scene opened, a re-mesh) is drawn in parts too, unless it is smaller than a
+  // part: what its elements cost is not known before a part is measured (from one file to the
+  // next, a hundredfold: a box's walls fill the window, an atrium's far triangles a few pixels).
+  // The last picture stays meanwhile.
   if (part_redraw_ && !(part_redraw_->key == key)) part_redraw_.reset();
   if (part_redraw_ || (new_colors && redraw_seconds_ > kFrameBudget) ||
-      (new_mesh && new_mesh_seconds > kFrameBudget)) {
+      (new_mesh && gpu_mesh_->opaque_count() > kSmallestPart)) {
     if (!scene_picture_) show_empty_picture(width, height);
     draw_part(key, new_mesh);
   } else if (!(key == shown_key_)) {
@@ -310,6 +309,7 @@ void Viewer::render_scene(const SceneKey& key) {
   const double aspect = static_cast<double>(key.width) / key.height;
   display_.draw(*gpu_mesh_, key.view, aspect, settings_for_mode());
   draw_overlays(key.view, aspect);
+  ++redraw_counts_.whole;
   shown_key_ = key;
   picture_mesh_ = mesh_serial_;
 }
@@ -332,6 +332,11 @@ void Viewer::show_empty_picture(int width, int height) {
 }
 
 void Viewer::draw_part(const SceneKey& key, bool new_mesh) {
+  // A frame that has spent its budget before its part (on a new mesh's upload) draws none,
+  // unless the frame before drew none either: a redraw always moves on. A part's cost is what
+  // its whole frame took (frame_finished()), so the parts are cut to the whole budget.
+  deferred_part_ = glfwGetTime() - frame_started_ >= kFrameBudget && !deferred_part_;
+  if (deferred_part_) return;
   const std::size_t opaque = gpu_mesh_->opaque_count();
   if (!part_redraw_) {
     part_redraw_ = PartRedraw{key};
@@ -340,8 +345,11 @@ void Viewer::draw_part(const SceneKey& key, bool new_mesh) {
     SceneKey picture = key;
     picture.generation = 0;
     picture.exposure = 0.0f;
-    redraw_parts_.start(opaque, !new_mesh && picture == parts_picture_,
-                        redraw_seconds_ / static_cast<double>(std::max<std::size_t>(1, opaque)));
+    // New colours on the mesh take what its last whole redraw cost; a new mesh starts from
+    // nothing known, and a part of the smallest size measures it.
+    const double per_element =
+        new_mesh ? 0.0 : redraw_seconds_ / static_cast<double>(std::max<std::size_t>(1, opaque));
+    redraw_parts_.start(opaque, !new_mesh && picture == parts_picture_, per_element);
     parts_picture_ = picture;
   }
   PartRedraw& part = *part_redraw_;
@@ -352,6 +360,7 @@ void Viewer::draw_part(const SceneKey& key, bool new_mesh) {
   const std::size_t count = redraw_parts_.next_count(part.next, kFrameBudget, kSmallestPart);
   display_.draw_opaque_part(*gpu_mesh_, key.view, aspect, settings, part.next, count);
   drew_part_ = true;
+  ++part.parts;
   part_first_ = part.next;
   part_count_ = count;
   part.next += count;
@@ -359,6 +368,11 @@ void Viewer::draw_part(const SceneKey& key, bool new_mesh) {
   display_.draw_transmissive_part(*gpu_mesh_, key.view, aspect, settings);
   draw_overlays(key.view, aspect);
   std::swap(pending_picture_, scene_picture_);
+  RedrawCounts& counts = redraw_counts_;
+  counts.fewest_parts =
+      counts.in_parts == 0 ? part.parts : std::min(counts.fewest_parts, part.parts);
+  counts.most_parts = std::max(counts.most_parts, part.parts);
+  ++counts.in_parts;
   shown_key_ = key;
   picture_mesh_ = mesh_serial_;
   part_seconds_done_ = part.seconds;

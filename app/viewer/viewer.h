@@ -40,6 +40,8 @@ class Viewer {
             std::string camera = {});
   // A key pressed (from GLFW's key callback, so presses shorter than a frame count too).
   void key(int key);
+  // Draws off screen what frames will draw, before the first (DisplayPass::warm_up()).
+  void warm_up() const { display_.warm_up(); }
 
   // The snapshot on screen now (never null).
   const SolverSnapshot& shown() const { return *snapshot_; }
@@ -49,6 +51,12 @@ class Viewer {
     return !part_redraw_ && picture_mesh_ == mesh_serial_ &&
            shown_key_.generation == snapshot_->generation;
   }
+  // Scene pictures drawn so far: at once, and spread over frames (a part a frame), with the
+  // fewest and the most parts one of those took.
+  struct RedrawCounts {
+    std::uint64_t whole = 0, in_parts = 0, fewest_parts = 0, most_parts = 0;
+  };
+  const RedrawCounts& redraw_counts() const { return redraw_counts_; }
   bool screenshot_requested() { return std::exchange(screenshot_requested_, false); }
   const std::string& screenshot_path() const { return screenshot_path_; }
   void report(std::string message) { notice_ = std::move(message); }
@@ -139,18 +147,18 @@ class Viewer {
     SceneKey key;
     std::size_t next = 0;
     double seconds = 0.0;
+    std::uint64_t parts = 0;
   };
   static constexpr double kFrameBudget = 0.015;       // seconds a frame, its other work included
+  double frame_started_ = 0.0;                        // glfwGetTime() as this frame began
   static constexpr std::size_t kSmallestPart = 1024;  // elements, whatever the estimate
-  // Until a part has been timed, what an element is taken to cost (llvmpipe's order, on 2 cores:
-  // about 0.3 us measured on the atrium); a faster driver's first part shows it, and the next
-  // takes the rest.
-  static constexpr double kFirstSecondsPerElement = 1e-6;
   std::optional<PartRedraw> part_redraw_;
   std::unique_ptr<gl::Framebuffer> pending_picture_;
-  RedrawParts redraw_parts_;  // where the parts are cut, from the costs measured
-  SceneKey parts_picture_;    // the picture (its key less colours) those costs were measured on
-  bool drew_part_ = false;    // whether the last frame drew a part: [part_first_, + part_count_)
+  RedrawParts redraw_parts_;    // where the parts are cut, from the costs measured
+  SceneKey parts_picture_;      // the picture (its key less colours) those costs were measured on
+  bool drew_part_ = false;      // whether the last frame drew a part: [part_first_, + part_count_)
+  bool deferred_part_ = false;  // whether the last frame put its part off (draw_part())
+  RedrawCounts redraw_counts_;
   std::size_t part_first_ = 0, part_count_ = 0;
   double part_seconds_done_ = 0.0;  // the last finished part redraw's frames' time
   DisplayMode uploaded_mode_ = DisplayMode::RadiosityAmbient;

@@ -56,7 +56,8 @@ Scripted runs:
                       solver stops)
   --frame-stats       on exit, print the time the UI spent on a frame while the solver ran
                       and while it loaded (median, 90th percentile, worst), and while it was
-                      idle (median)
+                      idle (median), and how many scene pictures were drawn at once and how
+                      many over several frames, in how many parts
 
   --help              show this help
 

@@ -5,6 +5,8 @@
 
 #include <glm/gtc/type_ptr.hpp>
 
+#include "renderer/gl/framebuffer.h"
+
 namespace rad::gl {
 
 ToneMap parse_tone_map(std::string_view name) {
@@ -108,6 +110,33 @@ void DisplayPass::draw_elements(const GpuMesh& mesh, std::size_t first, std::siz
   mesh.draw_elements(first, count);
   glDepthFunc(GL_LESS);
   glUseProgram(0);
+}
+
+void DisplayPass::warm_up() const {
+  // One one-sided triangle facing the camera, meshed and uploaded as a scene's are, so that the
+  // vertex layout and the state are those of a real draw.
+  Scene scene;
+  scene.materials.emplace_back();
+  scene.corner_position = {{-1.0, -1.0, 0.0}, {1.0, -1.0, 0.0}, {0.0, 1.0, 0.0}};
+  scene.triangle_material = {0};
+  const ElementMesh mesh = mesh_scene(scene);
+  GpuMesh gpu_mesh(mesh, glm::dvec3(0.0), scene.materials);
+  gpu_mesh.set_colors(std::vector<glm::vec3>(gpu_mesh.vertex_count(), glm::vec3(0.5f)));
+  View view;
+  view.position = {0.0, 0.0, 3.0};
+  GLint bound = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &bound);
+  GLint viewport[4] = {};
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  const Framebuffer target(8, 8);
+  target.bind();
+  const DisplaySettings settings;
+  draw_opaque_part(gpu_mesh, view, 1.0, settings, 0, gpu_mesh.opaque_count());
+  draw_elements(gpu_mesh, 0, mesh.element_count(), view, 1.0, glm::vec4(1.0f));
+  draw_wireframe(gpu_mesh, view, 1.0, glm::vec4(1.0f));
+  glFinish();  // the compiles happen as the draws run
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, static_cast<GLuint>(bound));
+  glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
 }
 
 }  // namespace rad::gl

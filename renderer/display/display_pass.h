@@ -44,6 +44,12 @@ class DisplayPass {
   // Over what draw() left: the elements first .. first + count - 1 (a patch) in one colour.
   void draw_elements(const GpuMesh& mesh, std::size_t first, std::size_t count, const View& view,
                      double aspect, glm::vec4 color) const;
+  // Draws a triangle off screen each way a window draws a scene with this pass (its faces in
+  // parts, a patch over them, its edges), the framebuffer bound on entry bound again on return.
+  // A driver that compiles its shaders for the state at their first draw (llvmpipe: about 15 ms
+  // for this pass on a 2-core machine) then does so here, before a window shows, rather than in
+  // the frame that first shows a scene or the shooting patch.
+  void warm_up() const;
 
  private:
   void set_view(const GpuMesh& mesh, const View& view, double aspect) const;

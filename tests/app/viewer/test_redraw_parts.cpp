@@ -89,7 +89,7 @@ TEST(RedrawParts, AnotherPictureForgetsTheCostsMeasured) {
 TEST(RedrawParts, PartsStayBetweenTheSmallestAndWhatIsLeft) {
   rad::app::RedrawParts parts;
   parts.start(1000, false, 0.0);
-  EXPECT_EQ(parts.next_count(0, 0.01, 16), 1000u) << "nothing measured: one part";
+  EXPECT_EQ(parts.next_count(0, 0.01, 16), 16u) << "nothing known: the smallest, measured";
   parts.drawn(0, 100, 1.0);  // a very slow part
   EXPECT_EQ(parts.next_count(100, 0.01, 16), 16u) << "never fewer than the smallest";
   parts.drawn(100, 900, 0.001);

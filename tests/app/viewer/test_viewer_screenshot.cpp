@@ -1,6 +1,7 @@
 // The viewer as a script uses it: under Xvfb, --screenshot saves the window once the solver has
 // converged, and the picture in the middle of the window is the bake's picture.
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -34,13 +35,15 @@ rad::Image centre(const rad::Image& image, int size) {
 // and the bake's 800 x 800 picture of it with the same settings.
 struct WindowAndBake {
   rad::Image window, baked;
+  std::string viewer_err;
 };
-WindowAndBake window_and_bake(const std::string& settings, const std::string& scratch) {
+WindowAndBake window_and_bake(const std::string& settings, const std::string& scratch,
+                              const std::string& viewer_flags = "") {
   const fs::path dir = rad::test::scratch_directory(scratch);
   const fs::path shot = dir / "viewer.png", baked = dir / "bake.png";
   const auto viewer =
       rad::test::run_command(std::string(RADIOSITY_XVFB_RUN) + " -a -s '-screen 0 1400x900x24' " +
-                             RADIOSITY_VIEWER_EXECUTABLE + settings +
+                             RADIOSITY_VIEWER_EXECUTABLE + settings + viewer_flags +
                              " --width 1280 --height 800 --screenshot " + shot.string());
   EXPECT_EQ(viewer.exit_code, 0) << viewer.err;
   const auto bake = rad::test::run_command(
@@ -48,11 +51,11 @@ WindowAndBake window_and_bake(const std::string& settings, const std::string& sc
       settings + " --width 800 --height 800 --quiet --out-png " + baked.string());
   EXPECT_EQ(bake.exit_code, 0) << bake.err;
   if (viewer.exit_code != 0 || bake.exit_code != 0) return {};
-  return {rad::read_png(shot), rad::read_png(baked)};
+  return {rad::read_png(shot), rad::read_png(baked), viewer.err};
 }
 
 TEST(ViewerScreenshot, ShowsTheConvergedBakeUnderXvfb) {
-  const auto [window, baked] = window_and_bake(kSettings, "viewer-test");
+  const auto [window, baked, err] = window_and_bake(kSettings, "viewer-test");
   ASSERT_EQ(window.width, 1280);
   ASSERT_EQ(window.height, 800);
   EXPECT_GT(rad::test::mean_channel(window, 0), 40.0) << "not black";
@@ -71,9 +74,24 @@ TEST(ViewerScreenshot, ADenseMeshDrawnInPartsEndsAsTheBakesPicture) {
   // picture of the colours before them, which a screenshot taken at once shows, is 1.5 to 2.7
   // levels off on average, a third of its pixels by more than 3; this one 0.17, and 0.6% (the
   // edges, which the bake multisamples).
-  const auto [window, baked] = window_and_bake(
-      " --max-edge 20 --patch-max-edge 200 --hemicube 32 --stop-unshot 0.2", "viewer-parts-test");
+  const auto [window, baked, err] =
+      window_and_bake(" --max-edge 20 --patch-max-edge 200 --hemicube 32 --stop-unshot 0.2",
+                      "viewer-parts-test", " --frame-stats");
   ASSERT_EQ(window.width, 1280);
+  // Every picture drawn in parts, the first one too, took several frames: the first had taken a
+  // single frame of 30 to 100 ms on llvmpipe, which its estimate of the cost had ruled out.
+  // (Under Xvfb, llvmpipe draws each of the later colours in parts too; a GPU would draw those
+  // at once.)
+  unsigned long long whole = 0, in_parts = 0, fewest = 0, most = 0;
+  const std::size_t counts = err.find("scene pictures: ");
+  ASSERT_NE(counts, std::string::npos) << err;
+  ASSERT_EQ(std::sscanf(err.c_str() + counts,
+                        "scene pictures: %llu drawn at once, %llu over %llu to %llu", &whole,
+                        &in_parts, &fewest, &most),
+            4)
+      << err;
+  EXPECT_GE(in_parts, 1u) << err;
+  EXPECT_GE(fewest, 2u) << err;
   const auto difference = rad::test::compare_images(centre(window, 300), centre(baked, 300), 3);
   ASSERT_TRUE(difference.same_size);
   EXPECT_LT(difference.mean_abs, 0.5);
