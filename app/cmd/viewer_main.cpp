@@ -46,6 +46,12 @@ rad::Image read_window(int width, int height) {
   return image;
 }
 
+// How many of `seconds` are over `limit`.
+std::size_t count_over(const std::vector<double>& seconds, double limit) {
+  return static_cast<std::size_t>(
+      std::count_if(seconds.begin(), seconds.end(), [&](double s) { return s > limit; }));
+}
+
 // The p-quantile (0..1) of `seconds`, the nearest rank's, in milliseconds; 0 for none.
 double quantile_ms(std::vector<double> seconds, double p) {
   if (seconds.empty()) return 0.0;
@@ -61,6 +67,7 @@ double quantile_ms(std::vector<double> seconds, double p) {
 class FrameStats {
  public:
   enum class Worker { Building, Solving, Idle };
+  static constexpr double kSlowFrame = 0.05;  // seconds: slower frames are counted
   explicit FrameStats(bool enabled) : enabled_(enabled) {}
   bool enabled() const { return enabled_; }
   void add(Worker worker, double seconds) {
@@ -74,14 +81,15 @@ class FrameStats {
     const auto& idle = frames_[static_cast<int>(Worker::Idle)];
     std::fprintf(stderr,
                  "radiosity-viewer: UI time per frame: median %.2f ms while solving (90th "
-                 "percentile %.2f ms, worst %.2f ms; %zu frames), %.2f ms while loading (90th "
-                 "percentile %.2f ms, worst %.2f ms; %zu frames), %.2f ms idle (%zu frames); "
-                 "solver: %s after %.2f s; scene pictures: %llu drawn at once, %llu over "
-                 "%llu to %llu frames each\n",
+                 "percentile %.2f ms, worst %.2f ms, %zu over 50 ms; %zu frames), %.2f ms while "
+                 "loading (90th percentile %.2f ms, worst %.2f ms, %zu over 50 ms; %zu frames), "
+                 "%.2f ms idle (%zu frames); solver: %s after %.2f s; scene pictures: %llu drawn "
+                 "at once, %llu over %llu to %llu frames each\n",
                  quantile_ms(solving, 0.5), quantile_ms(solving, 0.9), quantile_ms(solving, 1.0),
-                 solving.size(), quantile_ms(building, 0.5), quantile_ms(building, 0.9),
-                 quantile_ms(building, 1.0), building.size(), quantile_ms(idle, 0.5), idle.size(),
-                 rad::app::to_string(shown.state), shown.seconds,
+                 count_over(solving, kSlowFrame), solving.size(), quantile_ms(building, 0.5),
+                 quantile_ms(building, 0.9), quantile_ms(building, 1.0),
+                 count_over(building, kSlowFrame), building.size(), quantile_ms(idle, 0.5),
+                 idle.size(), rad::app::to_string(shown.state), shown.seconds,
                  static_cast<unsigned long long>(redraws.whole),
                  static_cast<unsigned long long>(redraws.in_parts),
                  static_cast<unsigned long long>(redraws.fewest_parts),

@@ -55,9 +55,9 @@ Scripted runs:
   --frames N          with --screenshot: save after N frames instead (default 0: once the
                       solver stops)
   --frame-stats       on exit, print the time the UI spent on a frame while the solver ran
-                      and while it loaded (median, 90th percentile, worst), and while it was
-                      idle (median), and how many scene pictures were drawn at once and how
-                      many over several frames, in how many parts
+                      and while it loaded (median, 90th percentile, worst, how many over
+                      50 ms), and while it was idle (median), and how many scene pictures
+                      were drawn at once and how many over several frames, in how many parts
 
   --help              show this help
 
