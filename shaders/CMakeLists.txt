@@ -5,6 +5,7 @@ set(RADIOSITY_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/display.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/depth.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/depth.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/depth_facing.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/hemicube.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/hemicube.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/hemicube_glass.frag

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/mesh/vertex_clustering.h"
 #include "renderer/gl/gl_context.h"
 #include "renderer/gl/gl_turns.h"
 
@@ -30,13 +31,43 @@ glm::dvec3 perpendicular(glm::dvec3 v) {
   return std::cos(angle) * first + std::sin(angle) * glm::cross(v, first);
 }
 
+// The square view along unit `direction` of the bounds [low, high] (ParallelView's doc).
+ParallelView view_along(glm::dvec3 low_bound, glm::dvec3 high_bound, glm::dvec3 direction) {
+  ParallelView view;
+  view.forward = glm::normalize(direction);
+  view.up = perpendicular(view.forward);
+  view.right = glm::cross(view.forward, view.up);
+  // The bounds' extent across the beam and along it, in the light's frame.
+  glm::dvec3 low(INFINITY), high(-INFINITY);
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::dvec3 p((corner & 1) ? high_bound.x : low_bound.x,
+                       (corner & 2) ? high_bound.y : low_bound.y,
+                       (corner & 4) ? high_bound.z : low_bound.z);
+    const glm::dvec3 q(glm::dot(view.right, p), glm::dot(view.up, p), glm::dot(view.forward, p));
+    low = glm::min(low, q);
+    high = glm::max(high, q);
+  }
+  const glm::dvec3 size = high - low;
+  // A square view a little wider than the scene, so that nothing lies on its edge.
+  const double margin = 1e-3 * std::max({size.x, size.y, size.z, 1e-30});
+  view.half = 0.5 * std::max(size.x, size.y) + margin;
+  view.centre = 0.5 * glm::dvec2(low.x + high.x, low.y + high.y);
+  view.depth_low = low.z - margin;
+  view.depth_span = size.z + 2 * margin;
+  return view;
+}
+
 }  // namespace
+
+double parallel_pixel_size(glm::dvec3 low, glm::dvec3 high, glm::dvec3 direction, int resolution) {
+  return 2.0 * view_along(low, high, direction).half / resolution;
+}
 
 LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& options)
     : mesh_(mesh),
       options_(options),
       program_({"hemicube.vert", "hemicube.frag"}),
-      depth_program_({"depth.vert", "depth.frag"}) {
+      depth_program_({"depth.vert", options.facing ? "depth_facing.frag" : "depth.frag"}) {
   const int parallel = checked_resolution(options.parallel_resolution, "parallel view");
   glm::dvec3 low(INFINITY), high(-INFINITY);
   for (const glm::dvec3& p : mesh.vertex_position) {
@@ -64,13 +95,33 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
     vertices.items.assign(welded.size(), 0);
     vertices.positions = std::move(welded);
   }
+  const auto drawn = [&](std::size_t e) {
+    return options.drawn == DrawnElements::all ||
+           mesh.transmissive(e) == (options.drawn == DrawnElements::transmissive);
+  };
   std::vector<std::uint32_t> indices;
   indices.reserve(3 * mesh.element_count());
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    const bool drawn = options.drawn == DrawnElements::all ||
-                       mesh.transmissive(e) == (options.drawn == DrawnElements::transmissive);
     const auto& corners = mesh.element_vertices[e];
-    if (drawn) indices.insert(indices.end(), corners.begin(), corners.end());
+    if (drawn(e)) indices.insert(indices.end(), corners.begin(), corners.end());
+  }
+  if (!options.items && options.cluster_cell > 0.0) {
+    // Each vertex faces as the drawn elements around it do, by area.
+    std::vector<glm::dvec3> normals(mesh.vertex_count(), glm::dvec3(0.0));
+    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+      if (!drawn(e)) continue;
+      for (const std::uint32_t v : mesh.element_vertices[e]) {
+        normals[v] += mesh.area[e] * mesh.normal[e];
+      }
+    }
+    const ClusteredTriangles merged =
+        cluster_vertices(mesh.vertex_position, indices, options.cluster_cell, normals);
+    vertices.positions.resize(merged.positions.size());
+    for (std::size_t v = 0; v < merged.positions.size(); ++v) {
+      vertices.positions[v] = glm::vec3(merged.positions[v] - origin_);
+    }
+    vertices.items.assign(merged.positions.size(), 0);
+    indices = merged.indices;
   }
   index_count_ = static_cast<GLsizei>(indices.size());
   geometry_ = std::make_unique<ItemGeometry>(vertices, indices);
@@ -104,9 +155,10 @@ void LightBuffers::clear() {
 void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size, bool items) {
   // State set and restored inside each pass.
   glBindFramebuffer(GL_FRAMEBUFFER, target_->framebuffer());
-  // A pass for its depths alone draws with depth_program_, whose fragment shader writes nothing;
-  // colour writes are off too, so the items attachment is left as cleared, not undefined.
-  if (!items) glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  // A pass for its depths alone draws with depth_program_, whose fragment shader writes nothing
+  // (or the facing); colour writes are off then too, so the items attachment is left as
+  // cleared, not undefined.
+  if (!items && !options_.facing) glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GREATER);  // reversed Z: larger is nearer
@@ -158,26 +210,7 @@ ParallelView LightBuffers::render_parallel(glm::dvec3 direction, bool items, boo
     throw std::logic_error("light buffers: item passes were not asked for (LightBufferOptions)");
   }
   const int m = options_.parallel_resolution;
-  ParallelView view;
-  view.forward = glm::normalize(direction);
-  view.up = perpendicular(view.forward);
-  view.right = glm::cross(view.forward, view.up);
-  // The bounds' extent across the beam and along it, in the light's frame.
-  glm::dvec3 low(INFINITY), high(-INFINITY);
-  for (int corner = 0; corner < 8; ++corner) {
-    const glm::dvec3 p((corner & 1) ? high_.x : low_.x, (corner & 2) ? high_.y : low_.y,
-                       (corner & 4) ? high_.z : low_.z);
-    const glm::dvec3 q(glm::dot(view.right, p), glm::dot(view.up, p), glm::dot(view.forward, p));
-    low = glm::min(low, q);
-    high = glm::max(high, q);
-  }
-  const glm::dvec3 size = high - low;
-  // A square view a little wider than the scene, so that nothing lies on its edge.
-  const double margin = 1e-3 * std::max({size.x, size.y, size.z, 1e-30});
-  view.half = 0.5 * std::max(size.x, size.y) + margin;
-  view.centre = 0.5 * glm::dvec2(low.x + high.x, low.y + high.y);
-  view.depth_low = low.z - margin;
-  view.depth_span = size.z + 2 * margin;
+  const ParallelView view = view_along(low_, high_, direction);
   // Rows: x = (right . p - centre) / half, y likewise along up; depth from 1 at the light's
   // side of the bounds to 0 at the far side (reversed Z); w = 1.
   glm::dmat4 clip_from_mesh(0.0);
@@ -190,7 +223,7 @@ ParallelView LightBuffers::render_parallel(glm::dvec3 direction, bool items, boo
                                  1.0 + view.depth_low / view.depth_span, 1.0);
   clear();
   draw(glm::mat4(clip_from_mesh), 0, 0, m, items);
-  read_back(m, m, items, depths);
+  read_back(m, m, items || (depths && options_.facing), depths);
   ++parallel_passes_;
   return view;
 }

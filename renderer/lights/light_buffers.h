@@ -40,6 +40,13 @@ struct LightBufferOptions {
   // Whether item passes will be asked for (every element drawn): they need each element's item
   // corners (item_buffer.h), which passes of depths alone do without.
   bool items = false;
+  // Passes of depths alone also write which way each pixel's surface faces the view
+  // (facings(): 1 front, counter-clockwise on screen; 2 back; 0 none).
+  bool facing = false;
+  // For passes of depths alone: the elements drawn with their vertices merged per cube of this
+  // edge (radiosity/mesh/vertex_clustering.h), which on a mesh denser than the pixels draws far
+  // fewer triangles for depths that move by about a cube. 0: the elements as they are.
+  double cluster_cell = 0.0;
   // Called between the draws of a pass, which then draws its triangles kTrianglesPerDraw at a
   // time, and while the read-back waits for the rasteriser (HemicubeOptions::between_draws has
   // the why). Empty: one draw a pass.
@@ -58,6 +65,10 @@ struct ParallelView {
   double half = 0.0;
   double depth_low = 0.0, depth_span = 0.0;
 };
+
+// The edge of a pixel of an M x M view along unit `direction` of a mesh whose bounds are
+// [low, high] (LightBuffers::render_parallel's view).
+double parallel_pixel_size(glm::dvec3 low, glm::dvec3 high, glm::dvec3 direction, int resolution);
 
 class LightBuffers {
  public:
@@ -80,12 +91,18 @@ class LightBuffers {
   ParallelView render_parallel(glm::dvec3 direction, bool items, bool depths);
   std::span<const std::uint32_t> items() const { return items_; }
   std::span<const float> depths() const { return depths_; }
-  // Hands the last pass's depths to the caller in exchange for `other`, whose storage the next
-  // read-back reuses: a caller can keep one pass's depths while the next is drawn.
+  // With LightBufferOptions::facing, a depth pass's facings, as items() are laid out.
+  std::span<const std::uint32_t> facings() const { return items_; }
+  // Hands the last pass's depths (and facings, in items()) to the caller in exchange for
+  // `other`, whose storage the next read-back reuses: a caller can keep one pass's maps while
+  // the next is drawn.
   void swap_depths(std::vector<float>& other) { depths_.swap(other); }
+  void swap_facings(std::vector<std::uint32_t>& other) { items_.swap(other); }
   glm::dvec3 origin() const { return origin_; }
   int parallel_resolution() const { return options_.parallel_resolution; }
   std::uint64_t parallel_passes() const { return parallel_passes_; }
+  // The triangles a pass draws (fewer than the elements drawn where cluster_cell merged some).
+  std::size_t triangles_drawn() const { return static_cast<std::size_t>(index_count_) / 3; }
 
  private:
   void clear();
@@ -96,7 +113,7 @@ class LightBuffers {
   const ElementMesh& mesh_;
   LightBufferOptions options_;
   ShaderProgram program_;
-  ShaderProgram depth_program_;  // for passes of depths alone
+  ShaderProgram depth_program_;  // for passes of depths alone (and their facings, if asked)
   GLint depth_view_projection_location_ = -1;
   glm::dvec3 origin_{0.0};
   glm::dvec3 low_{0.0}, high_{0.0};   // the mesh's bounds, relative to origin_

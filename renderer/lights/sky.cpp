@@ -39,9 +39,27 @@ constexpr std::array<glm::dvec3, 3> kThreePoints = {{
 // the depths are stored so. This margin (in the map's depth range) is far above that rounding
 // and far below any real gap between an element and what hides it.
 constexpr double kDepthBias = 1e-5;
+// The margin, in pixels across the beam (times the slope's factor), for a map's surface that
+// faces as the sampled element does (sample()). Measured against shadow rays along the same
+// directions (bench_sky --scene; BENCHMARKS.md, "The sky's maps of dense meshes"): 0.15 took a
+// 1M-triangle sculpt's worst element from 40% to 10% and a 259k-triangle atrium's 99th
+// percentile from 6.4% to 1.5%; at 0.3 light leaks past near occluders.
+constexpr double kSameFacingMarginPixels = 0.15;
+// ...times the slope's factor up to this: beyond it, an element seen nearly edge on would take
+// the wall it stands against for its own surface.
+constexpr double kSteepestMargin = 4.0;
 
 // Fewer sides than this a thread are not worth its start.
 constexpr std::size_t kSidesPerShare = 4096;
+
+// Whether `p` lies in the triangle `t` seen along the view (x and y), its edges included.
+bool inside(const std::array<glm::dvec3, 3>& t, glm::dvec2 p) {
+  const auto side = [&](int a, int b) {
+    return (t[b].x - t[a].x) * (p.y - t[a].y) - (t[b].y - t[a].y) * (p.x - t[a].x);
+  };
+  const double s0 = side(0, 1), s1 = side(1, 2), s2 = side(2, 0);
+  return (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0);
+}
 
 void check(bool ok, const std::string& what) {
   if (!ok) throw InputError("sky: " + what);
@@ -73,8 +91,9 @@ std::vector<glm::dvec3> sky_directions(int count, std::uint64_t seed) {
 struct SkyPasses::Maps {
   glm::dvec3 w{0.0};  // the sky's light travels along -w
   ParallelView view;
-  std::vector<float> depths;       // of the opaque elements
-  std::vector<float> pane_depths;  // of the panes; empty without glass
+  std::vector<float> depths;           // of the opaque elements
+  std::vector<std::uint32_t> facings;  // and which way each pixel's faces (LightBuffers)
+  std::vector<float> pane_depths;      // of the panes; empty without glass
 };
 
 SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
@@ -90,9 +109,24 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
     directions_.clear();  // nothing to light: no pass to render
     return;
   }
+  check(options.cluster_pixels >= 0.0 && options.cluster_pixels <= 64.0,
+        "the cluster size " + std::to_string(options.cluster_pixels) + " pixels is outside 0..64");
   LightBufferOptions buffer_options;
   buffer_options.parallel_resolution = options.resolution;
   buffer_options.between_draws = options.between_draws;
+  if (options.cluster_pixels > 0.0) {
+    // The smallest pixel of the K views, so that a cube is at most cluster_pixels in each.
+    glm::dvec3 low(INFINITY), high(-INFINITY);
+    for (const glm::dvec3& p : mesh.vertex_position) {
+      low = glm::min(low, p);
+      high = glm::max(high, p);
+    }
+    double pixel = INFINITY;
+    for (const glm::dvec3& w : directions_) {
+      pixel = std::min(pixel, parallel_pixel_size(low, high, w, options.resolution));
+    }
+    buffer_options.cluster_cell = options.cluster_pixels * pixel;
+  }
   bool glass = false;
   for (std::size_t e = 0; e < mesh.element_count() && !glass; ++e) glass = mesh.transmissive(e);
   try {
@@ -119,9 +153,11 @@ void SkyPasses::make_buffers(const ElementMesh& mesh, LightBufferOptions buffer_
       if (!mesh.transmissive(e)) pane_filter_[e] = glm::dvec3(1.0);
     }
   }
+  buffer_options.facing = true;  // the opaque map's (sample())
   run_gl(options_.gl_section,
          [&] { buffers_ = std::make_unique<LightBuffers>(mesh, buffer_options); });
   origin_ = buffers_->origin();
+  triangles_per_pass_ = buffers_->triangles_drawn() + (panes_ ? panes_->triangles_drawn() : 0);
 }
 
 SkyPasses::~SkyPasses() = default;
@@ -141,6 +177,7 @@ void SkyPasses::draw_next() {
   maps.w = directions_[drawn_++];
   maps.view = buffers_->render_parallel(-maps.w, false, true);
   buffers_->swap_depths(maps.depths);
+  buffers_->swap_facings(maps.facings);
   // The panes' map is in the same view (it depends on the mesh's bounds alone).
   if (panes_) {
     panes_->render_parallel(-maps.w, false, true);
@@ -168,6 +205,7 @@ void SkyPasses::sample(const Maps& maps) {
   const ParallelView& view = maps.view;
   const std::span<const float> depths = maps.depths;
   const std::span<const float> pane_depths = maps.pane_depths;
+  const std::span<const std::uint32_t> facings = maps.facings;
   const int m = options_.resolution;
   const glm::dvec3 origin = origin_;
   const std::span<const glm::dvec3> points =
@@ -197,7 +235,21 @@ void SkyPasses::sample(const Maps& maps) {
     // The plane's own depth is compared at the centre of the pixel the point falls in (not at
     // the point), so a surface that sees the sky matches its own pixel up to rounding however
     // steeply it is seen; the bias grows with the slope for the rounding of its vertices.
-    const double margin = bias * (1.0 + std::abs(slope.x) + std::abs(slope.y));
+    const double steep = 1.0 + std::abs(slope.x) + std::abs(slope.y);
+    const double margin = bias * steep;
+    // Where the pixel's centre lies off the element and the map shows a surface there that
+    // faces as this one does, it is most likely this surface's neighbour, curved or creased
+    // within the pixel: the element's plane extended to the centre misses it by up to a
+    // fraction of a pixel, and this margin spares the element that self-shadowing (on a dense
+    // curved mesh, a third of some elements' sky). A surface facing the other way is another
+    // one, however near (the ground under a box's bottom), and gets the bare margin.
+    const double same_facing_margin =
+        margin + kSameFacingMarginPixels / pixels_per_unit * std::min(steep, kSteepestMargin);
+    // How the map shows the element's own triangle (whichever side this is): counter-clockwise
+    // in (right, up) is its front.
+    const double turn = (corner[1].x - corner[0].x) * (corner[2].y - corner[0].y) -
+                        (corner[1].y - corner[0].y) * (corner[2].x - corner[0].x);
+    const std::uint32_t own_facing = turn > 0.0 ? 1u : 2u;
     int visible = 0;
     glm::dvec3 tinted(0.0);  // the visible points' transmittances, where a pane is in the way
     for (const glm::dvec3& b : points) {
@@ -210,11 +262,17 @@ void SkyPasses::sample(const Maps& maps) {
       // Whether a map shows something in front of the point. Where it shows nothing (its clear
       // depth, 0) the point sees the sky, even when its plane, extended steeply to the pixel's
       // centre, leaves the map's depth range.
-      const auto in_front = [&](float depth) {
-        return depth != 0.0f && own > view.depth_low + (1.0 - depth) * view.depth_span + margin;
+      const auto in_front = [&](float depth, double by) {
+        return depth != 0.0f && own > view.depth_low + (1.0 - depth) * view.depth_span + by;
       };
-      if (in_front(depths[pixel])) continue;
-      if (!pane_depths.empty() && in_front(pane_depths[pixel])) {
+      // The wider margin only where the pixel's centre lies off the element (a small element, or
+      // a point near its edge): on it, the map shows the element itself or what hides it.
+      const bool off_element = !inside(corner, centre);
+      const bool same_facing = facings[pixel] == own_facing;
+      if (in_front(depths[pixel], off_element && same_facing ? same_facing_margin : margin)) {
+        continue;
+      }
+      if (!pane_depths.empty() && in_front(pane_depths[pixel], margin)) {
         // A pane (not the point's own) lies between it and the sky: what gets through them all.
         const glm::dvec3 point =
             b.x * mesh_.corner(e, 0) + b.y * mesh_.corner(e, 1) + b.z * mesh_.corner(e, 2);

@@ -10,6 +10,12 @@
 // rotation so that its rows do not line up with an axis-aligned scene) each render one
 // orthographic depth map of the scene along -w_k, with every opaque triangle drawn (the backs of
 // surfaces block as fronts do); each element then samples the map at a few points of its own.
+// The map keeps which way each pixel's surface faces: a point is taken to be hidden by a surface
+// facing as its own element does only when that surface is a fifth of a pixel or so in front of
+// it (less would take a curved or creased surface for its own shadow), by one facing the other
+// way as soon as it is in front at all. On a mesh denser than the pixels the maps draw the
+// elements with their vertices merged per pixel-sized cube (radiosity/mesh/vertex_clustering.h),
+// so that a pass costs what the pixels cost rather than what the triangles do.
 // Where the mesh has glass (ElementMesh::transmissive) a second map of the panes alone shows
 // whether a pane lies between a point and the sky; only there a ray through the BVH multiplies
 // the panes it crosses, so a scene without glass renders and casts exactly what it did. The
@@ -49,6 +55,11 @@ struct SkyOptions {
   // measurements in BENCHMARKS.md ("The sky by parallel passes").
   int directions = 256;
   int resolution = 1024;  // M: each direction's depth map is M x M pixels over the scene
+  // The maps draw the elements with their vertices merged per cube of this many pixels (the
+  // smallest pixel of the K views; LightBufferOptions::cluster_cell): on a mesh denser than the
+  // pixels, far fewer triangles. 0: the elements as they are. The default from the measurements
+  // in BENCHMARKS.md ("The sky's maps of dense meshes").
+  double cluster_pixels = 1.0;
   // Points per element: 1 (its centroid) or 3 (a degree-2 rule's, for the element's mean).
   int samples = 3;
   std::uint64_t seed = 1;  // turns the directions' pattern (the same seed, the same sky)
@@ -112,6 +123,8 @@ class SkyPasses {
   void sample_drawn();
   // The sky_fractions() estimate from the passes done so far (all 0 before the first).
   std::vector<glm::dvec3> fractions();
+  // The triangles one pass draws, its maps together (SkyOptions::cluster_pixels).
+  std::size_t triangles_per_pass() const { return triangles_per_pass_; }
 
  private:
   // One direction's maps, read back (sky.cpp).
@@ -127,9 +140,10 @@ class SkyPasses {
   SkyOptions options_;
   std::vector<glm::dvec3> directions_;
   std::size_t drawn_ = 0, sampled_ = 0;
-  std::unique_ptr<Maps> drawn_maps_;             // those drawn and not yet sampled
-  std::unique_ptr<LightBuffers> buffers_;        // the opaque elements (all of them without glass)
-  glm::dvec3 origin_{0.0};                       // the maps' (buffers_->origin())
+  std::unique_ptr<Maps> drawn_maps_;       // those drawn and not yet sampled
+  std::unique_ptr<LightBuffers> buffers_;  // the opaque elements (all of them without glass)
+  glm::dvec3 origin_{0.0};                 // the maps' (buffers_->origin())
+  std::size_t triangles_per_pass_ = 0;
   std::unique_ptr<LightBuffers> panes_;          // the transmissive ones; none without glass
   std::unique_ptr<Bvh> bvh_;                     // for the rays through panes, where there is glass
   double reach_ = 0.0;                           // and their length, past the mesh's bounds

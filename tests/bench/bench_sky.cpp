@@ -6,15 +6,26 @@
 // depth map. Results in BENCHMARKS.md ("The sky by parallel passes").
 //
 //   bench_sky [--city-edge L] [--directions 16,32,...] [--seeds S] [--skip-hemicube]
+//
+// With --scene FILE, a glTF file meshed as the bake meshes it instead: the sky's passes with
+// their maps' vertices merged per cube of each of --cluster P,... pixels (SkyOptions::
+// cluster_pixels; 0, the elements as they are, first), their time and triangles per pass, and
+// each one's sky against the first one's, per element.
+//
+//   bench_sky --scene FILE [--cluster 0,1,2] [--directions 256]
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "radiosity/mesh/element_mesh.h"
+#include "radiosity/scene/gltf/gltf_loader.h"
 #include "radiosity/solve/lights.h"
 #include "renderer/gl/gl_context.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
@@ -22,6 +33,7 @@
 #include "renderer/lights/sky.h"
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/scene_builder.h"
+#include "tests/support/sky_rays.h"
 
 namespace {
 
@@ -123,6 +135,78 @@ std::vector<int> parse_list(const std::string& text) {
   return values;
 }
 
+std::vector<double> parse_doubles(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) values.push_back(std::stod(item));
+  return values;
+}
+
+// The mean, the 99th percentile and the largest of |a - b|.
+struct Spread {
+  double mean = 0.0, p99 = 0.0, worst = 0.0;
+};
+Spread spread(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> d;
+  for (std::size_t k = 0; k < a.size(); ++k) d.push_back(std::abs(a[k] - b[k]));
+  if (d.empty()) return {};
+  std::sort(d.begin(), d.end());
+  double sum = 0.0;
+  for (const double x : d) sum += x;
+  return {sum / d.size(), d[d.size() * 99 / 100], d.back()};
+}
+
+// --scene: the sky of a file's mesh with its maps' vertices merged at each cluster size, against
+// the first size's on every element, and against exact visibility (rays, the same directions and
+// points) on 2,000 elements drawn at random.
+int bench_scene(const std::string& file, const std::vector<double>& clusters, int directions) {
+  const rad::Scene scene = rad::load_gltf(file);
+  const rad::ElementMesh mesh = rad::mesh_scene(scene);
+  const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  std::printf("%s: %zu triangles, %zu elements, K = %d\n", file.c_str(), scene.triangle_count(),
+              mesh.element_count(), directions);
+  std::mt19937_64 random(7);
+  std::vector<std::uint32_t> sample;
+  for (int k = 0; k < 2000 && mesh.element_count() > 0; ++k) {
+    sample.push_back(static_cast<std::uint32_t>(random() % mesh.element_count()));
+  }
+  const auto rays_start = Clock::now();
+  const std::vector<double> exact = rad::test::ray_sky_fractions(mesh, sample, directions);
+  std::printf("rays on %zu elements: %.2f s\n", sample.size(), seconds_since(rays_start));
+  std::printf(
+      "cluster_pixels,triangles_per_pass,seconds,mean_error,l1,p99_abs,worst_abs,"
+      "rays_mean_abs,rays_p99_abs,rays_worst_abs\n");
+  std::vector<double> reference;
+  for (const double pixels : clusters) {
+    rad::gl::SkyOptions options;
+    options.directions = directions;
+    options.cluster_pixels = pixels;
+    const auto start = Clock::now();
+    rad::gl::SkyPasses passes(mesh, options);
+    const std::size_t triangles = passes.triangles_per_pass();
+    passes.render(passes.total());
+    std::vector<double> fraction;
+    for (const glm::dvec3& f : passes.fractions()) fraction.push_back(f.x);
+    fraction.resize(mesh.element_count());  // the fronts (no back sides compared)
+    const double seconds = seconds_since(start);
+    if (reference.empty()) reference = fraction;
+    const Compared c = compare(mesh, fraction, reference);
+    std::vector<double> differences;
+    for (std::size_t e = 0; e < fraction.size(); ++e) {
+      differences.push_back(std::abs(fraction[e] - reference[e]));
+    }
+    std::sort(differences.begin(), differences.end());
+    const double p99 = differences.empty() ? 0.0 : differences[differences.size() * 99 / 100];
+    std::vector<double> sampled;
+    for (const std::uint32_t e : sample) sampled.push_back(fraction[e]);
+    const Spread rays = spread(sampled, exact);
+    std::printf("%g,%zu,%.2f,%+.2e,%.2e,%.2e,%.2e,%.2e,%.2e,%.2e\n", pixels, triangles, seconds,
+                c.mean, c.l1, p99, c.worst, rays.mean, rays.p99, rays.worst);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,9 +214,15 @@ int main(int argc, char** argv) {
   std::vector<int> directions = {16, 32, 64, 128, 256, 512};
   bool hemicube = true;
   int seeds = 0;
+  std::string scene_file;
+  std::vector<double> clusters = {0.0, 1.0, 2.0};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--city-edge" && i + 1 < argc) {
+    if (arg == "--scene" && i + 1 < argc) {
+      scene_file = argv[++i];
+    } else if (arg == "--cluster" && i + 1 < argc) {
+      clusters = parse_doubles(argv[++i]);
+    } else if (arg == "--city-edge" && i + 1 < argc) {
       city_edge = std::atof(argv[++i]);
     } else if (arg == "--directions" && i + 1 < argc) {
       directions = parse_list(argv[++i]);
@@ -143,9 +233,13 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: bench_sky [--city-edge L] [--directions K,...] "
-                   "[--seeds S] [--skip-hemicube]\n");
+                   "[--seeds S] [--skip-hemicube]\n"
+                   "       bench_sky --scene FILE [--cluster P,...] [--directions K]\n");
       return 2;
     }
+  }
+  if (!scene_file.empty()) {
+    return bench_scene(scene_file, clusters, directions.size() == 1 ? directions[0] : 256);
   }
   const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
 

@@ -27,6 +27,7 @@
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/gl_test_context.h"
 #include "tests/support/scene_builder.h"
+#include "tests/support/sky_rays.h"
 
 namespace {
 
@@ -459,6 +460,56 @@ TEST(Sky, PassesAFewAtATimeGiveExactlyTheWholeSky) {
   EXPECT_EQ(sky.fractions(), rad::gl::sky_fractions(mesh));
 }
 
+// A sheet of bumps and hollows, z = 0.05 sin(3 pi x) sin(3 pi y) over [-1, 1]^2, of 160 x 160
+// quads: 51,200 triangles about as wide as the maps' pixels at M = 256, as a sculpt's or a scan's
+// are at the default M.
+rad::Scene bumpy_sheet() {
+  rad::Scene scene;
+  const auto grey = rad::test::add_material(scene, "grey", dvec3(0.5));
+  const int n = 160;
+  const auto at = [&](int i, int j) {
+    const double x = -1.0 + 2.0 * i / n, y = -1.0 + 2.0 * j / n;
+    return dvec3(x, y, 0.05 * std::sin(3 * kPi * x) * std::sin(3 * kPi * y));
+  };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      rad::test::add_triangle(scene, at(i, j), at(i + 1, j), at(i + 1, j + 1), grey);
+      rad::test::add_triangle(scene, at(i, j), at(i + 1, j + 1), at(i, j + 1), grey);
+    }
+  }
+  return scene;
+}
+
+TEST(Sky, ADenseCurvedSurfaceSeesTheSkyAsRaysFindIt) {
+  // Against shadow rays along the same 64 directions from the same points, on 800 of the
+  // sheet's elements. Each element's plane, extended to the centre of the pixel a point falls
+  // in, passes above or below the neighbour that the map shows there: taking a neighbour a
+  // hair above it for a shadow put the hollows' elements in their own shade, 0.20 off on
+  // average and 0.47 at the 99th percentile. Now 2.8e-3 and 1.7e-2 (worst 2.3e-2), the same
+  // with the maps' vertices merged per pixel-sized cube, as the default has them, or not.
+  rad::test::shared_gl_context();
+  const rad::Scene scene = bumpy_sheet();
+  const rad::ElementMesh mesh = mesh_of(scene, 1.0);
+  ASSERT_EQ(mesh.element_count(), 51'200u);
+  rad::gl::SkyOptions options;
+  options.directions = 64;
+  options.resolution = 256;
+  std::vector<dvec3> passes = rad::gl::sky_fractions(mesh, options);
+  std::vector<std::uint32_t> sample;
+  for (std::uint32_t e = 0; e < mesh.element_count(); e += 64) sample.push_back(e);
+  const std::vector<double> rays = rad::test::ray_sky_fractions(mesh, sample, 64);
+  std::vector<double> off;
+  double sum = 0.0;
+  for (std::size_t k = 0; k < sample.size(); ++k) {
+    off.push_back(std::abs(passes[sample[k]].x - rays[k]));
+    sum += off.back();
+  }
+  std::sort(off.begin(), off.end());
+  const double mean = sum / off.size(), p99 = off[off.size() * 99 / 100];
+  EXPECT_LT(mean, 1e-2);
+  EXPECT_LT(p99, 8e-2);
+}
+
 TEST(Sky, PassesDrawnAndSampledApartOrInManyDrawsGiveTheSameSky) {
   // The viewer's worker draws each pass under its driver lock and samples it outside, and lets
   // the window draw between a pass's draws of kTrianglesPerDraw triangles and while it waits for
@@ -472,6 +523,7 @@ TEST(Sky, PassesDrawnAndSampledApartOrInManyDrawsGiveTheSameSky) {
   rad::gl::SkyOptions options;
   options.directions = 6;
   options.resolution = 256;
+  options.cluster_pixels = 0.0;  // every element drawn, so that a pass takes several draws
   const std::vector<dvec3> whole = rad::gl::sky_fractions(mesh, options);
 
   int between = 0;
