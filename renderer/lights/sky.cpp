@@ -42,8 +42,9 @@ constexpr double kDepthBias = 1e-5;
 // The margin, in pixels across the beam (times the slope's factor), for a map's surface that
 // faces as the sampled element does (sample()). Measured against shadow rays along the same
 // directions (bench_sky --scene; BENCHMARKS.md, "The sky's maps of dense meshes"): 0.15 took a
-// 1M-triangle sculpt's worst element from 40% to 10% and a 259k-triangle atrium's 99th
-// percentile from 6.4% to 1.5%; at 0.3 light leaks past near occluders.
+// 1M-triangle sculpt's worst element from 40% to 10% of the sky (13% with its vertices merged)
+// and a 259k-triangle atrium's 99th percentile from 6.4% to 1.7%; at 0.3 light leaks past near
+// occluders.
 constexpr double kSameFacingMarginPixels = 0.15;
 // ...times the slope's factor up to this: beyond it, an element seen nearly edge on would take
 // the wall it stands against for its own surface.

@@ -10,16 +10,16 @@
 // rotation so that its rows do not line up with an axis-aligned scene) each render one
 // orthographic depth map of the scene along -w_k, with every opaque triangle drawn (the backs of
 // surfaces block as fronts do); each element then samples the map at a few points of its own.
-// The map keeps which way each pixel's surface faces: a point is taken to be hidden by a surface
-// facing as its own element does only when that surface is a fifth of a pixel or so in front of
-// it (less would take a curved or creased surface for its own shadow), by one facing the other
-// way as soon as it is in front at all. On a mesh denser than the pixels the maps draw the
-// elements with their vertices merged per pixel-sized cube (radiosity/mesh/vertex_clustering.h),
-// so that a pass costs what the pixels cost rather than what the triangles do.
-// Where the mesh has glass (ElementMesh::transmissive) a second map of the panes alone shows
-// whether a pane lies between a point and the sky; only there a ray through the BVH multiplies
-// the panes it crosses, so a scene without glass renders and casts exactly what it did. The
-// ratio estimator
+// The map keeps which way each pixel's surface faces: where a point's pixel centre lies off its
+// element, a surface there facing as the element does hides the point only when it is more than
+// 0.15 pixel in front of it (less would take a curved or creased surface for its own shadow),
+// one facing the other way as soon as it is in front at all. On a mesh denser than the pixels the
+// maps draw the elements with their vertices merged per pixel-sized cube
+// (radiosity/mesh/vertex_clustering.h), so that a pass costs what the pixels cost rather than what
+// the triangles do. Where the mesh has glass (ElementMesh::transmissive) a second map of the panes
+// alone shows whether a pane lies between a point and the sky; only there a ray through the BVH
+// multiplies the panes it crosses, so a scene without glass renders and casts exactly what it did.
+// The ratio estimator
 //   H_e = S x sum_k V_k cos+(theta_k) / sum_k cos+(theta_k)
 // gives an unoccluded element exactly S whatever K (V_k is exactly 1 there), and the quadrature's
 // error only where something blocks part of the sky.
