@@ -57,7 +57,26 @@ ParallelView view_along(glm::dvec3 low_bound, glm::dvec3 high_bound, glm::dvec3 
   return view;
 }
 
+bool is_drawn(const ElementMesh& mesh, DrawnElements drawn, std::size_t e) {
+  return drawn == DrawnElements::all ||
+         mesh.transmissive(e) == (drawn == DrawnElements::transmissive);
+}
+
 }  // namespace
+
+ClusteredTriangles merged_depth_triangles(const ElementMesh& mesh,
+                                          const LightBufferOptions& options) {
+  std::vector<std::uint32_t> indices;
+  // Each vertex faces as the drawn elements around it do, by area.
+  std::vector<glm::dvec3> normals(mesh.vertex_count(), glm::dvec3(0.0));
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (!is_drawn(mesh, options.drawn, e)) continue;
+    const auto& corners = mesh.element_vertices[e];
+    indices.insert(indices.end(), corners.begin(), corners.end());
+    for (const std::uint32_t v : corners) normals[v] += mesh.area[e] * mesh.normal[e];
+  }
+  return cluster_vertices(mesh.vertex_position, indices, options.cluster_cell, normals);
+}
 
 double parallel_pixel_size(glm::dvec3 low, glm::dvec3 high, glm::dvec3 direction, int resolution) {
   return 2.0 * view_along(low, high, direction).half / resolution;
@@ -95,27 +114,17 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
     vertices.items.assign(welded.size(), 0);
     vertices.positions = std::move(welded);
   }
-  const auto drawn = [&](std::size_t e) {
-    return options.drawn == DrawnElements::all ||
-           mesh.transmissive(e) == (options.drawn == DrawnElements::transmissive);
-  };
   std::vector<std::uint32_t> indices;
   indices.reserve(3 * mesh.element_count());
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     const auto& corners = mesh.element_vertices[e];
-    if (drawn(e)) indices.insert(indices.end(), corners.begin(), corners.end());
+    if (is_drawn(mesh, options.drawn, e))
+      indices.insert(indices.end(), corners.begin(), corners.end());
   }
   if (!options.items && options.cluster_cell > 0.0) {
-    // Each vertex faces as the drawn elements around it do, by area.
-    std::vector<glm::dvec3> normals(mesh.vertex_count(), glm::dvec3(0.0));
-    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-      if (!drawn(e)) continue;
-      for (const std::uint32_t v : mesh.element_vertices[e]) {
-        normals[v] += mesh.area[e] * mesh.normal[e];
-      }
-    }
-    const ClusteredTriangles merged =
-        cluster_vertices(mesh.vertex_position, indices, options.cluster_cell, normals);
+    ClusteredTriangles made;
+    if (!options.merged) made = merged_depth_triangles(mesh, options);
+    const ClusteredTriangles& merged = options.merged ? *options.merged : made;
     vertices.positions.resize(merged.positions.size());
     for (std::size_t v = 0; v < merged.positions.size(); ++v) {
       vertices.positions[v] = glm::vec3(merged.positions[v] - origin_);

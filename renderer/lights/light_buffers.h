@@ -19,6 +19,7 @@
 
 #include "radiosity/form_factors/form_factors.h"
 #include "radiosity/mesh/element_mesh.h"
+#include "radiosity/mesh/vertex_clustering.h"
 #include "radiosity/solve/light_rays.h"
 #include "radiosity/solve/lights.h"
 #include "renderer/gl/gl.h"
@@ -47,6 +48,9 @@ struct LightBufferOptions {
   // edge (radiosity/mesh/vertex_clustering.h), which on a mesh denser than the pixels draws far
   // fewer triangles for depths that move by about a cube. 0: the elements as they are.
   double cluster_cell = 0.0;
+  // Those merged triangles, made beforehand by merged_depth_triangles() (CPU work, which a caller
+  // holding a lock around GL work does outside it); null: made by the constructor.
+  const ClusteredTriangles* merged = nullptr;
   // Called between the draws of a pass, which then draws its triangles kTrianglesPerDraw at a
   // time, and while the read-back waits for the rasteriser (HemicubeOptions::between_draws has
   // the why). Empty: one draw a pass.
@@ -65,6 +69,12 @@ struct ParallelView {
   double half = 0.0;
   double depth_low = 0.0, depth_span = 0.0;
 };
+
+// The elements `options` draws, as triangles with their vertices merged per options.cluster_cell
+// (radiosity/mesh/vertex_clustering.h, each vertex facing as its elements do), in the mesh's
+// coordinates: what a pass of depths alone draws.
+ClusteredTriangles merged_depth_triangles(const ElementMesh& mesh,
+                                          const LightBufferOptions& options);
 
 // The edge of a pixel of an M x M view along unit `direction` of a mesh whose bounds are
 // [low, high] (LightBuffers::render_parallel's view).

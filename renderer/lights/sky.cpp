@@ -140,8 +140,18 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
 
 void SkyPasses::make_buffers(const ElementMesh& mesh, LightBufferOptions buffer_options,
                              bool glass) {
+  // The merged triangles are made here, outside the GL section (a sort of every vertex and
+  // triangle: tens of milliseconds on 250k triangles).
+  ClusteredTriangles merged;
+  const auto merge = [&] {
+    if (buffer_options.cluster_cell > 0.0) {
+      merged = merged_depth_triangles(mesh, buffer_options);
+      buffer_options.merged = &merged;
+    }
+  };
   if (glass) {
     buffer_options.drawn = DrawnElements::transmissive;
+    merge();
     run_gl(options_.gl_section,
            [&] { panes_ = std::make_unique<LightBuffers>(mesh, buffer_options); });
     buffer_options.drawn = DrawnElements::opaque;
@@ -155,6 +165,7 @@ void SkyPasses::make_buffers(const ElementMesh& mesh, LightBufferOptions buffer_
     }
   }
   buffer_options.facing = true;  // the opaque map's (sample())
+  merge();
   run_gl(options_.gl_section,
          [&] { buffers_ = std::make_unique<LightBuffers>(mesh, buffer_options); });
   origin_ = buffers_->origin();

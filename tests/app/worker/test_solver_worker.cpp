@@ -408,7 +408,7 @@ TEST(SolverWorker, ClosingDuringALoadReturnsWithinHalfASecond) {
   {
     auto worker = std::make_unique<rad::app::SolverWorker>(worker_context(), coarse());
     worker->open(dense);
-    const auto loading = wait_until(*worker, under_the_sky, 10s);
+    const auto loading = wait_until(*worker, under_the_sky);
     phase = loading->phase;
     EXPECT_EQ(loading->state, rad::app::WorkerState::Loading);
     // Some hemicubes in, the fraction moves on within the phase.
@@ -432,15 +432,12 @@ TEST(SolverWorker, OpeningAnotherFileCancelsALoadWithinHalfASecond) {
   rad::app::SolverWorker worker(worker_context(), coarse());
   worker.open(dense);
   std::vector<std::string> phases;
-  const auto loading = wait_until(
-      worker,
-      [&](const rad::app::SolverSnapshot& s) {
-        if (!s.phase.empty() && (phases.empty() || phases.back() != s.phase)) {
-          phases.push_back(s.phase);
-        }
-        return under_the_sky(s);
-      },
-      10s);
+  const auto loading = wait_until(worker, [&](const rad::app::SolverSnapshot& s) {
+    if (!s.phase.empty() && (phases.empty() || phases.back() != s.phase)) {
+      phases.push_back(s.phase);
+    }
+    return under_the_sky(s);
+  });
   ASSERT_EQ(loading->phase, "sky");
   EXPECT_EQ(phases.front(), "reading");
   EXPECT_EQ(loading->mesh, nullptr) << "nothing shown before the first scene is up";
