@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "radiosity/mesh/box.h"
+
 namespace rad {
 
 namespace {
@@ -42,13 +44,10 @@ ClusteredTriangles cluster_vertices(std::span<const glm::dvec3> positions,
       order.push_back(v);
     }
   }
-  glm::dvec3 low(std::numeric_limits<double>::infinity());
-  glm::dvec3 high(-std::numeric_limits<double>::infinity());
-  for (const std::uint32_t v : order) {
-    low = glm::min(low, positions[v]);
-    high = glm::max(high, positions[v]);
-  }
-  const glm::dvec3 cells = order.empty() ? glm::dvec3(0.0) : (high - low) / cell;
+  Box bounds;
+  for (const std::uint32_t v : order) bounds.grow(positions[v]);
+  const glm::dvec3 low = bounds.low;
+  const glm::dvec3 cells = order.empty() ? glm::dvec3(0.0) : (bounds.high - low) / cell;
   const bool cluster = cell > 0.0 && std::isfinite(cell) && cells.x < kAxisCells &&
                        cells.y < kAxisCells && cells.z < kAxisCells;
   // Each used vertex's cluster, numbered by first use: itself where nothing is merged.

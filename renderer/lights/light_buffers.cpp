@@ -7,6 +7,7 @@
 #include <string>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/mesh/box.h"
 #include "radiosity/mesh/vertex_clustering.h"
 #include "renderer/gl/gl_context.h"
 #include "renderer/gl/gl_turns.h"
@@ -62,20 +63,31 @@ bool is_drawn(const ElementMesh& mesh, DrawnElements drawn, std::size_t e) {
          mesh.transmissive(e) == (drawn == DrawnElements::transmissive);
 }
 
+// The corners of the elements drawn, three per element, into the mesh's welded vertices.
+std::vector<std::uint32_t> drawn_corners(const ElementMesh& mesh, DrawnElements drawn) {
+  std::vector<std::uint32_t> indices;
+  indices.reserve(3 * mesh.element_count());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const auto& corners = mesh.element_vertices[e];
+    if (is_drawn(mesh, drawn, e)) indices.insert(indices.end(), corners.begin(), corners.end());
+  }
+  return indices;
+}
+
 }  // namespace
 
 ClusteredTriangles merged_depth_triangles(const ElementMesh& mesh,
                                           const LightBufferOptions& options) {
-  std::vector<std::uint32_t> indices;
   // Each vertex faces as the drawn elements around it do, by area.
   std::vector<glm::dvec3> normals(mesh.vertex_count(), glm::dvec3(0.0));
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     if (!is_drawn(mesh, options.drawn, e)) continue;
-    const auto& corners = mesh.element_vertices[e];
-    indices.insert(indices.end(), corners.begin(), corners.end());
-    for (const std::uint32_t v : corners) normals[v] += mesh.area[e] * mesh.normal[e];
+    for (const std::uint32_t v : mesh.element_vertices[e]) {
+      normals[v] += mesh.area[e] * mesh.normal[e];
+    }
   }
-  return cluster_vertices(mesh.vertex_position, indices, options.cluster_cell, normals);
+  return cluster_vertices(mesh.vertex_position, drawn_corners(mesh, options.drawn),
+                          options.cluster_cell, normals);
 }
 
 double parallel_pixel_size(glm::dvec3 low, glm::dvec3 high, glm::dvec3 direction, int resolution) {
@@ -88,14 +100,11 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
       program_({"hemicube.vert", "hemicube.frag"}),
       depth_program_({"depth.vert", options.facing ? "depth_facing.frag" : "depth.frag"}) {
   const int parallel = checked_resolution(options.parallel_resolution, "parallel view");
-  glm::dvec3 low(INFINITY), high(-INFINITY);
-  for (const glm::dvec3& p : mesh.vertex_position) {
-    low = glm::min(low, p);
-    high = glm::max(high, p);
-  }
-  origin_ = mesh.vertex_count() ? 0.5 * (low + high) : glm::dvec3(0.0);
-  low_ = mesh.vertex_count() ? low - origin_ : glm::dvec3(0.0);
-  high_ = mesh.vertex_count() ? high - origin_ : glm::dvec3(0.0);
+  Box bounds;
+  for (const glm::dvec3& p : mesh.vertex_position) bounds.grow(p);
+  origin_ = mesh.vertex_count() ? 0.5 * (bounds.low + bounds.high) : glm::dvec3(0.0);
+  low_ = mesh.vertex_count() ? bounds.low - origin_ : glm::dvec3(0.0);
+  high_ = mesh.vertex_count() ? bounds.high - origin_ : glm::dvec3(0.0);
 
   std::vector<glm::vec3> welded(mesh.vertex_count());
   for (std::size_t v = 0; v < welded.size(); ++v) {
@@ -115,12 +124,6 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
     vertices.positions = std::move(welded);
   }
   std::vector<std::uint32_t> indices;
-  indices.reserve(3 * mesh.element_count());
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    const auto& corners = mesh.element_vertices[e];
-    if (is_drawn(mesh, options.drawn, e))
-      indices.insert(indices.end(), corners.begin(), corners.end());
-  }
   if (!options.items && options.cluster_cell > 0.0) {
     ClusteredTriangles made;
     if (!options.merged) made = merged_depth_triangles(mesh, options);
@@ -131,6 +134,8 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
     }
     vertices.items.assign(merged.positions.size(), 0);
     indices = merged.indices;
+  } else {
+    indices = drawn_corners(mesh, options.drawn);
   }
   index_count_ = static_cast<GLsizei>(indices.size());
   geometry_ = std::make_unique<ItemGeometry>(vertices, indices);

@@ -42,7 +42,7 @@ struct LightBufferOptions {
   // corners (item_buffer.h), which passes of depths alone do without.
   bool items = false;
   // Passes of depths alone also write which way each pixel's surface faces the view
-  // (facings(): 1 front, counter-clockwise on screen; 2 back; 0 none).
+  // (swap_facings(): 1 front, counter-clockwise on screen; 2 back; 0 none).
   bool facing = false;
   // For passes of depths alone: the elements drawn with their vertices merged per cube of this
   // edge (radiosity/mesh/vertex_clustering.h), which on a mesh denser than the pixels draws far
@@ -101,11 +101,9 @@ class LightBuffers {
   ParallelView render_parallel(glm::dvec3 direction, bool items, bool depths);
   std::span<const std::uint32_t> items() const { return items_; }
   std::span<const float> depths() const { return depths_; }
-  // With LightBufferOptions::facing, a depth pass's facings, as items() are laid out.
-  std::span<const std::uint32_t> facings() const { return items_; }
-  // Hands the last pass's depths (and facings, in items()) to the caller in exchange for
-  // `other`, whose storage the next read-back reuses: a caller can keep one pass's maps while
-  // the next is drawn.
+  // Hands the last pass's depths (and, with LightBufferOptions::facing, its facings, laid out
+  // as items() are) to the caller in exchange for `other`, whose storage the next read-back
+  // reuses: a caller can keep one pass's maps while the next is drawn.
   void swap_depths(std::vector<float>& other) { depths_.swap(other); }
   void swap_facings(std::vector<std::uint32_t>& other) { items_.swap(other); }
   glm::dvec3 origin() const { return origin_; }

@@ -13,6 +13,7 @@
 #include "radiosity/common/errors.h"
 #include "radiosity/common/thread_shares.h"
 #include "radiosity/form_factors/coincident_faces.h"
+#include "radiosity/mesh/box.h"
 #include "renderer/lights/light_buffers.h"
 
 namespace rad::gl {
@@ -53,12 +54,15 @@ constexpr double kSteepestMargin = 4.0;
 // Fewer sides than this a thread are not worth its start.
 constexpr std::size_t kSidesPerShare = 4096;
 
-// Whether `p` lies in the triangle `t` seen along the view (x and y), its edges included.
+// Twice the signed area of a, b, p seen along the view (x and y): positive where p lies to the
+// left of a -> b (counter-clockwise).
+double turn(glm::dvec3 a, glm::dvec3 b, glm::dvec2 p) {
+  return (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
+}
+
+// Whether `p` lies in the triangle `t` seen along the view, its edges included.
 bool inside(const std::array<glm::dvec3, 3>& t, glm::dvec2 p) {
-  const auto side = [&](int a, int b) {
-    return (t[b].x - t[a].x) * (p.y - t[a].y) - (t[b].y - t[a].y) * (p.x - t[a].x);
-  };
-  const double s0 = side(0, 1), s1 = side(1, 2), s2 = side(2, 0);
+  const double s0 = turn(t[0], t[1], p), s1 = turn(t[1], t[2], p), s2 = turn(t[2], t[0], p);
   return (s0 >= 0.0 && s1 >= 0.0 && s2 >= 0.0) || (s0 <= 0.0 && s1 <= 0.0 && s2 <= 0.0);
 }
 
@@ -117,14 +121,11 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
   buffer_options.between_draws = options.between_draws;
   if (options.cluster_pixels > 0.0) {
     // The smallest pixel of the K views, so that a cube is at most cluster_pixels in each.
-    glm::dvec3 low(INFINITY), high(-INFINITY);
-    for (const glm::dvec3& p : mesh.vertex_position) {
-      low = glm::min(low, p);
-      high = glm::max(high, p);
-    }
+    Box bounds;
+    for (const glm::dvec3& p : mesh.vertex_position) bounds.grow(p);
     double pixel = INFINITY;
     for (const glm::dvec3& w : directions_) {
-      pixel = std::min(pixel, parallel_pixel_size(low, high, w, options.resolution));
+      pixel = std::min(pixel, parallel_pixel_size(bounds.low, bounds.high, w, options.resolution));
     }
     buffer_options.cluster_cell = options.cluster_pixels * pixel;
   }
@@ -259,9 +260,8 @@ void SkyPasses::sample(const Maps& maps) {
         margin + kSameFacingMarginPixels / pixels_per_unit * std::min(steep, kSteepestMargin);
     // How the map shows the element's own triangle (whichever side this is): counter-clockwise
     // in (right, up) is its front.
-    const double turn = (corner[1].x - corner[0].x) * (corner[2].y - corner[0].y) -
-                        (corner[1].y - corner[0].y) * (corner[2].x - corner[0].x);
-    const std::uint32_t own_facing = turn > 0.0 ? 1u : 2u;
+    const std::uint32_t own_facing =
+        turn(corner[0], corner[1], glm::dvec2(corner[2])) > 0.0 ? 1u : 2u;
     int visible = 0;
     glm::dvec3 tinted(0.0);  // the visible points' transmittances, where a pane is in the way
     for (const glm::dvec3& b : points) {
