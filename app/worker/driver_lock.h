@@ -2,12 +2,13 @@
 // Mesa 22's llvmpipe crashes now and then when two threads draw at the same time, each in its
 // own context (seen in the viewer: the worker's hemicubes against the window's frames, about one
 // run in six; never with the calls serialised). So the viewer, and only the viewer, serialises
-// its two threads' GL work with this lock: the window holds it for each frame, the worker for
-// each batch of hemicubes (DriverLockedRows below) and around each other piece of GL work
-// (making and dropping the hemicube and the sky's buffers, but not the CPU work of their set-up;
-// each of the sky's passes, but not their sampling), letting a waiting frame in between its
-// draws and while it waits for the rasteriser (yield()). The library below knows nothing of it. It
-// is switched on only for software rasterisers: with a GPU driver hold() locks nothing.
+// its two threads' GL work with this lock: the window holds it for each frame, the worker around
+// each piece of its GL work (each batch of hemicubes' draws and read-back, but not their culling:
+// HemicubeOptions::gl_section; making and dropping the hemicube and the sky's buffers, but not
+// the CPU work of their set-up; each of the sky's passes, but not their sampling), letting a
+// waiting frame in between its draws and while it waits for the rasteriser (yield()). The library
+// below knows nothing of it. It is switched on only for software rasterisers: with a GPU driver
+// hold() locks nothing.
 
 #include <cstddef>
 #include <functional>
@@ -48,24 +49,6 @@ class DriverLock {
   // (a hemicube's faces, a sky pass's parts), so that a frame of the window's waits for one
   // draw, not for all.
   static void yield();
-};
-
-// The hemicube's rows, each batch of them computed under the driver lock (put around the
-// hemicube alone: gl::HemicubeWrapper), so that a frame of the window's waits at most for one
-// batch of hemicubes, not for a whole solve or sky, nor for the CPU work on the rows.
-class DriverLockedRows final : public FormFactorSource {
- public:
-  explicit DriverLockedRows(FormFactorSource& inner) : inner_(inner), traits_(inner.traits()) {}
-  FormFactorTraits traits() const override { return traits_; }
-
- private:
-  void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
-                       std::span<const double> importance) override {
-    const auto lock = DriverLock::hold();
-    inner_.compute_rows(shooters, rows, importance);
-  }
-  FormFactorSource& inner_;
-  FormFactorTraits traits_;
 };
 
 // The worker's form factors as the solver and the sky ask for them: as given, or, while a hook

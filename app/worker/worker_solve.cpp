@@ -78,18 +78,15 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
   gl::HemicubeOptions hemicube;
   hemicube.resolution = settings.hemicube;
   hemicube.random_rotation = settings.rotate_hemicube;
+  // The lock goes around the hemicube's GL work alone: its making and dropping, and each
+  // batch's draws and read-back, letting a waiting frame in between the draws. Its culling and
+  // accumulation, the near field's set-up (the search for coincident faces, which reports and
+  // can be cancelled) and its exact factors, the receivers' and the cache run outside it.
   hemicube.between_draws = [] { DriverLock::yield(); };
-  // The lock goes around the hemicube alone: its making and dropping, and its rows, each batch
-  // (DriverLockedRows). The near field's set-up, its long part (the search for coincident
-  // faces, which reports and can be cancelled), runs outside it, and so do the near field's
-  // exact factors, the receivers' and the cache.
+  hemicube.gl_section = under_driver_lock();
   solve->form_factors_ = std::make_unique<gl::HemicubeFormFactors>(
       *solve->geometry_, hemicube, FormFactorCache::kDefaultBudget,
-      [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); }, ReceiverSideOptions{},
-      [](FormFactorSource& rows) -> std::unique_ptr<FormFactorSource> {
-        return std::make_unique<DriverLockedRows>(rows);
-      },
-      under_driver_lock());
+      [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); });
   solve->rows_ = std::make_unique<HookedRows>(*solve->form_factors_);
   progress.begin("lights", 0.5);
   // The lights' direct light is shadow rays through the BVH: no GL, so no lock.

@@ -21,9 +21,10 @@ inline void run_gl(const GlSection& section, const std::function<void()>& work) 
   }
 }
 
-// Triangles a draw takes when a caller lets another thread draw between draws: about 6 ms of
-// llvmpipe's binning on 2 cores.
-inline constexpr std::size_t kTrianglesPerTurn = std::size_t{1} << 15;
+// Triangles a draw takes when a caller lets another thread draw between draws: about 3 ms of
+// llvmpipe's binning on 2 cores, or 5 to 10 ms for the viewer's worker, which runs at a lower
+// priority than the window's thread (solver_worker.cpp). A frame waits for at most one such draw.
+inline constexpr std::size_t kTrianglesPerTurn = std::size_t{1} << 14;
 
 // Draws `triangles` indexed triangles from `first_triangle` of the bound element buffer (32-bit
 // indices): in one draw where `between_draws` is empty, else `per_draw` (at least 1) at a time,

@@ -138,7 +138,10 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options,
   drawn_elements_.resize(batch_);
   face_ends_.resize(batch_);
   for (auto& elements : drawn_elements_) elements.reserve(count);
-  drawn_indices_.reserve(3 * count);
+  slot_views_.resize(batch_);
+  drawn_indices_.resize(batch_);
+  for (auto& indices : drawn_indices_) indices.reserve(3 * count);
+  if (options.single_draw) face_masks_lists_.resize(batch_);
   factor_by_element_.assign(mesh.side_count(), 0.0);
   const HemicubeLayout& layout = layouts_.front();
   const int atlas_width = layout.width() * static_cast<int>(batch_);
@@ -192,6 +195,24 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
     height = std::max(height, layouts_[slot_level_[slot]].height());
   }
 
+  PhaseClock clock(options_.measure_phases);
+  for (int slot = 0; slot < slots; ++slot) prepare(shooters[slot], slot);
+  clock.lap(phases_.cull);
+  run_gl(options_.gl_section, [&] { draw_and_read_back(slots, width, height, clock); });
+
+  for (int slot = 0; slot < slots; ++slot) {
+    rows[slot].clear();
+    if (slot_sees_glass(slot)) {
+      accumulate_through_glass(slot, slots, layouts_[slot_level_[slot]], rows[slot]);
+    } else {
+      accumulate(slot, slots, layouts_[slot_level_[slot]], rows[slot]);
+    }
+    ++rows_computed_;
+  }
+  clock.lap(phases_.accumulate);
+}
+
+void Hemicube::draw_and_read_back(int slots, int width, int height, PhaseClock& clock) {
   target_->bind_and_clear();
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_DEPTH_TEST);
@@ -203,13 +224,13 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
   program_.use();
   glBindVertexArray(geometry_->vertex_array());
 
-  PhaseClock clock(options_.measure_phases);
   for (int slot = 0; slot < slots; ++slot) {
     if (slot > 0 && options_.between_draws) options_.between_draws();
-    render(shooters[slot], layouts_[slot_level_[slot]], slot, clock);
-    // Start rasterising this hemicube while the next one is culled and submitted.
+    render_culled(layouts_[slot_level_[slot]], slot);
+    // Start rasterising this hemicube while the next one is submitted.
     glFlush();
   }
+  clock.lap(phases_.submit);
   if (glass_) render_glass_layers(slots);
   if (clock.on) {
     glFinish();
@@ -228,21 +249,9 @@ void Hemicube::do_compute_rows(std::span<const std::uint32_t> shooters,
   glReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, items_.data());
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   clock.lap(phases_.read_back);
-
-  for (int slot = 0; slot < slots; ++slot) {
-    rows[slot].clear();
-    if (slot_sees_glass(slot)) {
-      accumulate_through_glass(slot, slots, layouts_[slot_level_[slot]], rows[slot]);
-    } else {
-      accumulate(slot, slots, layouts_[slot_level_[slot]], rows[slot]);
-    }
-    ++rows_computed_;
-  }
-  clock.lap(phases_.accumulate);
 }
 
-void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int slot,
-                      PhaseClock& clock) {
+void Hemicube::prepare(std::uint32_t shooter, int slot) {
   // The shooter is a patch (the elements' own in a single-level mesh), or a two-sided patch's
   // back: the same hemicube turned over, its eye a hair behind the patch.
   const std::uint32_t patch = mesh_.shooter_patch(shooter);
@@ -250,28 +259,30 @@ void Hemicube::render(std::uint32_t shooter, const HemicubeLayout& layout, int s
   const double angle = options_.random_rotation ? std::uniform_real_distribution<double>(
                                                       0.0, 2.0 * std::numbers::pi)(random_)
                                                 : 0.0;
-  const glm::dmat3 frame = shooter_frame(normal, angle);
+  SlotView& view = slot_views_[slot];
+  view.frame = shooter_frame(normal, angle);
 
   // The eye sits a hair above the shooter so that coplanar neighbours fall below its horizon
   // (no self-shadowing), and the near plane is closer than any neighbour sharing an edge. Both
   // scale with the shooter's own size, which keeps them right from millimetres to kilometres.
-  const double near = kNearFraction * std::sqrt(mesh_.patch_area[patch]);
-  const glm::dvec3 eye = mesh_.patch_centroid[patch] - origin_ + normal * (0.5 * near);
+  view.near = kNearFraction * std::sqrt(mesh_.patch_area[patch]);
+  view.eye = mesh_.patch_centroid[patch] - origin_ + normal * (0.5 * view.near);
 
-  cull(frame, eye, slot);
-  if (glass_) split_glass(slot, frame, eye, near);
+  cull(view.frame, view.eye, slot);
+  if (glass_) split_glass(slot, view.frame, view.eye, view.near);
   if (options_.single_draw) merge_faces(slot);
-  list_item_corners(drawn_elements_[slot], drawn_indices_);
-  clock.lap(phases_.cull);
-  render_culled(layout, slot, frame, eye, near);
-  clock.lap(phases_.submit);
+  list_item_corners(drawn_elements_[slot], drawn_indices_[slot]);
 }
 
-void Hemicube::render_culled(const HemicubeLayout& layout, int slot, const glm::dmat3& frame,
-                             glm::dvec3 eye, double near) {
+void Hemicube::render_culled(const HemicubeLayout& layout, int slot) {
+  const SlotView& view = slot_views_[slot];
+  const glm::dmat3& frame = view.frame;
+  const glm::dvec3 eye = view.eye;
+  const double near = view.near;
   const glm::dvec3 normal = frame[2];
-  glNamedBufferData(geometry_->index_buffer(), drawn_indices_.size() * sizeof(std::uint32_t),
-                    drawn_indices_.data(), GL_STREAM_DRAW);
+  const std::vector<std::uint32_t>& indices = drawn_indices_[slot];
+  glNamedBufferData(geometry_->index_buffer(), indices.size() * sizeof(std::uint32_t),
+                    indices.data(), GL_STREAM_DRAW);
 
   const glm::dvec4 horizon(normal, -glm::dot(normal, eye));
   glUniform4f(horizon_location_, float(horizon.x), float(horizon.y), float(horizon.z),
@@ -288,11 +299,11 @@ void Hemicube::render_culled(const HemicubeLayout& layout, int slot, const glm::
       glScissorIndexed(f, column, face.first_row, layout.width(), face.rows);
     }
     glUniformMatrix4fv(view_projection_location_, 5, GL_FALSE, &clip_from_mesh[0][0][0]);
-    glNamedBufferData(face_masks_, face_masks_list_.size() * sizeof(std::uint32_t),
-                      face_masks_list_.data(), GL_STREAM_DRAW);
+    const std::vector<std::uint32_t>& masks = face_masks_lists_[slot];
+    glNamedBufferData(face_masks_, masks.size() * sizeof(std::uint32_t), masks.data(),
+                      GL_STREAM_DRAW);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, face_masks_);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(drawn_indices_.size()), GL_UNSIGNED_INT,
-                   nullptr);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
     return;
   }
   std::size_t first_triangle = 0;

@@ -71,6 +71,11 @@ struct HemicubeOptions {
   // nothing is called, and each face is one draw.
   std::function<void()> between_draws;
   std::size_t triangles_per_draw = kTrianglesPerTurn;
+  // Runs each batch's GL work: its draws, their wait and the read-back (gl_turns.h). The
+  // culling before it and the accumulation after it touch no GL and run outside it, so that a
+  // caller's lock around GL work is not held while the processor culls (milliseconds a shot on
+  // a large scene). Empty: at once.
+  GlSection gl_section;
   static constexpr int kSmallestAdaptiveResolution = 32;
 };
 
@@ -138,12 +143,21 @@ class Hemicube final : public FormFactorSource {
   void cull_hierarchy(const glm::dmat3& frame, glm::dvec3 eye, int slot);
   // Laps of the phases into phases_, when measured.
   struct PhaseClock;
-  // Draws the hemicube of `shooter` into atlas column `slot`: culls, then render_culled().
-  void render(std::uint32_t shooter, const HemicubeLayout& layout, int slot, PhaseClock& clock);
-  void render_culled(const HemicubeLayout& layout, int slot, const glm::dmat3& frame,
-                     glm::dvec3 eye, double near);
+  // The view of a slot's shot: the shooter's frame (t, b, n as columns), the eye relative to
+  // origin_, and the near plane.
+  struct SlotView {
+    glm::dmat3 frame{1.0};
+    glm::dvec3 eye{0.0};
+    double near = 0.0;
+  };
+  // Chooses the slot's view for `shooter` and what each face draws: no GL.
+  void prepare(std::uint32_t shooter, int slot);
+  // The batch's GL work: every slot's hemicube drawn, then read back into items_.
+  void draw_and_read_back(int slots, int width, int height, PhaseClock& clock);
+  // Draws the prepared slot into atlas column `slot`.
+  void render_culled(const HemicubeLayout& layout, int slot);
   // single_draw: the slot's per-face lists become one list in element order, each element with
-  // the faces it goes to (face_masks_list_).
+  // the faces it goes to (face_masks_lists_[slot]).
   void merge_faces(int slot);
   // The item corners of `elements`, one after another: the indices that draw them.
   void list_item_corners(std::span<const std::uint32_t> elements,
@@ -204,7 +218,8 @@ class Hemicube final : public FormFactorSource {
   std::vector<std::array<std::size_t, 5>> face_ends_;
   // Per element: its corners in geometry_, its own vertex (which carries its item) last.
   std::vector<std::array<std::uint32_t, 3>> item_corners_;
-  std::vector<std::uint32_t> drawn_indices_;  // scratch: the item corners of one slot
+  std::vector<SlotView> slot_views_;                       // per slot
+  std::vector<std::vector<std::uint32_t>> drawn_indices_;  // per slot: its item corners
   std::size_t drawn_triangles_ = 0;
   std::vector<std::uint32_t> items_;          // the read-back atlas (shaders/hemicube.frag)
   std::vector<double> factor_by_element_;     // scratch, per side, all zero between shots
@@ -217,8 +232,9 @@ class Hemicube final : public FormFactorSource {
   std::unique_ptr<ItemBuffer> target_;  // the batch's hemicubes side by side
   GLint view_projection_location_ = -1;
   GLint horizon_location_ = -1;
-  GLuint face_masks_ = 0;                        // single_draw: the shader's per-triangle faces
-  std::vector<std::uint32_t> face_masks_list_;   // single_draw: one mask per drawn element
+  GLuint face_masks_ = 0;  // single_draw: the shader's per-triangle faces
+  // single_draw, per slot: one mask per drawn element.
+  std::vector<std::vector<std::uint32_t>> face_masks_lists_;
   std::vector<std::uint8_t> face_mask_scratch_;  // per element, zero between shots
 };
 

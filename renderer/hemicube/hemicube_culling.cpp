@@ -209,9 +209,10 @@ void Hemicube::merge_faces(int slot) {
   // share of it: the z-buffer breaks ties between the same triangles in the same order.
   std::sort(elements.begin(), elements.end());
   elements.erase(std::unique(elements.begin(), elements.end()), elements.end());
-  face_masks_list_.clear();
+  std::vector<std::uint32_t>& masks = face_masks_lists_[slot];
+  masks.clear();
   for (std::uint32_t element : elements) {
-    face_masks_list_.push_back(face_mask_scratch_[element]);
+    masks.push_back(face_mask_scratch_[element]);
     face_mask_scratch_[element] = 0;
   }
 }

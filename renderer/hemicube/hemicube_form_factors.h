@@ -17,27 +17,19 @@
 
 namespace rad::gl {
 
-// Puts another source around the hemicube's own rows, the only part of the stack that draws: a
-// caller that must hold a lock around GL work (the viewer's worker) holds it there alone, and
-// the near field, the receivers' factors and the cache run outside it.
-using HemicubeWrapper =
-    std::function<std::unique_ptr<FormFactorSource>(FormFactorSource& hemicube)>;
-
 class HemicubeFormFactors final : public FormFactorSource {
  public:
   // `progress` follows the near field's set-up, the long part (coincident_faces.h). The
-  // hemicube is made and dropped through `gl_section`; the rest of the set-up (its culling
-  // hierarchy, the near field's search for coincident faces: seconds on a large scene) runs
-  // outside it.
+  // hemicube is made and dropped, and draws its rows, through `options.gl_section`; the rest of
+  // the set-up (its culling hierarchy, the near field's search for coincident faces: seconds on
+  // a large scene), its culling and its accumulation, and the near field, the receivers'
+  // factors and the cache run outside it.
   HemicubeFormFactors(const ElementMesh& mesh, const HemicubeOptions& options,
                       std::size_t cache_budget_bytes = FormFactorCache::kDefaultBudget,
                       const SetupProgress& progress = {},
-                      const ReceiverSideOptions& receiver_side = {},
-                      const HemicubeWrapper& wrap_hemicube = {}, GlSection gl_section = {})
-      : hemicube_(make_hemicube(mesh, options, std::move(gl_section))),
-        wrapped_(wrap_hemicube ? wrap_hemicube(*hemicube_) : nullptr),
-        near_field_(mesh, wrapped_ ? *wrapped_ : static_cast<FormFactorSource&>(*hemicube_),
-                    NearFieldCorrection::kDefaultReach, progress),
+                      const ReceiverSideOptions& receiver_side = {})
+      : hemicube_(make_hemicube(mesh, options)),
+        near_field_(mesh, *hemicube_, NearFieldCorrection::kDefaultReach, progress),
         receiver_side_(mesh, near_field_, &near_field_.coincident_faces(), receiver_side),
         cache_(receiver_side_, mesh.shooter_count(), cache_budget_bytes) {}
 
@@ -57,18 +49,17 @@ class HemicubeFormFactors final : public FormFactorSource {
 
   // Dropped through the GL section it was made in, also when a later member's set-up throws.
   using OwnedHemicube = std::unique_ptr<Hemicube, std::function<void(Hemicube*)>>;
-  static OwnedHemicube make_hemicube(const ElementMesh& mesh, const HemicubeOptions& options,
-                                     GlSection gl_section) {
+  static OwnedHemicube make_hemicube(const ElementMesh& mesh, const HemicubeOptions& options) {
     std::unique_ptr<Bvh> hierarchy =
         options.hierarchical_culling ? Hemicube::culling_hierarchy(mesh) : nullptr;
     Hemicube* hemicube = nullptr;
+    const GlSection& gl_section = options.gl_section;
     run_gl(gl_section, [&] { hemicube = new Hemicube(mesh, options, std::move(hierarchy)); });
     return OwnedHemicube(
         hemicube, [gl_section](Hemicube* made) { run_gl(gl_section, [made] { delete made; }); });
   }
 
   OwnedHemicube hemicube_;
-  std::unique_ptr<FormFactorSource> wrapped_;  // around hemicube_; null for none
   NearFieldCorrection near_field_;
   ReceiverSideFormFactors receiver_side_;
   FormFactorCache cache_;
