@@ -67,18 +67,30 @@ double quantile_ms(std::vector<double> seconds, double p) {
 class FrameStats {
  public:
   enum class Worker { Building, Solving, Idle };
+  // Where a frame's time went, in seconds: waiting for the driver lock (the worker's GL work
+  // between two of its draws), the frame's own drawing, and the buffer swap and the wait for
+  // the rasteriser after it (the picture's copy to the window, the window system's part).
+  struct Parts {
+    double waiting = 0.0;
+    double drawing = 0.0;
+    double presenting = 0.0;
+    double total() const { return waiting + drawing + presenting; }
+  };
   static constexpr double kSlowFrame = 0.05;  // seconds: slower frames are counted
   explicit FrameStats(bool enabled) : enabled_(enabled) {}
   bool enabled() const { return enabled_; }
-  void add(Worker worker, double seconds) {
-    if (enabled_) frames_[static_cast<int>(worker)].push_back(seconds);
+  void add(Worker worker, const Parts& parts) {
+    if (!enabled_) return;
+    auto& frames = frames_[static_cast<int>(worker)];
+    frames.seconds.push_back(parts.total());
+    if (frames.slowest.total() < parts.total()) frames.slowest = parts;
   }
   void print(const rad::app::SolverSnapshot& shown,
              const rad::app::Viewer::RedrawCounts& redraws) const {
     if (!enabled_) return;
-    const auto& building = frames_[static_cast<int>(Worker::Building)];
-    const auto& solving = frames_[static_cast<int>(Worker::Solving)];
-    const auto& idle = frames_[static_cast<int>(Worker::Idle)];
+    const auto& building = frames_[static_cast<int>(Worker::Building)].seconds;
+    const auto& solving = frames_[static_cast<int>(Worker::Solving)].seconds;
+    const auto& idle = frames_[static_cast<int>(Worker::Idle)].seconds;
     std::fprintf(stderr,
                  "radiosity-viewer: UI time per frame: median %.2f ms while solving (90th "
                  "percentile %.2f ms, worst %.2f ms, %zu over 50 ms; %zu frames), %.2f ms while "
@@ -94,11 +106,24 @@ class FrameStats {
                  static_cast<unsigned long long>(redraws.in_parts),
                  static_cast<unsigned long long>(redraws.fewest_parts),
                  static_cast<unsigned long long>(redraws.most_parts));
+    const Parts& solving_worst = frames_[static_cast<int>(Worker::Solving)].slowest;
+    const Parts& building_worst = frames_[static_cast<int>(Worker::Building)].slowest;
+    std::fprintf(stderr,
+                 "radiosity-viewer: the slowest frame while solving: %.2f ms waiting for the "
+                 "worker's GL work, %.2f ms drawing, %.2f ms presenting; while loading: %.2f, "
+                 "%.2f, %.2f ms\n",
+                 1e3 * solving_worst.waiting, 1e3 * solving_worst.drawing,
+                 1e3 * solving_worst.presenting, 1e3 * building_worst.waiting,
+                 1e3 * building_worst.drawing, 1e3 * building_worst.presenting);
   }
 
  private:
+  struct Frames {
+    std::vector<double> seconds;  // of UI work per frame
+    Parts slowest;
+  };
   bool enabled_;
-  std::array<std::vector<double>, 3> frames_;  // seconds of UI work per frame, by Worker
+  std::array<Frames, 3> frames_;  // by Worker
 };
 
 void on_key(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods*/) {
@@ -291,6 +316,7 @@ void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
     glfwGetFramebufferSize(window, &width, &height);
     bool last_frame = false;
     double held = now;  // when the frame's own work began, after any wait for the lock
+    double drawn = now, end = now;
     {
       const auto driver = rad::app::DriverLock::hold();
       held = glfwGetTime();
@@ -299,13 +325,15 @@ void frame_loop(const rad::app::ViewerOptions& options, GLFWwindow* window,
       ++frames;
       last_frame = save_pictures(options, viewer, frames, width, height);
       if (last_frame) glfwSetWindowShouldClose(window, GLFW_TRUE);
+      drawn = glfwGetTime();
       glfwSwapBuffers(window);
       if (stats.enabled()) glFinish();
+      end = glfwGetTime();
     }
-    viewer.frame_finished(glfwGetTime() - held);
+    viewer.frame_finished(end - held);
     // The scripted run's last frame reads the window back and writes the PNG: not a frame a
     // user waits for, so not one the statistics count.
-    if (!last_frame) stats.add(worker, glfwGetTime() - now);
+    if (!last_frame) stats.add(worker, {held - now, drawn - held, end - drawn});
   }
   stats.print(viewer.shown(), viewer.redraw_counts());
 }

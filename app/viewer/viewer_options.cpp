@@ -56,8 +56,9 @@ Scripted runs:
                       solver stops)
   --frame-stats       on exit, print the time the UI spent on a frame while the solver ran
                       and while it loaded (median, 90th percentile, worst, how many over
-                      50 ms), and while it was idle (median), and how many scene pictures
-                      were drawn at once and how many over several frames, in how many parts
+                      50 ms), and while it was idle (median), how many scene pictures
+                      were drawn at once and how many over several frames, in how many parts,
+                      and where the slowest frame's time went
 
   --help              show this help
 
