@@ -13,8 +13,8 @@
 // - Commands go the other way through a small queue, carried out in order between batches of
 //   shots. The UI never waits for a shot.
 // - On software rasterisers the two threads' GL work is serialised by the DriverLock
-//   (driver_lock.h): the window holds it for each frame, the worker for each batch of hemicubes
-//   and each other piece of GL work. Nothing else is shared.
+//   (driver_lock.h): the window holds it for each frame, the worker for each batch of hemicubes'
+//   draws and read-back and each other piece of GL work. Nothing else is shared.
 
 #include <atomic>
 #include <chrono>
