@@ -76,6 +76,19 @@ ReceiverSideFormFactors::ReceiverSideFormFactors(const ElementMesh& mesh, FormFa
 
 ReceiverSideFormFactors::~ReceiverSideFormFactors() = default;
 
+template <typename Compute>
+void ReceiverSideFormFactors::for_each_in_shares(std::size_t count, Compute&& compute) {
+  // Items dealt out in turn, so that the costly ones (those with shadow rays) spread over the
+  // threads; a share is worth its thread only from some tens of items on.
+  const auto threads = static_cast<unsigned>(
+      std::min<std::size_t>(thread_count_, std::max<std::size_t>(1, count / 64)));
+  std::vector<std::uint64_t> rays(threads, 0);
+  run_shares(threads, [&](unsigned first) {
+    for (std::size_t k = first; k < count; k += threads) compute(k, rays[first]);
+  });
+  for (const std::uint64_t n : rays) rays_cast_ += n;
+}
+
 void ReceiverSideFormFactors::do_compute_rows(std::span<const std::uint32_t> shooters,
                                               std::span<FormFactorRow> rows,
                                               std::span<const double> importance) {
@@ -193,15 +206,15 @@ void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow
   // The same with the shadows that rays from the receiver's Gauss points find: for a receiver
   // the source saw only in part, and too coarsely to say how much (a shadow's edge runs across
   // it, or it lost a pixel), and for one it missed.
-  auto with_rays_at = [&](std::uint32_t e) {
-    return receiver_factor_with_rays(shooter, e, rays_cast_) * mesh_.area[e] / shooter_area;
+  auto with_rays_at = [&](std::uint32_t e, std::uint64_t& rays) {
+    return receiver_factor_with_rays(shooter, e, rays) * mesh_.area[e] / shooter_area;
   };
   // Whether rays from the receiver's corners (drawn in a little) and centre all reach the
   // shooter's centre: a small receiver the source saw nearly whole that is also clear of every
   // shadow's edge.
-  auto probe_clear = [&](std::uint32_t e) {
+  auto probe_clear = [&](std::uint32_t e, std::uint64_t& rays) {
     const glm::dvec3 c = mesh_.centroid[e];
-    rays_cast_ += 4;
+    rays += 4;
     if (bvh_->occluded(c, centre, e)) return false;
     for (int q = 0; q < 3; ++q) {
       const glm::dvec3 corner = mesh_.corner(e, q);
@@ -211,26 +224,26 @@ void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow
   };
   ++stamp_;
   const std::size_t seen_count = row.receivers.size();
-  for (std::size_t k = 0; k < seen_count; ++k) {
+  for (const std::uint32_t receiver : row.receivers) marks_[receiver] = stamp_;
+  for_each_in_shares(seen_count, [&](std::size_t k, std::uint64_t& rays) {
     const std::uint32_t receiver = row.receivers[k];
-    marks_[receiver] = stamp_;
-    if (mesh_.element_patch[receiver] == shooter || near(shooter, receiver)) continue;
+    if (mesh_.element_patch[receiver] == shooter || near(shooter, receiver)) return;
     const double from_point = from_centre(receiver);
-    if (!(from_point > 0.0)) continue;
+    if (!(from_point > 0.0)) return;
     // Seen nearly whole: whole, if small only where a probe finds nothing in the way. Seen less,
     // which is a shadow's edge or a few pixels too few: the source's measure where the receiver
     // is large enough for it to hold, else shadow rays from its Gauss points (a centre alone
     // puts a floor element half under a block all in the dark).
     const double seen = row.factors[k] / from_point;
     const bool resolved = from_point > kResolvedPixels * pixel_factor;
-    if (seen >= kSeenWhole && (resolved || probe_clear(receiver))) {
+    if (seen >= kSeenWhole && (resolved || probe_clear(receiver, rays))) {
       row.factors[k] = (resolved ? 1.0 : own_share(receiver)) * at_receiver(receiver);
     } else if (resolved) {
       row.factors[k] = seen * at_receiver(receiver);
     } else {
-      row.factors[k] = own_share(receiver) * with_rays_at(receiver);
+      row.factors[k] = own_share(receiver) * with_rays_at(receiver, rays);
     }
-  }
+  });
   // A receiver smaller than a pixel can fall between the pixels and be missed altogether: 1% to
   // 5% of a closed furnace's row at N = 64, and that much off its column. So the row grows from
   // the receivers it has to their neighbours (sharing a corner) that face the shooter and are too
@@ -240,6 +253,7 @@ void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow
   std::size_t ring_begin = 0;
   std::size_t ring_end = seen_count;
   for (int ring = 0; ring < kMissedRings && ring_begin < ring_end; ++ring) {
+    candidates_.clear();
     for (std::size_t k = ring_begin; k < ring_end; ++k) {
       for (const std::uint32_t vertex : mesh_.element_vertices[row.receivers[k]]) {
         for (std::uint32_t a = mesh_.vertex_element_offset[vertex];
@@ -252,12 +266,19 @@ void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow
           }
           const double from_point = from_centre(e);
           if (!(from_point > 0.0) || from_point > kMissablePixels * pixel_factor) continue;
-          const double factor = own_share(e) * with_rays_at(e);
-          if (!(factor > 0.0)) continue;
-          row.receivers.push_back(e);
-          row.factors.push_back(factor);
+          candidates_.push_back(e);
         }
       }
+    }
+    candidate_factors_.assign(candidates_.size(), 0.0);
+    for_each_in_shares(candidates_.size(), [&](std::size_t k, std::uint64_t& rays) {
+      const std::uint32_t e = candidates_[k];
+      candidate_factors_[k] = own_share(e) * with_rays_at(e, rays);
+    });
+    for (std::size_t k = 0; k < candidates_.size(); ++k) {
+      if (!(candidate_factors_[k] > 0.0)) continue;
+      row.receivers.push_back(candidates_[k]);
+      row.factors.push_back(candidate_factors_[k]);
     }
     ring_begin = ring_end;
     ring_end = row.receivers.size();
@@ -332,19 +353,12 @@ void ReceiverSideFormFactors::with_rays(std::uint32_t shooter, FormFactorRow& ro
   if (!bvh_) bvh_ = std::make_unique<Bvh>(mesh_);
   const auto count = static_cast<std::uint32_t>(mesh_.element_count());
   factors_.assign(count, 0.0);
-  // Receivers dealt out in turn, so that the near ones (costly) spread over the threads; each
-  // value depends only on its pair.
-  const unsigned threads = std::min<unsigned>(thread_count_, std::max(1u, count / 64));
-  std::vector<std::uint64_t> rays(threads, 0);
-  auto compute_share = [&](unsigned first) {
-    for (std::uint32_t receiver = first; receiver < count; receiver += threads) {
-      if (mesh_.element_patch[receiver] == shooter) continue;
-      if (coincident_ && coincident_->sealed[receiver]) continue;
-      factors_[receiver] = receiver_factor_with_rays(shooter, receiver, rays[first]);
-    }
-  };
-  run_shares(threads, compute_share);
-  for (const std::uint64_t n : rays) rays_cast_ += n;
+  for_each_in_shares(count, [&](std::size_t k, std::uint64_t& rays) {
+    const auto receiver = static_cast<std::uint32_t>(k);
+    if (mesh_.element_patch[receiver] == shooter) return;
+    if (coincident_ && coincident_->sealed[receiver]) return;
+    factors_[receiver] = receiver_factor_with_rays(shooter, receiver, rays);
+  });
   const double blocked = row.blocked;
   row.clear();
   row.blocked = blocked;

@@ -57,8 +57,8 @@ struct ReceiverSideOptions {
   // Receivers nearer than this many times the sum of the shooter's and the receiver's longest
   // edges count as near (near_field.h's reach).
   double near_reach = 1.5;
-  // Receiver threads for the rows with rays (0: one per hardware thread); the rows do not depend
-  // on it.
+  // Receiver threads for the rows taken at the receivers (0: one per hardware thread); the rows do
+  // not depend on it.
   int threads = 0;
 };
 
@@ -87,6 +87,10 @@ class ReceiverSideFormFactors final : public FormFactorSource {
   // `pixel_factor`: the top-centre pixel's form factor of the hemicube that made the row.
   void receiver_side(std::uint32_t shooter, FormFactorRow& row, double pixel_factor);
   void with_rays(std::uint32_t shooter, FormFactorRow& row);
+  // Calls compute(k, rays) for k in [0, count) on the receiver threads; each call may count the
+  // shadow rays it casts in `rays`, and must write only what belongs to its k.
+  template <typename Compute>
+  void for_each_in_shares(std::size_t count, Compute&& compute);
   // F(j -> shooter) with the visibility shadow rays find, for one receiver.
   double receiver_factor_with_rays(std::uint32_t shooter, std::uint32_t receiver,
                                    std::uint64_t& rays) const;
@@ -114,6 +118,9 @@ class ReceiverSideFormFactors final : public FormFactorSource {
   std::vector<glm::dvec3> targets_;
   std::vector<glm::dvec3> probe_targets_;  // a few of the shooter's points, for a first look
   std::vector<double> factors_;            // scratch, per element
+  // Scratch of receiver_side(): a ring's receivers the source may have missed, and their factors.
+  std::vector<std::uint32_t> candidates_;
+  std::vector<double> candidate_factors_;
   // Per element, the stamp of the last row that looked at it.
   std::vector<std::uint32_t> marks_;
   std::uint32_t stamp_ = 0;
