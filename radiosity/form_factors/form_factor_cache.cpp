@@ -12,7 +12,8 @@ FormFactorCache::FormFactorCache(FormFactorSource& source, std::size_t shooter_c
 std::size_t FormFactorCache::row_bytes(const FormFactorRow& row) {
   return row.receivers.capacity() * sizeof(std::uint32_t) +
          row.factors.capacity() * sizeof(double) + row.tint.capacity() * sizeof(glm::dvec3) +
-         sizeof(Entry);
+         row.split_positions.capacity() * sizeof(std::uint32_t) +
+         row.split_weights.capacity() * sizeof(double) + sizeof(Entry);
 }
 
 bool FormFactorCache::lookup(std::uint32_t shooter, int precision, FormFactorRow& row) {
@@ -24,6 +25,9 @@ bool FormFactorCache::lookup(std::uint32_t shooter, int precision, FormFactorRow
   row.blocked = entry.row.blocked;
   row.tint.assign(entry.row.tint.begin(), entry.row.tint.end());
   row.open = entry.row.open;
+  row.split_width = entry.row.split_width;
+  row.split_positions.assign(entry.row.split_positions.begin(), entry.row.split_positions.end());
+  row.split_weights.assign(entry.row.split_weights.begin(), entry.row.split_weights.end());
   ++reused_;
   return true;
 }
@@ -36,6 +40,9 @@ void FormFactorCache::keep(std::uint32_t shooter, int precision, const FormFacto
   kept.blocked = row.blocked;
   kept.tint.assign(row.tint.begin(), row.tint.end());
   kept.open = row.open;
+  kept.split_width = row.split_width;
+  kept.split_positions.assign(row.split_positions.begin(), row.split_positions.end());
+  kept.split_weights.assign(row.split_weights.begin(), row.split_weights.end());
   const std::size_t size = row_bytes(kept);
   if (size > budget_) return;  // a row larger than the whole budget is not kept
   evict_until_fits(size);

@@ -32,6 +32,16 @@ struct FormFactorRow {
   // open sky, directly or through panes.
   std::vector<glm::dvec3> tint;
   glm::dvec3 open{0.0};
+  // A patch of several elements lights the receivers beside it unevenly: a wall patch's lowest
+  // element gives the floor next to it more than its highest one. For such receivers the row may
+  // say how each one's factor splits among the shooter's elements (its sides, in the patch's
+  // order): receiver `split_positions[k]` (positions in `receivers`, ascending) gets
+  // split_weights[k * split_width + e] of its factor from element e, A_e F(e -> j) over
+  // A_P F(P -> j), the weights of one receiver summing to 1. Empty for the others, and where the
+  // source cannot tell: those take the patch's mean unshot radiosity (progressive_solver.h).
+  std::uint32_t split_width = 0;
+  std::vector<std::uint32_t> split_positions;
+  std::vector<double> split_weights;
 
   void clear() {
     receivers.clear();
@@ -39,6 +49,12 @@ struct FormFactorRow {
     blocked = 0.0;
     tint.clear();
     open = glm::dvec3(0.0);
+    clear_split();
+  }
+  void clear_split() {
+    split_width = 0;
+    split_positions.clear();
+    split_weights.clear();
   }
   double sum() const {
     double total = 0.0;

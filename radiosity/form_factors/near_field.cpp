@@ -16,6 +16,7 @@ NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSour
       reach_(reach),
       coincident_(find_coincident_faces(mesh, progress)),
       known_(mesh.shooter_count()),
+      split_weights_(mesh.shooter_count()),
       trees_(mesh.patch_count()),
       thread_count_(thread_count(threads)) {
   auto longest = [](glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
@@ -67,13 +68,41 @@ void NearFieldCorrection::do_compute_rows(std::span<const std::uint32_t> shooter
     for (std::size_t i = share; i < pending_.size(); i += shares) {
       const auto [k, position] = pending_[i];
       FormFactorRow& row = rows[k];
-      const Known pair = exact(shooters[k], row.receivers[position]);
-      row.factors[position] = near_factor(pair, row.receivers[position], row.factors[position]);
-      found_[share].push_back({shooters[k], pair});
+      FoundPair found{shooters[k], {}, {}};
+      found.pair = exact(shooters[k], row.receivers[position], found.weights);
+      row.factors[position] =
+          near_factor(found.pair, row.receivers[position], row.factors[position]);
+      found_[share].push_back(found);
     }
   });
   keep_found();
-  for (std::size_t k = 0; k < shooters.size(); ++k) scale_far(rows[k], near_[k]);
+  for (std::size_t k = 0; k < shooters.size(); ++k) {
+    scale_far(rows[k], near_[k]);
+    split_near(shooters[k], rows[k], near_[k]);
+  }
+}
+
+std::uint32_t NearFieldCorrection::split_width(std::uint32_t shooter) const {
+  const std::uint32_t patch = mesh_.shooter_patch(shooter);
+  const std::uint32_t width =
+      mesh_.patch_first_element[patch + 1] - mesh_.patch_first_element[patch];
+  return !mesh_.gathered(patch) && width > 1 && width <= kMaxSplit ? width : 0;
+}
+
+void NearFieldCorrection::split_near(std::uint32_t shooter, FormFactorRow& row,
+                                     const RowNear& near) const {
+  row.clear_split();
+  const std::uint32_t width = split_width(shooter);
+  if (width == 0 || !row.tint.empty()) return;
+  const std::vector<double>& weights = split_weights_[shooter];
+  for (const std::size_t j : near.positions) {
+    const Known* pair = known(shooter, row.receivers[j]);
+    if (pair == nullptr || pair->split == kNoSplit) continue;
+    row.split_positions.push_back(static_cast<std::uint32_t>(j));
+    row.split_weights.insert(row.split_weights.end(), weights.begin() + pair->split,
+                             weights.begin() + pair->split + width);
+  }
+  if (!row.split_positions.empty()) row.split_width = width;
 }
 
 void NearFieldCorrection::make_trees(std::span<const std::uint32_t> shooters) {
@@ -149,12 +178,19 @@ void NearFieldCorrection::keep_found() {
   exact_pairs_ += all_found_.size();
   auto by_receiver = [](const Known& a, const Known& b) { return a.receiver < b.receiver; };
   for (std::size_t first = 0, last = 0; first < all_found_.size(); first = last) {
-    std::vector<Known>& known = known_[all_found_[first].shooter];
+    const std::uint32_t shooter = all_found_[first].shooter;
+    std::vector<Known>& known = known_[shooter];
+    std::vector<double>& weights = split_weights_[shooter];
+    const std::uint32_t width = split_width(shooter);
     const auto old_size = static_cast<std::ptrdiff_t>(known.size());
-    for (last = first;
-         last < all_found_.size() && all_found_[last].shooter == all_found_[first].shooter;
-         ++last) {
-      known.push_back(all_found_[last].pair);
+    for (last = first; last < all_found_.size() && all_found_[last].shooter == shooter; ++last) {
+      Known pair = all_found_[last].pair;
+      if (pair.split != kNoSplit) {
+        pair.split = static_cast<std::uint32_t>(weights.size());
+        const SplitWeights& found = all_found_[last].weights;
+        weights.insert(weights.end(), found.begin(), found.begin() + width);
+      }
+      known.push_back(pair);
     }
     std::inplace_merge(known.begin(), known.begin() + old_size, known.end(), by_receiver);
   }
@@ -254,16 +290,37 @@ const NearFieldCorrection::Known* NearFieldCorrection::known(std::uint32_t shoot
   return found != pairs.end() && found->receiver == receiver ? &*found : nullptr;
 }
 
-NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter,
-                                                      std::uint32_t receiver) const {
+NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter, std::uint32_t receiver,
+                                                      SplitWeights& weights) const {
   const Triangle to = mesh_.side_corners(receiver);
   const double factor = exact_factor(shooter, to, receiver);
+  // The split: A_e F(e -> j) for each of the shooter's elements (its sides facing the shooter's
+  // way), over their sum. That is A_j F(j -> e), and F(j -> e) is taken from the receiver's
+  // centre: one contour integral an element, where the area-to-area factor would take dozens.
+  std::uint32_t split = kNoSplit;
+  if (const std::uint32_t width = split_width(shooter); width > 0 && factor > 0.0) {
+    const auto [first, last] = mesh_.shooter_sides(shooter);
+    const glm::dvec3 receiver_centroid = mesh_.centroid[mesh_.side_element(receiver)];
+    const glm::dvec3 receiver_normal = mesh_.side_normal(receiver);
+    double sum = 0.0;
+    for (std::uint32_t s = first; s < last; ++s) {
+      const double weighted =
+          point_to_facing_triangle(receiver_centroid, receiver_normal, mesh_.side_corners(s),
+                                   mesh_.centroid[mesh_.side_element(s)], mesh_.side_normal(s));
+      weights[s - first] = weighted;
+      sum += weighted;
+    }
+    if (sum > 0.0) {
+      for (std::uint32_t e = 0; e < width; ++e) weights[e] /= sum;
+      split = 0;  // kept_found() gives it its place
+    }
+  }
   // From the hemicube's eye (less its hair of lift), over the part of the receiver above the
   // shooter's plane, and only where the receiver faces it.
   const double from_point = point_to_facing_triangle(
       mesh_.patch_centroid[mesh_.shooter_patch(shooter)], mesh_.shooter_normal(shooter), to,
       mesh_.centroid[mesh_.side_element(receiver)], mesh_.side_normal(receiver));
-  return {receiver, factor, from_point};
+  return {receiver, factor, from_point, split};
 }
 
 }  // namespace rad

@@ -4,8 +4,13 @@
 // proximity error; Baum, Rushmeier & Winget 1989). Those errors break reciprocity, and a
 // furnace shows them at once. NearFieldCorrection wraps any form-factor source and replaces
 // the factors of near receivers that the source saw with the exact area-to-area value
-// (element_form_factor.h), computed once per pair and kept.
+// (element_form_factor.h), computed once per pair and kept. Where the shooter is a patch of a few
+// elements (not gathered), it also says how each near receiver's factor splits among them
+// (FormFactorRow's split), so that each element lights its neighbours with its own unshot light:
+// on the Cornell box at the bake's defaults this takes the 99th percentile of the per-element
+// error from 0.177 to 0.165 and the worst from 10.5 to 7.2, for 8% more time (BENCHMARKS.md).
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -41,11 +46,19 @@ class NearFieldCorrection final : public FormFactorSource {
   const CoincidentFaces& coincident_faces() const { return coincident_; }
 
  private:
+  static constexpr std::uint32_t kNoSplit = 0xffffffffu;
   struct Known {
     std::uint32_t receiver;
     double exact;       // area to area, unoccluded
     double from_point;  // from the shooter's centre, unoccluded: what a hemicube would measure
+    // Where the pair's factor splits among the shooter's elements (form_factors.h): the offset of
+    // its weights in split_weights_[shooter]; else kNoSplit.
+    std::uint32_t split = kNoSplit;
   };
+  // A patch (not gathered) of 2 to this many elements has its near receivers' factors split
+  // among them; a finer one shoots its mean to them.
+  static constexpr std::size_t kMaxSplit = 16;
+  using SplitWeights = std::array<double, kMaxSplit>;
   // A hemicube that saw at least this part of a near receiver saw all of it.
   static constexpr double kSeenWhole = 0.75;
   // Below this many top-centre pixels' worth, a receiver's measure is too coarse to tell its
@@ -72,6 +85,7 @@ class NearFieldCorrection final : public FormFactorSource {
   struct FoundPair {
     std::uint32_t shooter;
     Known pair;
+    SplitWeights weights;  // the first split_width(shooter), where pair.split is not kNoSplit
   };
 
   void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
@@ -88,8 +102,12 @@ class NearFieldCorrection final : public FormFactorSource {
   double near_factor(const Known& pair, std::uint32_t receiver, double measured) const;
   // The pair in known_[shooter], or null.
   const Known* known(std::uint32_t shooter, std::uint32_t receiver) const;
-  // The pair's factors, computed.
-  Known exact(std::uint32_t shooter, std::uint32_t receiver) const;
+  // The pair's factors, computed, and its split into `weights` where it has one.
+  Known exact(std::uint32_t shooter, std::uint32_t receiver, SplitWeights& weights) const;
+  // How many elements the shooter's near factors split among: 0 for none.
+  std::uint32_t split_width(std::uint32_t shooter) const;
+  // Gives row k's near receivers their splits (form_factors.h), from the pairs in known_.
+  void split_near(std::uint32_t shooter, FormFactorRow& row, const RowNear& near) const;
   // F(shooter -> receiver), area to area, unoccluded; `to` is the receiver's triangle. A gathered
   // patch's tree must have been made (make_trees).
   double exact_factor(std::uint32_t shooter, const Triangle& to, std::uint32_t receiver) const;
@@ -104,6 +122,7 @@ class NearFieldCorrection final : public FormFactorSource {
   // Per shooter, the exact factors found so far, by receiving side (a gathered patch has
   // thousands).
   std::vector<std::vector<Known>> known_;
+  std::vector<std::vector<double>> split_weights_;  // per shooter, the splits of its pairs
   // Per gathered patch, its elements' clusters, made at its first batch as a shooter.
   std::vector<std::unique_ptr<GatheredPatchTree>> trees_;
   std::uint64_t exact_pairs_ = 0;

@@ -175,12 +175,63 @@ std::size_t ProgressiveSolver::shoot(std::size_t limit) {
   return batch_shooters_.size();
 }
 
+template <typename Receive>
+glm::dvec3 ProgressiveSolver::apply_split(std::uint32_t first, std::uint32_t last,
+                                          glm::dvec3 overshot, double shooter_area,
+                                          const FormFactorRow& row, Receive&& receive) {
+  // Element e shoots S_e = dB_e + the overshoot. A receiver j the row splits gets
+  // A_P F_Pj sum_e w_je S_e (w_je = A_e F_ej / (A_P F_Pj)). Each element's row keeps the patch's
+  // sum R: what element e gives the near receivers, N_e = sum_j F_ej, it takes from the far ones,
+  // which then get F_Pj times sum_e A_e S_e (R - N_e) / (R - N_P) of power.
+  const std::uint32_t width = last - first;
+  element_shots_.resize(width);
+  element_near_.assign(width, 0.0);
+  for (std::uint32_t e = 0; e < width; ++e) element_shots_[e] = unshot_[first + e] + overshot;
+  const double row_sum = row.sum();
+  double near_sum = 0.0;
+  glm::dvec3 landed{0.0};
+  std::size_t next = 0;  // into split_positions
+  for (std::size_t k = 0; k < row.split_positions.size(); ++k) {
+    const std::size_t position = row.split_positions[k];
+    const double* weights = row.split_weights.data() + k * width;
+    glm::dvec3 shot{0.0};
+    for (std::uint32_t e = 0; e < width; ++e) {
+      shot += weights[e] * element_shots_[e];
+      element_near_[e] += weights[e] * row.factors[position];
+    }
+    const glm::dvec3 arriving = row.factors[position] * shooter_area * shot;
+    near_sum += row.factors[position];
+    receive(row.receivers[position], arriving);
+    landed += arriving;
+  }
+  glm::dvec3 far_power{0.0};
+  const double far_sum = row_sum - near_sum;
+  for (std::uint32_t e = 0; e < width; ++e) {
+    const double area = mesh_.area[mesh_.side_element(first + e)];
+    // element_near_ holds A_P F_Pj w_je / A_P summed, so N_e = that x A_P / A_e.
+    const double element_near = element_near_[e] * shooter_area / area;
+    const double far_share = far_sum > 0.0 ? std::max(0.0, row_sum - element_near) / far_sum : 1.0;
+    far_power += area * element_shots_[e] * far_share;
+  }
+  for (std::size_t position = 0; position < row.receivers.size(); ++position) {
+    if (next < row.split_positions.size() && row.split_positions[next] == position) {
+      ++next;
+      continue;
+    }
+    const glm::dvec3 arriving = row.factors[position] * far_power;
+    receive(row.receivers[position], arriving);
+    landed += arriving;
+  }
+  return landed;
+}
+
 void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
   const auto [first, last] = mesh_.shooter_sides(shooter);
   const double shooter_area = mesh_.patch_area[mesh_.shooter_patch(shooter)];
   // A patch of one element shoots exactly its dB, not dB rounded through its power.
-  glm::dvec3 shot_radiosity =
+  const glm::dvec3 mean_unshot =
       last - first == 1 ? unshot_[first] : patch_unshot_sum(shooter) / shooter_area;
+  glm::dvec3 shot_radiosity = mean_unshot;
   if (overshoot_) {
     // What the others' unshot radiosity would give the shooter if they all shot now. Only a
     // channel with unshot light overshoots: one that overshot before (below zero) shoots its
@@ -210,6 +261,11 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
   }
 
   const glm::dvec3 shot_power = shot_radiosity * shooter_area;
+  // Each element of the patch shoots its own dB and the overshoot: the mean to the receivers far
+  // away, where which element shoots makes no difference, but its own to those the row splits.
+  const glm::dvec3 overshot = shot_radiosity - mean_unshot;
+  const bool split = row.split_width == last - first && last - first > 1 && row.tint.empty() &&
+                     !row.split_positions.empty();
   double row_sum = 0.0;
   auto receive = [&](std::uint32_t receiver, const glm::dvec3& arriving_power) {
     const std::uint32_t element = mesh_.side_element(receiver);
@@ -228,7 +284,9 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
   };
   // Light that stops at a surface (not going on through it), for a row through glass.
   glm::dvec3 landed_power{0.0};
-  if (row.tint.empty()) {
+  if (split) {
+    landed_power = apply_split(first, last, overshot, shooter_area, row, receive);
+  } else if (row.tint.empty()) {
     for (std::size_t k = 0; k < row.receivers.size(); ++k) {
       const double factor = row.factors[k];
       row_sum += factor;
@@ -256,9 +314,15 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
   }
   touched_patches_.clear();
   ledger_.shot += shot_power;
-  ledger_.escaped += row.tint.empty() ? shot_power * (1.0 - row_sum) : shot_power - landed_power;
+  ledger_.escaped +=
+      row.tint.empty() && !split ? shot_power * (1.0 - row_sum) : shot_power - landed_power;
 
-  for (std::uint32_t s = first; s < last; ++s) unshot_[s] -= shot_radiosity;
+  if (last - first == 1) {
+    unshot_[first] -= shot_radiosity;
+  } else {
+    // Every element shot its own dB: what is left is the overshoot, owed.
+    for (std::uint32_t s = first; s < last; ++s) unshot_[s] = -overshot;
+  }
   // Summed afresh, so that a patch that shot all it had is exactly zero, not a rounding residue.
   patch_unshot_power_[shooter] = patch_unshot_sum(shooter);
   queue_.set(shooter, unshot_power(shooter));

@@ -10,9 +10,13 @@
 //     dB_j += rho_j * S_i * F_ij * A_i / A_j,   B_j += the same,
 // where S_i is the radiosity shot: the patch's mean dB, plus with overshooting an estimate of the
 // unshot radiosity still to arrive at i (Feda & Purgathofer 1992), rho_i * sum_j F_ij dB_j, read
-// off the same row, in the channels where dB is positive. The patch's elements' dB drop by S_i
-// (below zero when it overshot), so later shots correct the overshoot; at convergence B solves
-// B = E + rho F B either way.
+// off the same row, in the channels where dB is positive. Each of the patch's elements shoots
+// its own dB plus the overshoot, and is left owing the overshoot (below zero), so later shots
+// correct it; at convergence B solves B = E + rho F B either way. Far receivers cannot tell
+// which element shot what, and get the mean; a receiver beside the patch can, and where the row
+// splits its factor among the elements (form_factors.h: the near field does for patches of a
+// few elements) it gets each element's own light, the far ones then what the elements' rows
+// leave them.
 
 #include <chrono>
 #include <cstddef>
@@ -106,6 +110,12 @@ class ProgressiveSolver {
   double unshot_power(std::size_t shooter) const;
   void apply(std::uint32_t shooter, const FormFactorRow& row);
   glm::dvec3 patch_unshot_sum(std::uint32_t shooter) const;
+  // Hands the receivers of a row that splits its near receivers' factors among the shooter's
+  // sides [first, last) their light, each side shooting its own dB plus `overshot`; returns all
+  // that arrived.
+  template <typename Receive>
+  glm::dvec3 apply_split(std::uint32_t first, std::uint32_t last, glm::dvec3 overshot,
+                         double shooter_area, const FormFactorRow& row, Receive&& receive);
 
   const ElementMesh& mesh_;
   FormFactorSource& form_factors_;
@@ -131,6 +141,9 @@ class ProgressiveSolver {
   std::vector<std::uint32_t> batch_shooters_;
   std::vector<double> batch_importance_;  // per batch shooter: its unshot power / emitted
   std::vector<FormFactorRow> batch_rows_;
+  // Scratch of apply_split(): per side of the shooter, what it shoots and its near factors' sum.
+  std::vector<glm::dvec3> element_shots_;
+  std::vector<double> element_near_;
 };
 
 // Reflectance of 1 or more can never converge in a closed scene (energy would grow without

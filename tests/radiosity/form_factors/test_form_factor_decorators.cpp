@@ -7,6 +7,7 @@
 #include "radiosity/form_factors/element_form_factor.h"
 #include "radiosity/form_factors/form_factor_cache.h"
 #include "radiosity/form_factors/near_field.h"
+#include "radiosity/form_factors/polygon_form_factor.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/counting_source.h"
@@ -197,6 +198,99 @@ TEST(NearFieldCorrection, ReplacesNearFactorsAndKeepsTheRowSum) {
   const std::uint64_t pairs = corrected.exact_pairs_computed();
   corrected.compute_row(shooter, row);
   EXPECT_EQ(corrected.exact_pairs_computed(), pairs);
+}
+
+TEST(NearFieldCorrection, SplitsANearReceiversFactorAmongTheShootersElements) {
+  // A floor and a wall meeting at an edge, in patches of several elements each. A floor patch
+  // at the edge lights the wall beside it unevenly from its elements: the row says how for its
+  // near receivers, A_e F(e -> j) over their sum (as A_j F(j -> e) from the receiver's centre),
+  // and for no far one.
+  rad::Scene scene;
+  const auto material = rad::test::add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_square_z(scene, 0.0, true, material);
+  rad::test::add_quad(scene, {0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}, material);
+  rad::MeshingOptions options;
+  options.max_edge = 0.2;
+  options.patch_edge_ratio = 2.0;
+  options.gather_patches = false;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, options);
+  ASSERT_LT(mesh.patch_count(), mesh.element_count());
+
+  class Facing final : public rad::test::CountingSource {
+   public:
+    explicit Facing(const rad::ElementMesh& mesh) : CountingSource("facing"), mesh_(mesh) {}
+
+   private:
+    void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
+      for (std::uint32_t j = 0; j < mesh_.element_count(); ++j) {
+        if (glm::dot(mesh_.normal[j], mesh_.patch_normal[shooter]) > 0.5) continue;  // coplanar
+        row.receivers.push_back(j);
+        row.factors.push_back(0.01);
+      }
+    }
+    const rad::ElementMesh& mesh_;
+  } facing(mesh);
+  rad::NearFieldCorrection corrected(mesh, facing, 1.5);
+
+  // The floor patch nearest the edge (y = 0) with the most elements.
+  std::uint32_t shooter = 0;
+  auto width = [&](std::uint32_t p) {
+    return mesh.patch_first_element[p + 1] - mesh.patch_first_element[p];
+  };
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    if (mesh.patch_normal[p].z < 0.5) continue;
+    if (width(p) > width(shooter) ||
+        (width(p) == width(shooter) && mesh.patch_centroid[p].y < mesh.patch_centroid[shooter].y)) {
+      shooter = p;
+    }
+  }
+  ASSERT_GT(width(shooter), 1u);
+  rad::FormFactorRow row;
+  corrected.compute_row(shooter, row);
+  ASSERT_EQ(row.split_width, width(shooter));
+  ASSERT_FALSE(row.split_positions.empty());
+  ASSERT_EQ(row.split_weights.size(), row.split_positions.size() * row.split_width);
+  const std::uint32_t first = mesh.patch_first_element[shooter];
+  auto triangle = [&](std::uint32_t e) {
+    return rad::Triangle{mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2)};
+  };
+  double uneven = 0.0;
+  for (std::size_t k = 0; k < row.split_positions.size(); ++k) {
+    const std::uint32_t j = row.receivers[row.split_positions[k]];
+    std::vector<double> expected;
+    double sum = 0.0;
+    for (std::uint32_t e = first; e < first + row.split_width; ++e) {
+      // A_e F(e -> j) = A_j F(j -> e), from the receiver's centre.
+      expected.push_back(
+          rad::point_to_triangle_above(mesh.centroid[j], mesh.normal[j], triangle(e)));
+      sum += expected.back();
+    }
+    double total = 0.0;
+    for (std::uint32_t e = 0; e < row.split_width; ++e) {
+      const double weight = row.split_weights[k * row.split_width + e];
+      EXPECT_NEAR(weight, expected[e] / sum, 1e-12);
+      total += weight;
+      uneven = std::max(uneven, std::abs(weight - mesh.area[first + e] / mesh.patch_area[shooter]));
+    }
+    EXPECT_NEAR(total, 1.0, 1e-12);
+  }
+  // Some element gives some receiver much more or less than its share of the patch's area.
+  EXPECT_GT(uneven, 0.1);
+  // Far receivers, up the wall, have no split.
+  std::size_t far = 0;
+  for (std::size_t position = 0, next = 0; position < row.receivers.size(); ++position) {
+    if (next < row.split_positions.size() && row.split_positions[next] == position) {
+      ++next;
+      continue;
+    }
+    ++far;
+  }
+  EXPECT_GT(far, 0u);
+  // A row from the cache of known pairs is split the same way.
+  rad::FormFactorRow again;
+  corrected.compute_row(shooter, again);
+  EXPECT_EQ(again.split_positions, row.split_positions);
+  EXPECT_EQ(again.split_weights, row.split_weights);
 }
 
 // The inside of a box whose faces are grids of small two-sided triangles, gathered into patches,

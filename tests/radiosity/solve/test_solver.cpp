@@ -196,6 +196,124 @@ TEST(Solver, FurnaceGivesEmissionOverOneMinusReflectance) {
   }
 }
 
+// Elements 0 and 1 of `single` as one patch, the others each their own: a two-level mesh of
+// the same elements.
+rad::ElementMesh group_first_two(const rad::ElementMesh& single) {
+  rad::ElementMesh mesh = single;
+  const std::size_t count = single.element_count();
+  mesh.patch_area.assign(1, single.area[0] + single.area[1]);
+  mesh.patch_normal.assign(1, single.normal[0]);
+  mesh.patch_centroid.assign(1, single.centroid[0]);
+  mesh.patch_first_element.assign(1, 0);
+  mesh.element_patch.assign(count, 0);
+  for (std::uint32_t e = 2; e < count; ++e) {
+    mesh.patch_first_element.push_back(e);
+    mesh.element_patch[e] = static_cast<std::uint32_t>(mesh.patch_area.size());
+    mesh.patch_area.push_back(single.area[e]);
+    mesh.patch_normal.push_back(single.normal[e]);
+    mesh.patch_centroid.push_back(single.centroid[e]);
+  }
+  mesh.patch_first_element.push_back(static_cast<std::uint32_t>(count));
+  mesh.patch_corners.resize(mesh.patch_area.size());
+  return mesh;
+}
+
+// The rows of that two-level mesh from an element-level matrix f: the pair's row is
+// F_Pj = sum_e A_e F_ej / A_P, and with `split` every receiver says how that splits between
+// the two, as the near field says it for the receivers beside a patch.
+class GroupedFormFactors final : public rad::test::CountingSource {
+ public:
+  GroupedFormFactors(const rad::ElementMesh& mesh, std::vector<std::vector<double>> f, bool split)
+      : CountingSource("grouped"), mesh_(mesh), f_(std::move(f)), split_(split) {}
+
+ private:
+  void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
+    const std::uint32_t first = mesh_.patch_first_element[shooter];
+    const std::uint32_t last = mesh_.patch_first_element[shooter + 1];
+    for (std::uint32_t j = 0; j < f_.size(); ++j) {
+      if (mesh_.element_patch[j] == shooter) continue;
+      double weighted = 0.0;
+      for (std::uint32_t e = first; e < last; ++e) weighted += mesh_.area[e] * f_[e][j];
+      if (!(weighted > 0.0)) continue;
+      if (split_ && last - first > 1) {
+        row.split_positions.push_back(static_cast<std::uint32_t>(row.receivers.size()));
+        for (std::uint32_t e = first; e < last; ++e) {
+          row.split_weights.push_back(mesh_.area[e] * f_[e][j] / weighted);
+        }
+        row.split_width = last - first;
+      }
+      row.receivers.push_back(j);
+      row.factors.push_back(weighted / mesh_.patch_area[shooter]);
+    }
+  }
+  const rad::ElementMesh& mesh_;
+  std::vector<std::vector<double>> f_;
+  bool split_;
+};
+
+TEST(Solver, APatchWhoseRowsSplitEveryFactorConvergesToTheElementSolution) {
+  // Two elements that cannot see each other as one patch, shooting their mean: each receiver
+  // gets light as if from one uniform patch, and the solution is off the elements' own. With
+  // every receiver's factor split between them, each element shoots its own unshot light, and
+  // the solve is the elements' exactly.
+  RandomScene scene = random_scene(8, 21, 0.8, false);
+  scene.f[0][1] = scene.f[1][0] = 0.0;  // reciprocal still
+  scene.mesh.emission[1] = dvec3(0.0);  // the patch lit unevenly
+  const std::vector<dvec3> exact = direct_solve(scene.mesh, scene.f);
+  const rad::ElementMesh mesh = group_first_two(scene.mesh);
+  double error[2];
+  for (const bool split : {false, true}) {
+    GroupedFormFactors form_factors(mesh, scene.f, split);
+    rad::ProgressiveSolver solver(mesh, form_factors, true);
+    rad::SolverOptions options;
+    options.stop_unshot = 1e-14;
+    ASSERT_EQ(solver.run(options), rad::StopReason::Converged);
+    error[split] = max_relative_error(solver.radiosity(), exact);
+    const rad::EnergyLedger& ledger = solver.ledger();
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(ledger.shot[c], ledger.received[c] + ledger.escaped[c], 1e-9 * ledger.shot[c]);
+    }
+  }
+  EXPECT_GT(error[0], 1e-2) << "the mean shot misplaces light";
+  EXPECT_LT(error[1], 1e-9);
+}
+
+TEST(Solver, ASplitRowGivesNearReceiversEachElementsLightAndTheRestToTheFarOnes) {
+  // A patch of two unit elements, the first with unshot radiosity 2, the second none; one
+  // receiver beside the first (its factor 0.3, nine tenths of it from the first element) and one
+  // far away (0.5). The near one gets A_P F (0.9 x 2 + 0.1 x 0) = 1.08 of power, not the mean's
+  // 0.6. Each element's row keeps the patch's sum 0.8: the first gives the near receiver
+  // N_0 = 0.3 x 0.9 x 2 / 1 = 0.54 and the far ones 0.26, so the far receiver gets
+  // 0.5 x (2 x 0.26 / 0.5) = 0.52 of power, and the two together 0.8 x 2.
+  const rad::ElementMesh single =
+      make_elements({1.0, 1.0, 1.0, 2.0}, std::vector<dvec3>(4, dvec3(0.5)),
+                    {dvec3(2.0), dvec3(0.0), dvec3(0.0), dvec3(0.0)});
+  const rad::ElementMesh mesh = group_first_two(single);
+  class OneRow final : public rad::test::CountingSource {
+   public:
+    OneRow() : CountingSource("one row") {}
+
+   private:
+    void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
+      if (shooter != 0) return;
+      row.receivers = {2, 3};
+      row.factors = {0.3, 0.5};
+      row.split_width = 2;
+      row.split_positions = {0};
+      row.split_weights = {0.9, 0.1};
+    }
+  } source;
+  rad::ProgressiveSolver solver(mesh, source, false);
+  ASSERT_EQ(solver.shoot(1), 1u);
+  EXPECT_EQ(solver.last_shooter(), 0u);
+  EXPECT_NEAR(solver.radiosity()[2].x, 0.5 * 1.08 / 1.0, 1e-12);
+  EXPECT_NEAR(solver.radiosity()[3].x, 0.5 * 0.52 / 2.0, 1e-12);
+  EXPECT_EQ(solver.unshot()[0], dvec3(0.0));
+  EXPECT_EQ(solver.unshot()[1], dvec3(0.0));
+  EXPECT_NEAR(solver.ledger().received.x, 1.6, 1e-12);
+  EXPECT_NEAR(solver.ledger().escaped.x, 0.4, 1e-12);
+}
+
 TEST(Solver, OvershootingNeedsFewerShotsInAFurnace) {
   RandomScene scene = random_scene(25, 5, 0.0, true);
   for (std::size_t e = 0; e < scene.mesh.element_count(); ++e) {
