@@ -142,12 +142,16 @@ bool inside_a_solid(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t side)
 }  // namespace
 
 CoincidentFaces find_coincident_faces(const ElementMesh& mesh, const SetupProgress& progress) {
+  return find_coincident_faces(mesh, Bvh(mesh), progress);
+}
+
+CoincidentFaces find_coincident_faces(const ElementMesh& mesh, const Bvh& bvh,
+                                      const SetupProgress& progress) {
   CoincidentFaces faces;
   const std::size_t count = mesh.side_count();
   faces.sealed.assign(count, false);
   faces.own_share.assign(count, 1.0);
   if (count == 0) return faces;
-  const Bvh bvh(mesh);
   constexpr std::uint32_t kProgressEvery = 4096;
   for (std::uint32_t s = 0; s < count; ++s) {
     if (progress && s % kProgressEvery == 0) progress(double(s) / count);

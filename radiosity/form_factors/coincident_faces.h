@@ -19,6 +19,7 @@
 #include <functional>
 #include <vector>
 
+#include "radiosity/mesh/bvh.h"
 #include "radiosity/mesh/element_mesh.h"
 
 namespace rad {
@@ -41,5 +42,8 @@ struct CoincidentFaces {
 using SetupProgress = std::function<void(double done)>;
 
 CoincidentFaces find_coincident_faces(const ElementMesh& mesh, const SetupProgress& progress = {});
+// The same with the mesh's BVH at hand.
+CoincidentFaces find_coincident_faces(const ElementMesh& mesh, const Bvh& bvh,
+                                      const SetupProgress& progress = {});
 
 }  // namespace rad

@@ -14,7 +14,8 @@ NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSour
       inner_(inner),
       traits_(inner.traits()),
       reach_(reach),
-      coincident_(find_coincident_faces(mesh, progress)),
+      bvh_(std::make_unique<Bvh>(mesh)),
+      coincident_(find_coincident_faces(mesh, *bvh_, progress)),
       known_(mesh.shooter_count()),
       split_weights_(mesh.shooter_count()),
       trees_(mesh.patch_count()),
@@ -68,10 +69,15 @@ void NearFieldCorrection::do_compute_rows(std::span<const std::uint32_t> shooter
     for (std::size_t i = share; i < pending_.size(); i += shares) {
       const auto [k, position] = pending_[i];
       FormFactorRow& row = rows[k];
-      FoundPair found{shooters[k], {}, {}};
-      found.pair = exact(shooters[k], row.receivers[position], found.weights);
-      row.factors[position] =
-          near_factor(found.pair, row.receivers[position], row.factors[position]);
+      const std::uint32_t receiver = row.receivers[position];
+      // The pairs kept are only read until keep_found().
+      const Known* pair = known(shooters[k], receiver);
+      FoundPair found{shooters[k], {}, pair != nullptr, {}};
+      found.pair = pair != nullptr ? *pair : exact(shooters[k], receiver, found.weights);
+      if (needs_rays(found.pair, row.factors[position])) {
+        found.pair.visible = visible_part(shooters[k], receiver);
+      }
+      row.factors[position] = near_factor(found.pair, receiver, row.factors[position]);
       found_[share].push_back(found);
     }
   });
@@ -150,7 +156,8 @@ void NearFieldCorrection::find_near(std::uint32_t shooter, std::size_t k, FormFa
     if (glm::dot(offset, offset) < reach * reach) {
       near.measured += row.factors[j];
       near.positions.push_back(j);
-      if (const Known* pair = known(shooter, row.receivers[j])) {
+      const Known* pair = known(shooter, row.receivers[j]);
+      if (pair != nullptr && !needs_rays(*pair, row.factors[j])) {
         row.factors[j] = near_factor(*pair, row.receivers[j], row.factors[j]);
       } else {
         pending_.push_back({k, j});
@@ -167,14 +174,32 @@ void NearFieldCorrection::keep_found() {
     all_found_.insert(all_found_.end(), found.begin(), found.end());
     found.clear();
   }
+  // A pair found twice (its shooter twice in the batch) keeps the visibility traced, if either
+  // traced it, whatever the threads' order.
   auto before = [](const FoundPair& a, const FoundPair& b) {
-    return a.shooter != b.shooter ? a.shooter < b.shooter : a.pair.receiver < b.pair.receiver;
+    if (a.shooter != b.shooter) return a.shooter < b.shooter;
+    if (a.pair.receiver != b.pair.receiver) return a.pair.receiver < b.pair.receiver;
+    return a.pair.visible > b.pair.visible;
   };
   auto same = [](const FoundPair& a, const FoundPair& b) {
     return a.shooter == b.shooter && a.pair.receiver == b.pair.receiver;
   };
   std::sort(all_found_.begin(), all_found_.end(), before);
   all_found_.erase(std::unique(all_found_.begin(), all_found_.end(), same), all_found_.end());
+  // Pairs known before get their visibility; the others are new.
+  std::size_t fresh = 0;
+  for (const FoundPair& found : all_found_) {
+    if (!found.update) {
+      all_found_[fresh++] = found;
+      continue;
+    }
+    std::vector<Known>& known = known_[found.shooter];
+    const auto place =
+        std::lower_bound(known.begin(), known.end(), found.pair.receiver,
+                         [](const Known& pair, std::uint32_t id) { return pair.receiver < id; });
+    place->visible = found.pair.visible;
+  }
+  all_found_.resize(fresh);
   exact_pairs_ += all_found_.size();
   auto by_receiver = [](const Known& a, const Known& b) { return a.receiver < b.receiver; };
   for (std::size_t first = 0, last = 0; first < all_found_.size(); first = last) {
@@ -223,9 +248,74 @@ double NearFieldCorrection::near_factor(const Known& pair, std::uint32_t receive
     const double seen = measured / pair.from_point;
     return seen >= kSeenWhole ? pair.exact : pair.exact * seen;
   }
-  // Too small in the hemicube for its measure to say: all of its factor, but what it shares
-  // with a face over or under it only half, the other face getting the other half.
-  return coincident_.own_share[receiver] * pair.exact;
+  // Too small in the hemicube for its measure to say: all of its factor, or where the shadow
+  // rays were asked, what they found of it; but what it shares with a face over or under it
+  // only half, the other face getting the other half.
+  const double visible = pair.visible == kNotYet ? 1.0 : pair.visible;
+  return coincident_.own_share[receiver] * visible * pair.exact;
+}
+
+bool NearFieldCorrection::needs_rays(const Known& pair, double measured) const {
+  return pair.visible == kNotYet && pair.from_point > 0.0 &&
+         pair.from_point <= kResolvedPixels * traits_.pixel_factor &&
+         measured < kSeenWhole * pair.from_point;
+}
+
+double NearFieldCorrection::visible_part(std::uint32_t shooter, std::uint32_t receiver) const {
+  const std::uint32_t patch = mesh_.shooter_patch(shooter);
+  const std::uint32_t element = mesh_.side_element(receiver);
+  const Triangle to = mesh_.side_corners(receiver);
+  const glm::dvec3 normal = mesh_.side_normal(receiver);
+  // Points on the shooter: its Gauss points, or a gathered patch's elements' centres, at most
+  // kRayTargets of them spread over it; each with its triangle, for the point factors.
+  std::array<glm::dvec3, kRayTargets> targets;
+  std::array<Triangle, kRayTargets> target_triangles;
+  std::size_t target_count = 0;
+  if (!mesh_.gathered(patch)) {
+    const auto& corners = mesh_.patch_corners[patch];
+    const Triangle whole{corners[0], corners[1], corners[2]};
+    for (const TrianglePoint& g : kGauss7) {
+      targets[target_count] =
+          g.barycentric.x * whole[0] + g.barycentric.y * whole[1] + g.barycentric.z * whole[2];
+      target_triangles[target_count++] = whole;
+    }
+  } else {
+    const std::uint32_t first = mesh_.patch_first_element[patch];
+    const std::uint32_t count = mesh_.patch_first_element[patch + 1] - first;
+    const std::uint32_t step = std::max<std::uint32_t>(1, count / kRayTargets);
+    for (std::uint32_t e = first; e < first + count && target_count < kRayTargets; e += step) {
+      targets[target_count] = mesh_.centroid[e];
+      target_triangles[target_count++] = {mesh_.corner(e, 0), mesh_.corner(e, 1),
+                                          mesh_.corner(e, 2)};
+    }
+  }
+  // The probe: from the receiver's centre and its corners drawn in, to the shooter's centre and
+  // three of its points.
+  const glm::dvec3 centre = mesh_.centroid[element];
+  bool clear = true;
+  for (int q = 0; q < 4 && clear; ++q) {
+    const glm::dvec3 from = q == 3 ? centre : to[q] + kCornerInset * (centre - to[q]);
+    for (std::size_t t = 0; t < target_count && clear;
+         t += std::max<std::size_t>(1, target_count / 3)) {
+      clear = !bvh_->occluded(from, targets[t], element);
+    }
+    clear = clear && !bvh_->occluded(from, mesh_.patch_centroid[patch], element);
+  }
+  if (clear) return 1.0;
+  double seen = 0.0, all = 0.0;
+  const double facing = mesh_.is_back_shooter(shooter) ? -1.0 : 1.0;
+  for (const TrianglePoint& g : kGauss7) {
+    const glm::dvec3 point =
+        g.barycentric.x * to[0] + g.barycentric.y * to[1] + g.barycentric.z * to[2];
+    for (std::size_t t = 0; t < target_count; ++t) {
+      // Light leaves the shooter's front only.
+      if (facing * glm::dot(point - targets[t], mesh_.patch_normal[patch]) <= 0.0) continue;
+      const double weight = g.weight * point_to_triangle_above(point, normal, target_triangles[t]);
+      all += weight;
+      if (!bvh_->occluded(point, targets[t], element)) seen += weight;
+    }
+  }
+  return all > 0.0 ? seen / all : 1.0;
 }
 
 namespace {
@@ -320,7 +410,7 @@ NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter, std
   const double from_point = point_to_facing_triangle(
       mesh_.patch_centroid[mesh_.shooter_patch(shooter)], mesh_.shooter_normal(shooter), to,
       mesh_.centroid[mesh_.side_element(receiver)], mesh_.side_normal(receiver));
-  return {receiver, factor, from_point, split};
+  return {receiver, factor, from_point, kNotYet, split};
 }
 
 }  // namespace rad

@@ -21,6 +21,7 @@
 #include "radiosity/form_factors/element_form_factor.h"
 #include "radiosity/form_factors/form_factors.h"
 #include "radiosity/form_factors/gathered_patch_tree.h"
+#include "radiosity/mesh/bvh.h"
 #include "radiosity/mesh/element_mesh.h"
 
 namespace rad {
@@ -44,13 +45,19 @@ class NearFieldCorrection final : public FormFactorSource {
 
   std::uint64_t exact_pairs_computed() const { return exact_pairs_; }
   const CoincidentFaces& coincident_faces() const { return coincident_; }
+  const Bvh& bvh() const { return *bvh_; }
 
  private:
   static constexpr std::uint32_t kNoSplit = 0xffffffffu;
+  static constexpr double kNotYet = -1.0;
   struct Known {
     std::uint32_t receiver;
     double exact;       // area to area, unoccluded
     double from_point;  // from the shooter's centre, unoccluded: what a hemicube would measure
+    // The part of the exact factor that shadow rays find unblocked, for a receiver too small for
+    // the hemicube's measure of it (kResolvedPixels), once a hemicube saw it only in part;
+    // kNotYet until then.
+    double visible = kNotYet;
     // Where the pair's factor splits among the shooter's elements (form_factors.h): the offset of
     // its weights in split_weights_[shooter]; else kNoSplit.
     std::uint32_t split = kNoSplit;
@@ -65,6 +72,10 @@ class NearFieldCorrection final : public FormFactorSource {
   // part seen: the closed cube's unoccluded near pairs (N = 32, 64, 128) measured as little as
   // 0.48 of their point factor below it, never less than 0.88 at or above it.
   static constexpr double kResolvedPixels = 32.0;
+  // Shadow rays from each of a receiver's Gauss points go to at most this many of the shooter's
+  // points; the probe's rays start this far from the receiver's corners towards its centre.
+  static constexpr std::size_t kRayTargets = 16;
+  static constexpr double kCornerInset = 0.05;
   // A cluster of a gathered patch's elements counts as one point this many times farther than
   // an element would. A point for a whole cluster is coarser: test_gathered_patch_tree measures
   // the near factors 2% off the element-by-element sum at 1x, 0.56% at 2x, but 2x costs a
@@ -85,6 +96,7 @@ class NearFieldCorrection final : public FormFactorSource {
   struct FoundPair {
     std::uint32_t shooter;
     Known pair;
+    bool update;           // the pair was known, and only its visibility is new
     SplitWeights weights;  // the first split_width(shooter), where pair.split is not kNoSplit
   };
 
@@ -100,6 +112,13 @@ class NearFieldCorrection final : public FormFactorSource {
   // Scales the far receivers so that the row keeps the source's sum.
   void scale_far(FormFactorRow& row, const RowNear& near) const;
   double near_factor(const Known& pair, std::uint32_t receiver, double measured) const;
+  // Whether the pair's factor wants shadow rays: a small receiver the source saw only in part
+  // (a shadow's edge across it, or a block standing on part of it), not yet traced.
+  bool needs_rays(const Known& pair, double measured) const;
+  // The part of F(shooter -> receiver) that shadow rays between them find unblocked: from the
+  // receiver's Gauss points, each weighted by its point factor to the shooter, to points spread
+  // over the shooter, after a probe that settles a clear pair with a few rays.
+  double visible_part(std::uint32_t shooter, std::uint32_t receiver) const;
   // The pair in known_[shooter], or null.
   const Known* known(std::uint32_t shooter, std::uint32_t receiver) const;
   // The pair's factors, computed, and its split into `weights` where it has one.
@@ -116,7 +135,8 @@ class NearFieldCorrection final : public FormFactorSource {
   FormFactorSource& inner_;
   FormFactorTraits traits_;  // the inner source's
   double reach_;
-  std::vector<double> longest_edge_;        // per element
+  std::unique_ptr<Bvh> bvh_;          // of the mesh: for the coincident faces and the shadow rays
+  std::vector<double> longest_edge_;  // per element
   std::vector<double> patch_longest_edge_;  // per patch (a shooter is its front or back)
   CoincidentFaces coincident_;              // sealed and overlapping sides (coincident_faces.h)
   // Per shooter, the exact factors found so far, by receiving side (a gathered patch has
