@@ -1,4 +1,5 @@
 // The exact area-to-area triangle form factor, the near-field correction and the row cache.
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -8,6 +9,7 @@
 #include "radiosity/form_factors/form_factor_cache.h"
 #include "radiosity/form_factors/near_field.h"
 #include "radiosity/form_factors/polygon_form_factor.h"
+#include "radiosity/form_factors/reference_form_factors.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/counting_source.h"
@@ -291,6 +293,90 @@ TEST(NearFieldCorrection, SplitsANearReceiversFactorAmongTheShootersElements) {
   corrected.compute_row(shooter, again);
   EXPECT_EQ(again.split_positions, row.split_positions);
   EXPECT_EQ(again.split_weights, row.split_weights);
+}
+
+TEST(NearFieldCorrection, ASmallNearReceiverSeenInPartGetsWhatShadowRaysFind) {
+  // A square light facing down over a floor, a shelf between them over half the floor. A source
+  // that sees every floor element only in part and at a coarse resolution (all of them too
+  // small for its measure to hold) makes the near field trace shadow rays: the floor elements
+  // in the clear get their exact factor, those under the shelf none, and those at its edge,
+  // partly in its shadow, about the reference's (exact, with rays of its own).
+  rad::Scene scene;
+  const auto material = rad::test::add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_grid_quad(scene, {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, material, 8);
+  rad::test::add_quad(scene, {0.3, 0.3, 0.4}, {0.3, 0.5, 0.4}, {0.5, 0.5, 0.4}, {0.5, 0.3, 0.4},
+                      material);  // the light, facing down
+  rad::test::add_quad(scene, {0.42, 0, 0.2}, {1, 0, 0.2}, {1, 1, 0.2}, {0.42, 1, 0.2}, material);
+  rad::MeshingOptions options;
+  options.max_edge = 0.3;
+  options.gather_patches = false;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, options);
+
+  class SeenInPart final : public rad::test::CountingSource {
+   public:
+    explicit SeenInPart(const rad::ElementMesh& mesh)
+        : CountingSource("seen in part"), mesh_(mesh) {
+      traits_.pixel_factor = 1.0;  // every receiver below kResolvedPixels
+    }
+
+   private:
+    void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
+      for (std::uint32_t j = 0; j < mesh_.element_count(); ++j) {
+        if (mesh_.normal[j].z < 0.5 || mesh_.centroid[j].z > 0.1) continue;  // the floor only
+        const rad::Triangle to{mesh_.corner(j, 0), mesh_.corner(j, 1), mesh_.corner(j, 2)};
+        row.receivers.push_back(j);
+        row.factors.push_back(0.5 * rad::point_to_triangle_above(mesh_.patch_centroid[shooter],
+                                                                 mesh_.patch_normal[shooter], to));
+      }
+    }
+    const rad::ElementMesh& mesh_;
+  } source(mesh);
+
+  std::uint32_t light = 0;
+  while (mesh.patch_normal[light].z > -0.5) ++light;
+  rad::NearFieldCorrection corrected(mesh, source, 1.5);
+  rad::ReferenceFormFactors reference(mesh);
+  rad::FormFactorRow row, exact_row;
+  corrected.compute_row(light, row);
+  reference.compute_row(light, exact_row);
+  auto exact_of = [&](std::uint32_t j) {
+    for (std::size_t k = 0; k < exact_row.receivers.size(); ++k) {
+      if (exact_row.receivers[k] == j) return exact_row.factors[k];
+    }
+    return 0.0;
+  };
+  auto triangle = [&](std::uint32_t e) {
+    return rad::Triangle{mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2)};
+  };
+  const auto& corners = mesh.patch_corners[light];
+  const rad::Triangle light_triangle{corners[0], corners[1], corners[2]};
+  int clear = 0, hidden = 0, partly = 0;
+  double error = 0.0, error_unoccluded = 0.0;
+  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+    const std::uint32_t j = row.receivers[k];
+    const double unoccluded = rad::triangle_form_factor(light_triangle, mesh.patch_normal[light],
+                                                        triangle(j), mesh.normal[j]);
+    const double reach = 1.5 * (0.2 * std::sqrt(2.0) + 0.125 * std::sqrt(2.0));
+    if (glm::length(mesh.centroid[j] - mesh.patch_centroid[light]) >= 0.98 * reach) continue;
+    const double expected = exact_of(j);
+    if (expected >= (1.0 - 1e-6) * unoccluded) {
+      ++clear;
+      EXPECT_NEAR(row.factors[k], unoccluded, 1e-9 * unoccluded) << "receiver " << j;
+    } else if (expected == 0.0) {
+      ++hidden;
+      EXPECT_EQ(row.factors[k], 0.0) << "receiver " << j;
+    } else {
+      ++partly;
+      error += std::abs(row.factors[k] - expected);
+      error_unoccluded += std::abs(unoccluded - expected);
+    }
+  }
+  EXPECT_GT(clear, 3);
+  EXPECT_GT(hidden, 3);
+  ASSERT_GT(partly, 3);
+  // Measured: 0.066 of what their whole exact factors are off (47 such receivers; 29 in the
+  // clear, 24 hidden).
+  EXPECT_LT(error, 0.25 * error_unoccluded);
 }
 
 // The inside of a box whose faces are grids of small two-sided triangles, gathered into patches,
