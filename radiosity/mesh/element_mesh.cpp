@@ -1,6 +1,7 @@
 #include "radiosity/mesh/element_mesh.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/mesh/bvh.h"
 #include "radiosity/mesh/element_builder.h"
 #include "radiosity/mesh/patch_gathering.h"
 
@@ -347,7 +349,56 @@ ElementMesh mesh_scene(const Scene& scene, const MeshingOptions& options) {
   appender.finish();
   if (options.gather_patches) gather_patches(mesh);
   assign_sides(mesh, scene.materials);
+  move_centres_out_of_solids(mesh);
   return mesh;
+}
+
+void move_centres_out_of_solids(ElementMesh& mesh) {
+  // A patch across the edge of a box standing on it may have its centre under the box: a
+  // hemicube there sees the box's inside, and the patch's light stays in it (on the Cornell box,
+  // the floor beside the blocks came out a fifth too dark). Patches cut from one triangle with
+  // no back are looked at; a gathered one's centre is its elements' mean.
+  std::vector<std::uint32_t> patches;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    const bool one_sided = mesh.patch_back.empty() || mesh.patch_back[p] == ElementMesh::kNoBack;
+    if (!mesh.gathered(p) && one_sided) patches.push_back(p);
+  }
+  if (patches.empty()) return;
+  const Bvh bvh(mesh);
+  // A ray straight out of the front that first meets the back of a surface starts inside a
+  // solid. It starts a hair above the surface, clear of a face pressed against it.
+  auto inside_a_solid = [&](glm::dvec3 point, glm::dvec3 normal, double lift) {
+    const std::optional<Hit> hit = bvh.intersect(point + lift * normal, normal);
+    return hit && glm::dot(mesh.normal[hit->element], normal) > 0.0;
+  };
+  // The centre and six points about it, well inside a triangle, as barycentric weights.
+  constexpr double kSixth = 1.0 / 6.0, kFiveTwelfths = 5.0 / 12.0;
+  constexpr std::array<glm::dvec3, 7> kPoints{glm::dvec3(1.0 / 3.0),
+                                              glm::dvec3(4.0 * kSixth, kSixth, kSixth),
+                                              glm::dvec3(kSixth, 4.0 * kSixth, kSixth),
+                                              glm::dvec3(kSixth, kSixth, 4.0 * kSixth),
+                                              glm::dvec3(kSixth, kFiveTwelfths, kFiveTwelfths),
+                                              glm::dvec3(kFiveTwelfths, kSixth, kFiveTwelfths),
+                                              glm::dvec3(kFiveTwelfths, kFiveTwelfths, kSixth)};
+  for (const std::uint32_t p : patches) {
+    const double lift = 1e-5 * std::sqrt(mesh.patch_area[p]);
+    const glm::dvec3 centre = mesh.patch_centroid[p];
+    if (!inside_a_solid(centre, mesh.patch_normal[p], lift)) continue;
+    // The point of its elements nearest the old centre that is in the open: its elements'
+    // centres and points about them.
+    double nearest = INFINITY;
+    for (std::uint32_t e = mesh.patch_first_element[p]; e < mesh.patch_first_element[p + 1]; ++e) {
+      for (const glm::dvec3& weights : kPoints) {
+        const glm::dvec3 point = weights.x * mesh.corner(e, 0) + weights.y * mesh.corner(e, 1) +
+                                 weights.z * mesh.corner(e, 2);
+        const double distance = glm::length(point - centre);
+        if (distance < nearest && !inside_a_solid(point, mesh.normal[e], lift)) {
+          nearest = distance;
+          mesh.patch_centroid[p] = point;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace rad

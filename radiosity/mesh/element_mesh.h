@@ -63,6 +63,9 @@ struct ElementMesh {
   // the bounds agree every element is its own patch and the fields below repeat the elements'.
   std::vector<double> patch_area;
   std::vector<glm::dvec3> patch_normal;
+  // The patch's centre, on its surface, where its hemicube's eye goes; where that lies inside a
+  // solid standing on the patch, the point of the patch nearest it that does not
+  // (move_centres_out_of_solids).
   std::vector<glm::dvec3> patch_centroid;
   // A patch that is a piece of one scene triangle is that triangle, counter-clockwise from the
   // front. A gathered one (patch_gathering.h) is several whole scene triangles; its corners are
@@ -173,6 +176,11 @@ void use_elements_as_patches(ElementMesh& mesh);
 // side tables above); clears them when none is. mesh_scene and refinement call it; a mesh built
 // by hand with element_material set may too.
 void assign_sides(ElementMesh& mesh, std::span<const Material> materials);
+
+// Moves the centre of each patch (not gathered, one-sided) that lies inside a solid standing on it
+// to the point of its elements nearest it in the open (their centres and Gauss points), so that
+// its hemicube sees the room and not the inside of the box. mesh_scene calls it.
+void move_centres_out_of_solids(ElementMesh& mesh);
 
 // Splits every triangle by longest-edge bisection until no edge exceeds the bound. Since an edge is
 // split only at its midpoint and only by its own length, two triangles sharing an edge split it at

@@ -543,5 +543,46 @@ TEST(Meshing, APatchBoundNotAboveTheElementBoundIsSingleLevel) {
   for (std::uint32_t e = 0; e < mesh.element_count(); ++e) EXPECT_EQ(mesh.element_patch[e], e);
 }
 
+TEST(Meshing, APatchWhoseCentreIsUnderABoxShootsFromAPointInTheOpen) {
+  // A floor with a unit box standing on it, without a bottom face (as the Cornell box's blocks
+  // are published). Floor patches across the box's edge whose centre lies under it move their
+  // centre, where their hemicube's eye goes, to a point of theirs in the open; the others keep
+  // theirs.
+  Scene scene = scene_with_materials(1);
+  add_quad(scene, dvec3(-1.1, -1.3, 0.0), dvec3(3.4, 0, 0), dvec3(0, 3.2, 0));  // the floor
+  const dvec3 x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+  add_quad(scene, z, x, y);  // the top, then the sides, all facing out
+  add_quad(scene, dvec3(0.0), x, z);
+  add_quad(scene, y, z, x);
+  add_quad(scene, dvec3(0.0), z, y);
+  add_quad(scene, x, y, z);
+  const ElementMesh mesh = mesh_scene(scene, {.max_edge = 0.4, .patch_max_edge = 1.2});
+  auto under_the_box = [](dvec3 p) {
+    return p.x > 0.0 && p.x < 1.0 && p.y > 0.0 && p.y < 1.0 && p.z < 1e-9;
+  };
+  int moved = 0, kept = 0;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    const auto& corners = mesh.patch_corners[p];
+    const dvec3 centre = (corners[0] + corners[1] + corners[2]) / 3.0;
+    const dvec3 now = mesh.patch_centroid[p];
+    if (!under_the_box(centre)) {
+      EXPECT_EQ(now, centre) << "patch " << p;
+      ++kept;
+      continue;
+    }
+    ++moved;
+    EXPECT_FALSE(under_the_box(now)) << "patch " << p;
+    EXPECT_EQ(now.z, 0.0);
+    // On the patch: inside its triangle.
+    const dvec3 normal = mesh.patch_normal[p];
+    for (int k = 0; k < 3; ++k) {
+      const dvec3 edge = corners[(k + 1) % 3] - corners[k];
+      EXPECT_GE(glm::dot(glm::cross(edge, now - corners[k]), normal), 0.0) << "patch " << p;
+    }
+  }
+  EXPECT_GT(moved, 0);
+  EXPECT_GT(kept, moved);
+}
+
 }  // namespace
 }  // namespace rad
