@@ -32,7 +32,56 @@ struct TrianglePoint {
 };
 extern const std::array<TrianglePoint, 7> kGauss7;
 
+// The means over triangle `to` of weight(p) x visible(p) and of weight(p), for sample(p) giving
+// {weight, visible} at a point p of it: by the 7-point rule, on pieces of it split in four where
+// their points' visibility differs (a shadow's edge across it, or a solid standing on part of
+// it), down to `depth` splits. The rule alone sees a receiver's shadowed part in sevenths; two
+// splits follow its edge to a sixteenth of the receiver.
+struct VisibleMean {
+  double visible = 0.0;  // of weight x visible
+  double all = 0.0;      // of weight
+};
+template <typename Sample>
+VisibleMean visible_mean(const Triangle& to, Sample&& sample, int depth = 2);
+
 // Distance from a point to a triangle.
 double point_triangle_distance(glm::dvec3 point, const Triangle& triangle);
+
+template <typename Sample>
+VisibleMean visible_mean(const Triangle& to, Sample&& sample, int depth) {
+  std::array<double, 7> weights, visible;
+  for (std::size_t g = 0; g < kGauss7.size(); ++g) {
+    const glm::dvec3& b = kGauss7[g].barycentric;
+    const auto [weight, seen] = sample(b.x * to[0] + b.y * to[1] + b.z * to[2]);
+    weights[g] = weight;
+    visible[g] = seen;
+  }
+  // Points that the weight leaves out (behind the shooter's plane) tell nothing.
+  bool uniform = true;
+  double first = -1.0;
+  for (std::size_t g = 0; g < kGauss7.size(); ++g) {
+    if (!(weights[g] > 0.0)) continue;
+    if (first < 0.0) first = visible[g];
+    uniform = uniform && visible[g] == first;
+  }
+  if (uniform || depth <= 0) {
+    VisibleMean mean;
+    for (std::size_t g = 0; g < kGauss7.size(); ++g) {
+      mean.visible += kGauss7[g].weight * weights[g] * visible[g];
+      mean.all += kGauss7[g].weight * weights[g];
+    }
+    return mean;
+  }
+  const glm::dvec3 ab = 0.5 * (to[0] + to[1]), bc = 0.5 * (to[1] + to[2]),
+                   ca = 0.5 * (to[2] + to[0]);
+  VisibleMean mean;
+  for (const Triangle& piece : {Triangle{to[0], ab, ca}, Triangle{ab, to[1], bc},
+                                Triangle{ca, bc, to[2]}, Triangle{ab, bc, ca}}) {
+    const VisibleMean part = visible_mean(piece, sample, depth - 1);
+    mean.visible += 0.25 * part.visible;
+    mean.all += 0.25 * part.all;
+  }
+  return mean;
+}
 
 }  // namespace rad

@@ -302,20 +302,24 @@ double NearFieldCorrection::visible_part(std::uint32_t shooter, std::uint32_t re
     clear = clear && !bvh_->occluded(from, mesh_.patch_centroid[patch], element);
   }
   if (clear) return 1.0;
-  double seen = 0.0, all = 0.0;
+  // Else from points over the receiver, on pieces of it that follow a shadow's edge, to each of
+  // the targets, weighted by the point factor to its piece of the shooter.
   const double facing = mesh_.is_back_shooter(shooter) ? -1.0 : 1.0;
-  for (const TrianglePoint& g : kGauss7) {
-    const glm::dvec3 point =
-        g.barycentric.x * to[0] + g.barycentric.y * to[1] + g.barycentric.z * to[2];
-    for (std::size_t t = 0; t < target_count; ++t) {
-      // Light leaves the shooter's front only.
-      if (facing * glm::dot(point - targets[t], mesh_.patch_normal[patch]) <= 0.0) continue;
-      const double weight = g.weight * point_to_triangle_above(point, normal, target_triangles[t]);
-      all += weight;
-      if (!bvh_->occluded(point, targets[t], element)) seen += weight;
-    }
-  }
-  return all > 0.0 ? seen / all : 1.0;
+  const VisibleMean mean = visible_mean(
+      to,
+      [&](glm::dvec3 point) {
+        double weight = 0.0, seen = 0.0;
+        for (std::size_t t = 0; t < target_count; ++t) {
+          // Light leaves the shooter's front only.
+          if (facing * glm::dot(point - targets[t], mesh_.patch_normal[patch]) <= 0.0) continue;
+          const double factor = point_to_triangle_above(point, normal, target_triangles[t]);
+          weight += factor;
+          if (factor > 0.0 && !bvh_->occluded(point, targets[t], element)) seen += factor;
+        }
+        return std::pair(weight, weight > 0.0 ? seen / weight : 0.0);
+      },
+      kShadowSplits);
+  return mean.all > 0.0 ? mean.visible / mean.all : 1.0;
 }
 
 namespace {

@@ -75,6 +75,10 @@ class NearFieldCorrection final : public FormFactorSource {
   // Shadow rays from each of a receiver's Gauss points go to at most this many of the shooter's
   // points; the probe's rays start this far from the receiver's corners towards its centre.
   static constexpr std::size_t kRayTargets = 16;
+  // The receiver is not split where its points disagree (element_form_factor.h's visible_mean):
+  // on the Cornell box, splitting it once or twice changed the 99th percentile of the per-element
+  // error by less than 1% (0.071 .. 0.073, against 0.071) for up to 1.2x the time.
+  static constexpr int kShadowSplits = 0;
   static constexpr double kCornerInset = 0.05;
   // A cluster of a gathered patch's elements counts as one point this many times farther than
   // an element would. A point for a whole cluster is coarser: test_gathered_patch_tree measures

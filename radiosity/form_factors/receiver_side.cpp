@@ -29,6 +29,10 @@ constexpr std::size_t kMaxGaussTargets = 32;
 // Heights above a plane below this fraction of the element's size count as in the plane, so
 // that coplanar neighbours never see each other by rounding.
 constexpr double kPlaneTolerance = 1e-9;
+// A receiver in a shadow's edge is split this many times (in four each) where the 7-point rule's
+// points disagree on what they see: on the Cornell box at the defaults, 1 took the 99th
+// percentile of the per-element error from 0.091 to 0.069, 2 and 3 to 0.071, for more rays.
+constexpr int kShadowSplits = 1;
 // Rays from a receiver's corner start this far towards its centre, so as not to graze the
 // surfaces that meet it there.
 constexpr double kCornerInset = 0.05;
@@ -316,28 +320,39 @@ double ReceiverSideFormFactors::receiver_factor_with_rays(std::uint32_t shooter,
       }
     }
   }
-  auto visible_from = [&](glm::dvec3 point) {
-    return clear ? 1.0 : visible_fraction(point, receiver, rays);
-  };
   if (near(shooter, receiver)) {
     // The point rule is off this close; the area-to-area factor is exact, and the shadow is
-    // the mean over the receiver's Gauss points.
+    // the mean over the receiver of the part of the shooter seen.
     double unoccluded = 0.0;
     for (std::size_t k = 0; k < pieces_.size(); ++k) {
       unoccluded += triangle_form_factor(to, normal, pieces_[k], piece_normals_[k]);
     }
-    if (!(unoccluded > 0.0)) return 0.0;
-    double visible = 0.0;
-    for (const TrianglePoint& g : kGauss7) visible += g.weight * visible_from(gauss_point(to, g));
-    return unoccluded * visible;
+    if (!(unoccluded > 0.0) || clear) return unoccluded;
+    return unoccluded * visible_mean(
+                            to,
+                            [&](glm::dvec3 point) {
+                              return std::pair(1.0, visible_fraction(point, receiver, rays));
+                            },
+                            kShadowSplits)
+                            .visible;
   }
-  double factor = 0.0;
-  for (const TrianglePoint& g : kGauss7) {
-    const glm::dvec3 point = gauss_point(to, g);
-    const double unoccluded = point_to_shooter(point, normal);
-    if (unoccluded > 0.0) factor += g.weight * unoccluded * visible_from(point);
+  if (clear) {
+    double factor = 0.0;
+    for (const TrianglePoint& g : kGauss7) {
+      factor += g.weight * point_to_shooter(gauss_point(to, g), normal);
+    }
+    return factor;
   }
-  return factor;
+  // In a shadow's edge, on pieces of the receiver that follow it.
+  return visible_mean(
+             to,
+             [&](glm::dvec3 point) {
+               const double unoccluded = point_to_shooter(point, normal);
+               return std::pair(unoccluded,
+                                unoccluded > 0.0 ? visible_fraction(point, receiver, rays) : 0.0);
+             },
+             kShadowSplits)
+      .visible;
 }
 
 double ReceiverSideFormFactors::visible_fraction(glm::dvec3 point, std::uint32_t receiver,

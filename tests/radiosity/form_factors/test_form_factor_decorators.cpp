@@ -72,6 +72,33 @@ class FixedRows final : public rad::test::CountingSource {
   std::size_t receivers_;
 };
 
+TEST(VisibleMean, FollowsAShadowsEdgeAcrossATriangle) {
+  // The unit right triangle lit where x < 0.3: 0.255 of its area of 0.5. The 7-point rule sees
+  // it in sevenths; split where its points disagree, the mean closes in on 0.51.
+  const rad::Triangle triangle{dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(0, 1, 0)};
+  int samples = 0;
+  auto lit = [&](dvec3 p) {
+    ++samples;
+    return std::pair(1.0, p.x < 0.3 ? 1.0 : 0.0);
+  };
+  double error[4];
+  for (int depth = 0; depth <= 3; ++depth) {
+    const rad::VisibleMean mean = rad::visible_mean(triangle, lit, depth);
+    EXPECT_NEAR(mean.all, 1.0, 1e-12);
+    error[depth] = std::abs(mean.visible - 0.51);
+  }
+  // Measured: 0.126, 0.025, 0.0004 and 0.0095 off at 0 to 3 splits.
+  EXPECT_GT(error[0], 0.1);
+  for (int depth = 1; depth <= 3; ++depth) EXPECT_LT(error[depth], 0.25 * error[0]);
+  // Where every point sees the same, there is nothing to follow: 7 samples, the rule's mean.
+  samples = 0;
+  const rad::VisibleMean clear = rad::visible_mean(
+      triangle, [&](dvec3 p) { return ++samples, std::pair(p.x + 1.0, 1.0); }, 3);
+  EXPECT_EQ(samples, 7);
+  EXPECT_NEAR(clear.visible, 1.0 + 1.0 / 3.0, 1e-12);
+  EXPECT_EQ(clear.visible, clear.all);
+}
+
 TEST(FormFactorCache, GivesTheSameRowsWithoutAskingAgain) {
   FixedRows source(50);
   rad::FormFactorCache cache(source, 50);
