@@ -49,12 +49,13 @@ double longest(const Triangle& t) {
 
 ReceiverSideFormFactors::ReceiverSideFormFactors(const ElementMesh& mesh, FormFactorSource& inner,
                                                  const CoincidentFaces* coincident,
-                                                 const ReceiverSideOptions& options)
+                                                 const ReceiverSideOptions& options, const Bvh* bvh)
     : mesh_(mesh),
       inner_(inner),
       coincident_(coincident),
       options_(options),
-      traits_(inner.traits()) {
+      traits_(inner.traits()),
+      bvh_(bvh) {
   longest_edge_.resize(mesh.element_count());
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     longest_edge_[e] = longest({mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2)});
@@ -79,6 +80,12 @@ ReceiverSideFormFactors::ReceiverSideFormFactors(const ElementMesh& mesh, FormFa
 }
 
 ReceiverSideFormFactors::~ReceiverSideFormFactors() = default;
+
+void ReceiverSideFormFactors::make_bvh() {
+  if (bvh_ != nullptr) return;
+  own_bvh_ = std::make_unique<Bvh>(mesh_);
+  bvh_ = own_bvh_.get();
+}
 
 template <typename Compute>
 void ReceiverSideFormFactors::for_each_in_shares(std::size_t count, Compute&& compute) {
@@ -182,7 +189,7 @@ double ReceiverSideFormFactors::point_to_shooter(glm::dvec3 point, glm::dvec3 no
 void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow& row,
                                             double pixel_factor) {
   if (!shooter_pieces(shooter)) return;
-  if (!bvh_) bvh_ = std::make_unique<Bvh>(mesh_);
+  make_bvh();
   const glm::dvec3 centre = mesh_.patch_centroid[shooter];
   const glm::dvec3 normal = mesh_.patch_normal[shooter];
   const double shooter_area = mesh_.patch_area[shooter];
@@ -365,7 +372,7 @@ double ReceiverSideFormFactors::visible_fraction(glm::dvec3 point, std::uint32_t
 
 void ReceiverSideFormFactors::with_rays(std::uint32_t shooter, FormFactorRow& row) {
   if (!shooter_pieces(shooter)) return;
-  if (!bvh_) bvh_ = std::make_unique<Bvh>(mesh_);
+  make_bvh();
   const auto count = static_cast<std::uint32_t>(mesh_.element_count());
   factors_.assign(count, 0.0);
   for_each_in_shares(count, [&](std::size_t k, std::uint64_t& rays) {

@@ -65,11 +65,12 @@ struct ReceiverSideOptions {
 class ReceiverSideFormFactors final : public FormFactorSource {
  public:
   // `coincident` (may be null) names the sealed elements, which get no light, and the shares of
-  // overlapping ones (coincident_faces.h); the near field has them. The mesh, `inner` and
-  // `coincident` must outlive this.
+  // overlapping ones (coincident_faces.h); the near field has them, and the mesh's BVH, `bvh`
+  // (may be null: this makes its own at the first row that needs one). The mesh, `inner`,
+  // `coincident` and `bvh` must outlive this.
   ReceiverSideFormFactors(const ElementMesh& mesh, FormFactorSource& inner,
                           const CoincidentFaces* coincident = nullptr,
-                          const ReceiverSideOptions& options = {});
+                          const ReceiverSideOptions& options = {}, const Bvh* bvh = nullptr);
   ~ReceiverSideFormFactors() override;
 
   FormFactorTraits traits() const override { return traits_; }
@@ -87,6 +88,7 @@ class ReceiverSideFormFactors final : public FormFactorSource {
   // `pixel_factor`: the top-centre pixel's form factor of the hemicube that made the row.
   void receiver_side(std::uint32_t shooter, FormFactorRow& row, double pixel_factor);
   void with_rays(std::uint32_t shooter, FormFactorRow& row);
+  void make_bvh();
   // Calls compute(k, rays) for k in [0, count) on the receiver threads; each call may count the
   // shadow rays it casts in `rays`, and must write only what belongs to its k.
   template <typename Compute>
@@ -110,7 +112,8 @@ class ReceiverSideFormFactors final : public FormFactorSource {
   FormFactorTraits traits_;                 // the inner source's
   std::vector<double> longest_edge_;        // per element
   std::vector<double> patch_longest_edge_;  // per patch
-  std::unique_ptr<Bvh> bvh_;                // made at the first row
+  const Bvh* bvh_;                          // the one given, or own_bvh_
+  std::unique_ptr<Bvh> own_bvh_;            // made at the first row that needs it
   unsigned thread_count_ = 1;
   // The shooter of the row being made: its pieces, their normals and the rays' targets.
   std::vector<Triangle> pieces_;

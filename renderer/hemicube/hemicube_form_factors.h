@@ -30,7 +30,8 @@ class HemicubeFormFactors final : public FormFactorSource {
                       const ReceiverSideOptions& receiver_side = {})
       : hemicube_(make_hemicube(mesh, options)),
         near_field_(mesh, *hemicube_, NearFieldCorrection::kDefaultReach, progress),
-        receiver_side_(mesh, near_field_, &near_field_.coincident_faces(), receiver_side),
+        receiver_side_(mesh, near_field_, &near_field_.coincident_faces(), receiver_side,
+                       &near_field_.bvh()),
         cache_(receiver_side_, mesh.shooter_count(), cache_budget_bytes) {}
 
   FormFactorTraits traits() const override { return cache_.traits(); }
