@@ -173,16 +173,21 @@ TEST(FormFactorCache, ComputesAgainWhenAShotNeedsAMoreExactRow) {
   EXPECT_EQ(row.factors.at(0), 128.0);
 }
 
-TEST(NearFieldCorrection, ReplacesNearFactorsAndKeepsTheRowSum) {
-  // Two squares meeting at an edge, finely meshed; a point-sampled source that gives every
-  // receiver the same share, as a crude stand-in for a hemicube.
+// A unit floor and a unit wall meeting at an edge (y = 0), meshed with `options`.
+rad::ElementMesh floor_and_wall(const rad::MeshingOptions& options) {
   rad::Scene scene;
   const auto material = rad::test::add_material(scene, "grey", dvec3(0.5));
   rad::test::add_square_z(scene, 0.0, true, material);
   rad::test::add_quad(scene, {0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}, material);
+  return rad::mesh_scene(scene, options);
+}
+
+TEST(NearFieldCorrection, ReplacesNearFactorsAndKeepsTheRowSum) {
+  // Two squares meeting at an edge, finely meshed; a point-sampled source that gives every
+  // receiver the same share, as a crude stand-in for a hemicube.
   rad::MeshingOptions options;
   options.max_edge = 0.3;
-  const rad::ElementMesh mesh = rad::mesh_scene(scene, options);
+  const rad::ElementMesh mesh = floor_and_wall(options);
 
   class Uniform final : public rad::test::CountingSource {
    public:
@@ -234,15 +239,11 @@ TEST(NearFieldCorrection, SplitsANearReceiversFactorAmongTheShootersElements) {
   // at the edge lights the wall beside it unevenly from its elements: the row says how for its
   // near receivers, A_e F(e -> j) over their sum (as A_j F(j -> e) from the receiver's centre),
   // and for no far one.
-  rad::Scene scene;
-  const auto material = rad::test::add_material(scene, "grey", dvec3(0.5));
-  rad::test::add_square_z(scene, 0.0, true, material);
-  rad::test::add_quad(scene, {0, 0, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, 0}, material);
   rad::MeshingOptions options;
   options.max_edge = 0.2;
   options.patch_edge_ratio = 2.0;
   options.gather_patches = false;
-  const rad::ElementMesh mesh = rad::mesh_scene(scene, options);
+  const rad::ElementMesh mesh = floor_and_wall(options);
   ASSERT_LT(mesh.patch_count(), mesh.element_count());
 
   class Facing final : public rad::test::CountingSource {
