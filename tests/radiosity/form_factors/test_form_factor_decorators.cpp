@@ -173,6 +173,25 @@ TEST(FormFactorCache, ComputesAgainWhenAShotNeedsAMoreExactRow) {
   EXPECT_EQ(row.factors.at(0), 128.0);
 }
 
+// A point-sampled stand-in for a hemicube: every element not in the shooter's plane, each with
+// the same factor.
+class NotCoplanar final : public rad::test::CountingSource {
+ public:
+  NotCoplanar(const rad::ElementMesh& mesh, double factor)
+      : CountingSource("not coplanar"), mesh_(mesh), factor_(factor) {}
+
+ private:
+  void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
+    for (std::uint32_t j = 0; j < mesh_.element_count(); ++j) {
+      if (glm::dot(mesh_.normal[j], mesh_.patch_normal[shooter]) > 0.5) continue;
+      row.receivers.push_back(j);
+      row.factors.push_back(factor_);
+    }
+  }
+  const rad::ElementMesh& mesh_;
+  double factor_;
+};
+
 // A unit floor and a unit wall meeting at an edge (y = 0), meshed with `options`.
 rad::ElementMesh floor_and_wall(const rad::MeshingOptions& options) {
   rad::Scene scene;
@@ -189,20 +208,7 @@ TEST(NearFieldCorrection, ReplacesNearFactorsAndKeepsTheRowSum) {
   options.max_edge = 0.3;
   const rad::ElementMesh mesh = floor_and_wall(options);
 
-  class Uniform final : public rad::test::CountingSource {
-   public:
-    explicit Uniform(const rad::ElementMesh& mesh) : CountingSource("uniform"), mesh_(mesh) {}
-
-   private:
-    void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
-      for (std::uint32_t j = 0; j < mesh_.element_count(); ++j) {
-        if (glm::dot(mesh_.normal[j], mesh_.normal[shooter]) > 0.5) continue;  // coplanar
-        row.receivers.push_back(j);
-        row.factors.push_back(0.2 / 8.0);
-      }
-    }
-    const rad::ElementMesh& mesh_;
-  } uniform(mesh);
+  NotCoplanar uniform(mesh, 0.2 / 8.0);
 
   rad::NearFieldCorrection corrected(mesh, uniform, 1.5);
   rad::FormFactorRow row, raw;
@@ -246,20 +252,7 @@ TEST(NearFieldCorrection, SplitsANearReceiversFactorAmongTheShootersElements) {
   const rad::ElementMesh mesh = floor_and_wall(options);
   ASSERT_LT(mesh.patch_count(), mesh.element_count());
 
-  class Facing final : public rad::test::CountingSource {
-   public:
-    explicit Facing(const rad::ElementMesh& mesh) : CountingSource("facing"), mesh_(mesh) {}
-
-   private:
-    void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
-      for (std::uint32_t j = 0; j < mesh_.element_count(); ++j) {
-        if (glm::dot(mesh_.normal[j], mesh_.patch_normal[shooter]) > 0.5) continue;  // coplanar
-        row.receivers.push_back(j);
-        row.factors.push_back(0.01);
-      }
-    }
-    const rad::ElementMesh& mesh_;
-  } facing(mesh);
+  NotCoplanar facing(mesh, 0.01);
   rad::NearFieldCorrection corrected(mesh, facing, 1.5);
 
   // The floor patch nearest the edge (y = 0) with the most elements.
