@@ -98,17 +98,18 @@ TEST(Furnace, GatheredWithHemicubeRowsEveryElementIsTen) {
 }
 
 TEST(Furnace, ShotWithReceiverSideFactorsEveryElementIsTen) {
-  // The 3,072-element furnace, every row at N = 64 and 256 through the hemicube and its near
+  // The 3,072-element furnace, every row at N = 64, 128 and 256 through the hemicube and its near
   // field, then taken at the receivers as weak shots have them with weak_rows on (each patch
   // carries 1/3,072 of the light). Shot with the plain rows, the worst element is 2.0% off at
-  // N = 64 and 0.40% at 256 (bench_furnace); the 12,288-element furnace is in BENCHMARKS.md.
+  // N = 64, 0.94% at 128 and 0.40% at 256 (bench_furnace); the 12,288-element furnace (0.20% at
+  // N = 64, 515 s) is in BENCHMARKS.md, too long for a test.
   rad::test::shared_gl_context();
   const rad::ElementMesh mesh = furnace(16);
   std::vector<std::uint32_t> shooters(mesh.patch_count());
   for (std::uint32_t p = 0; p < shooters.size(); ++p) shooters[p] = p;
   rad::ReceiverSideOptions receiver_side;
   receiver_side.weak_rows = true;
-  for (const int n : {64, 256}) {
+  for (const int n : {64, 128, 256}) {
     rad::gl::HemicubeOptions options;
     options.resolution = n;
     options.random_rotation = true;
@@ -124,7 +125,7 @@ TEST(Furnace, ShotWithReceiverSideFactorsEveryElementIsTen) {
     }
     EXPECT_EQ(source.receiver_side().rows_with_rays(), 0u);
     for (const rad::FormFactorRow& row : rows) EXPECT_LE(row.sum(), 1.0 + 1e-12);
-    // The target is 0.5%; measured 0.20% at N = 64 and 0.18% at 256 (bench_furnace).
+    // The target is 0.5%; measured 0.20% at N = 64 and 128, 0.18% at 256 (bench_furnace).
     EXPECT_LT(rad::test::worst_shot_furnace_error(mesh, rows), 5e-3) << "N = " << n;
   }
 }
