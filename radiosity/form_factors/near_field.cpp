@@ -75,7 +75,7 @@ void NearFieldCorrection::do_compute_rows(std::span<const std::uint32_t> shooter
       FoundPair found{shooters[k], {}, pair != nullptr, {}};
       found.pair = pair != nullptr ? *pair : exact(shooters[k], receiver, found.weights);
       if (needs_rays(found.pair, row.factors[position])) {
-        found.pair.visible = visible_part(shooters[k], receiver);
+        found.pair.visible = static_cast<float>(visible_part(shooters[k], receiver));
       }
       row.factors[position] = near_factor(found.pair, receiver, row.factors[position]);
       found_[share].push_back(found);
@@ -251,7 +251,7 @@ double NearFieldCorrection::near_factor(const Known& pair, std::uint32_t receive
   // Too small in the hemicube for its measure to say: all of its factor, or where the shadow
   // rays were asked, what they found of it; but what it shares with a face over or under it
   // only half, the other face getting the other half.
-  const double visible = pair.visible == kNotYet ? 1.0 : pair.visible;
+  const double visible = pair.visible == kNotYet ? 1.0 : double(pair.visible);
   return coincident_.own_share[receiver] * visible * pair.exact;
 }
 
@@ -414,7 +414,7 @@ NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter, std
   const double from_point = point_to_facing_triangle(
       mesh_.patch_centroid[mesh_.shooter_patch(shooter)], mesh_.shooter_normal(shooter), to,
       mesh_.centroid[mesh_.side_element(receiver)], mesh_.side_normal(receiver));
-  return {receiver, factor, from_point, kNotYet, split};
+  return {receiver, split, factor, from_point, kNotYet};
 }
 
 }  // namespace rad

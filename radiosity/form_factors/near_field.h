@@ -49,19 +49,21 @@ class NearFieldCorrection final : public FormFactorSource {
 
  private:
   static constexpr std::uint32_t kNoSplit = 0xffffffffu;
-  static constexpr double kNotYet = -1.0;
+  static constexpr float kNotYet = -1.0f;
+  // 32 bytes: a large scene keeps millions.
   struct Known {
     std::uint32_t receiver;
+    // Where the pair's factor splits among the shooter's elements (form_factors.h): the offset of
+    // its weights in split_weights_[shooter]; else kNoSplit.
+    std::uint32_t split = kNoSplit;
     double exact;       // area to area, unoccluded
     double from_point;  // from the shooter's centre, unoccluded: what a hemicube would measure
     // The part of the exact factor that shadow rays find unblocked, for a receiver too small for
     // the hemicube's measure of it (kResolvedPixels), once a hemicube saw it only in part;
     // kNotYet until then.
-    double visible = kNotYet;
-    // Where the pair's factor splits among the shooter's elements (form_factors.h): the offset of
-    // its weights in split_weights_[shooter]; else kNoSplit.
-    std::uint32_t split = kNoSplit;
+    float visible = kNotYet;
   };
+  static_assert(sizeof(Known) == 32);
   // A patch (not gathered) of 2 to this many elements has its near receivers' factors split
   // among them; a finer one shoots its mean to them.
   static constexpr std::size_t kMaxSplit = 16;
