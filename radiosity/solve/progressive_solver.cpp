@@ -190,7 +190,6 @@ glm::dvec3 ProgressiveSolver::apply_split(std::uint32_t first, std::uint32_t las
   const double row_sum = row.sum();
   double near_sum = 0.0;
   glm::dvec3 landed{0.0};
-  std::size_t next = 0;  // into split_positions
   for (std::size_t k = 0; k < row.split_positions.size(); ++k) {
     const std::size_t position = row.split_positions[k];
     const double* weights = row.split_weights.data() + k * width;
@@ -213,6 +212,7 @@ glm::dvec3 ProgressiveSolver::apply_split(std::uint32_t first, std::uint32_t las
     const double far_share = far_sum > 0.0 ? std::max(0.0, row_sum - element_near) / far_sum : 1.0;
     far_power += area * element_shots_[e] * far_share;
   }
+  std::size_t next = 0;  // into split_positions
   for (std::size_t position = 0; position < row.receivers.size(); ++position) {
     if (next < row.split_positions.size() && row.split_positions[next] == position) {
       ++next;
