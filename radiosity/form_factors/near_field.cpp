@@ -290,7 +290,7 @@ double NearFieldCorrection::visible_part(std::uint32_t shooter, std::uint32_t re
     }
   }
   // The probe: from the receiver's centre and its corners drawn in, to the shooter's centre and
-  // three of its points.
+  // a few of its points spread over it.
   const glm::dvec3 centre = mesh_.centroid[element];
   bool clear = true;
   for (int q = 0; q < 4 && clear; ++q) {
@@ -302,8 +302,8 @@ double NearFieldCorrection::visible_part(std::uint32_t shooter, std::uint32_t re
     clear = clear && !bvh_->occluded(from, mesh_.patch_centroid[patch], element);
   }
   if (clear) return 1.0;
-  // Else from points over the receiver, on pieces of it that follow a shadow's edge, to each of
-  // the targets, weighted by the point factor to its piece of the shooter.
+  // Else from the receiver's Gauss points (not split: kShadowSplits) to each of the targets,
+  // weighted by the point factor to its piece of the shooter.
   const double facing = mesh_.is_back_shooter(shooter) ? -1.0 : 1.0;
   const VisibleMean mean = visible_mean(
       to,
