@@ -125,16 +125,15 @@ PlaneContacts contacts_in_plane(const ElementMesh& mesh, const Bvh& bvh, std::ui
 // Whether rays straight out of the side all meet the back of some element: the inside of a
 // closed surface, one-sided or two-sided (a two-sided box on the floor seals the floor under it
 // as a one-sided one does; no light reaches its inside but through the contact's cracks).
-bool inside_a_solid(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t side) {
+bool side_inside_a_solid(const ElementMesh& mesh, const Bvh& bvh, std::uint32_t side) {
   const std::uint32_t element = mesh.side_element(side);
   const glm::dvec3 normal = mesh.side_normal(side);
   const double lift = 1e-5 * std::sqrt(mesh.area[element]);  // clear of the covering faces
   for (const TrianglePoint& point : kGauss7) {
-    const glm::dvec3 origin = point.barycentric.x * mesh.corner(element, 0) +
-                              point.barycentric.y * mesh.corner(element, 1) +
-                              point.barycentric.z * mesh.corner(element, 2) + lift * normal;
-    const std::optional<Hit> hit = bvh.intersect(origin, normal, INFINITY, element);
-    if (!hit || glm::dot(mesh.normal[hit->element], normal) <= 0.0) return false;
+    const glm::dvec3 at = point.barycentric.x * mesh.corner(element, 0) +
+                          point.barycentric.y * mesh.corner(element, 1) +
+                          point.barycentric.z * mesh.corner(element, 2);
+    if (!rad::inside_a_solid(bvh, mesh, at, normal, lift, element)) return false;
   }
   return true;
 }
@@ -156,7 +155,7 @@ CoincidentFaces find_coincident_faces(const ElementMesh& mesh, const Bvh& bvh,
   for (std::uint32_t s = 0; s < count; ++s) {
     if (progress && s % kProgressEvery == 0) progress(double(s) / count);
     const PlaneContacts contacts = contacts_in_plane(mesh, bvh, s);
-    faces.sealed[s] = contacts.covered && inside_a_solid(mesh, bvh, s);
+    faces.sealed[s] = contacts.covered && side_inside_a_solid(mesh, bvh, s);
     faces.own_share[s] = 1.0 - 0.5 * contacts.overlapped;
   }
   return faces;

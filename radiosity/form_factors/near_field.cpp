@@ -8,6 +8,19 @@
 
 namespace rad {
 
+namespace {
+
+// The pair of `receiver` among a shooter's pairs (by receiver, ascending), or null.
+template <typename Pairs>
+auto find_pair(Pairs& pairs, std::uint32_t receiver) {
+  const auto found =
+      std::lower_bound(pairs.begin(), pairs.end(), receiver,
+                       [](const auto& pair, std::uint32_t id) { return pair.receiver < id; });
+  return found != pairs.end() && found->receiver == receiver ? &*found : nullptr;
+}
+
+}  // namespace
+
 NearFieldCorrection::NearFieldCorrection(const ElementMesh& mesh, FormFactorSource& inner,
                                          double reach, const SetupProgress& progress, int threads)
     : mesh_(mesh),
@@ -193,11 +206,7 @@ void NearFieldCorrection::keep_found() {
       all_found_[fresh++] = found;
       continue;
     }
-    std::vector<Known>& known = known_[found.shooter];
-    const auto place =
-        std::lower_bound(known.begin(), known.end(), found.pair.receiver,
-                         [](const Known& pair, std::uint32_t id) { return pair.receiver < id; });
-    place->visible = found.pair.visible;
+    find_pair(known_[found.shooter], found.pair.receiver)->visible = found.pair.visible;
   }
   all_found_.resize(fresh);
   exact_pairs_ += all_found_.size();
@@ -377,11 +386,7 @@ double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& 
 
 const NearFieldCorrection::Known* NearFieldCorrection::known(std::uint32_t shooter,
                                                              std::uint32_t receiver) const {
-  const std::vector<Known>& pairs = known_[shooter];
-  const auto found =
-      std::lower_bound(pairs.begin(), pairs.end(), receiver,
-                       [](const Known& pair, std::uint32_t id) { return pair.receiver < id; });
-  return found != pairs.end() && found->receiver == receiver ? &*found : nullptr;
+  return find_pair(known_[shooter], receiver);
 }
 
 NearFieldCorrection::Known NearFieldCorrection::exact(std::uint32_t shooter, std::uint32_t receiver,

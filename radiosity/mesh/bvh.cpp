@@ -282,6 +282,12 @@ void Bvh::traverse(Ray& ray, OnTriangle&& on_triangle) const {
   }
 }
 
+bool inside_a_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point, glm::dvec3 normal,
+                    double lift, std::uint32_t ignore) {
+  const std::optional<Hit> hit = bvh.intersect(point + lift * normal, normal, INFINITY, ignore);
+  return hit && glm::dot(mesh.normal[hit->element], normal) > 0.0;
+}
+
 bool Bvh::occluded(glm::dvec3 origin, glm::dvec3 target, std::uint32_t ignore_a,
                    std::uint32_t ignore_b) const {
   const glm::dvec3 direction = target - origin;

@@ -25,6 +25,13 @@ inline constexpr std::uint32_t no_element = std::numeric_limits<std::uint32_t>::
 // one; 1 for a mesh without vertices.
 double ray_reach(const ElementMesh& mesh);
 
+class Bvh;
+// Whether a ray straight out along the unit `normal` from `point`, started `lift` along it (clear
+// of a face pressed against the surface there), first meets the back of an element other than
+// `ignore`: the point lies inside a solid (a box standing on the floor).
+bool inside_a_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point, glm::dvec3 normal,
+                    double lift, std::uint32_t ignore = no_element);
+
 struct Hit {
   std::uint32_t element = no_element;
   double t = 0.0;             // the hit point is origin + t * direction

@@ -365,12 +365,6 @@ void move_centres_out_of_solids(ElementMesh& mesh) {
   }
   if (patches.empty()) return;
   const Bvh bvh(mesh);
-  // A ray straight out of the front that first meets the back of a surface starts inside a
-  // solid. It starts a hair above the surface, clear of a face pressed against it.
-  auto inside_a_solid = [&](glm::dvec3 point, glm::dvec3 normal, double lift) {
-    const std::optional<Hit> hit = bvh.intersect(point + lift * normal, normal);
-    return hit && glm::dot(mesh.normal[hit->element], normal) > 0.0;
-  };
   // The centre and six points about it, well inside a triangle, as barycentric weights.
   constexpr double kSixth = 1.0 / 6.0, kFiveTwelfths = 5.0 / 12.0;
   constexpr std::array<glm::dvec3, 7> kPoints{glm::dvec3(1.0 / 3.0),
@@ -381,9 +375,9 @@ void move_centres_out_of_solids(ElementMesh& mesh) {
                                               glm::dvec3(kFiveTwelfths, kSixth, kFiveTwelfths),
                                               glm::dvec3(kFiveTwelfths, kFiveTwelfths, kSixth)};
   for (const std::uint32_t p : patches) {
-    const double lift = 1e-5 * std::sqrt(mesh.patch_area[p]);
+    const double lift = 1e-5 * std::sqrt(mesh.patch_area[p]);  // clear of a face pressed on it
     const glm::dvec3 centre = mesh.patch_centroid[p];
-    if (!inside_a_solid(centre, mesh.patch_normal[p], lift)) continue;
+    if (!inside_a_solid(bvh, mesh, centre, mesh.patch_normal[p], lift)) continue;
     // The point of its elements nearest the old centre that is in the open: its elements'
     // centres and points about them.
     double nearest = INFINITY;
@@ -392,7 +386,7 @@ void move_centres_out_of_solids(ElementMesh& mesh) {
         const glm::dvec3 point = weights.x * mesh.corner(e, 0) + weights.y * mesh.corner(e, 1) +
                                  weights.z * mesh.corner(e, 2);
         const double distance = glm::length(point - centre);
-        if (distance < nearest && !inside_a_solid(point, mesh.normal[e], lift)) {
+        if (distance < nearest && !inside_a_solid(bvh, mesh, point, mesh.normal[e], lift)) {
           nearest = distance;
           mesh.patch_centroid[p] = point;
         }
