@@ -53,6 +53,8 @@ radiosity_test(test_adaptive LABEL unit
 radiosity_test(test_bvh LABEL unit SOURCES radiosity/mesh/test_bvh.cpp LIBS radiosity_mesh)
 radiosity_test(test_patch_gathering LABEL unit
   SOURCES radiosity/mesh/test_patch_gathering.cpp LIBS radiosity_mesh)
+radiosity_test(test_closed_solids LABEL unit
+  SOURCES radiosity/mesh/test_closed_solids.cpp LIBS radiosity_mesh)
 radiosity_test(test_vertex_clustering LABEL unit
   SOURCES radiosity/mesh/test_vertex_clustering.cpp LIBS radiosity_mesh)
 radiosity_test(test_form_factors LABEL unit

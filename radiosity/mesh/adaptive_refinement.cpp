@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "radiosity/mesh/closed_solids.h"
 #include "radiosity/mesh/element_builder.h"
 
 namespace rad {
@@ -313,6 +314,7 @@ RefinedMesh refine(const Scene& scene, const ElementMesh& mesh,
   out.patch_first_element.push_back(static_cast<std::uint32_t>(out.area.size()));
   appender.finish();
   assign_sides(out, scene.materials);
+  assign_closed_solids(out);
   return refined;
 }
 

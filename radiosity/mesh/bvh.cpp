@@ -336,6 +336,17 @@ glm::dvec3 Bvh::transmittance(glm::dvec3 origin, glm::dvec3 target,
   return passed;
 }
 
+void Bvh::crossings(glm::dvec3 origin, glm::dvec3 target,
+                    std::vector<std::uint32_t>& elements) const {
+  const glm::dvec3 direction = target - origin;
+  Ray ray{origin, direction, safe_inverse(direction), segment_end_margin, 1.0 - segment_end_margin};
+  Hit hit;
+  traverse(ray, [&](std::uint32_t k, const Ray& query) {
+    if (intersect_triangle(k, query, hit)) elements.push_back(elements_[k]);
+    return false;
+  });
+}
+
 std::optional<Hit> Bvh::intersect(glm::dvec3 origin, glm::dvec3 direction, double t_max,
                                   std::uint32_t ignore) const {
   Ray ray{origin, direction, safe_inverse(direction), 0.0, t_max};

@@ -59,6 +59,10 @@ class Bvh {
                            std::uint32_t ignore_a = no_element,
                            std::uint32_t ignore_b = no_element) const;
 
+  // Appends to `elements` every element that crosses the open segment origin -> target, as
+  // occluded() finds them, in no particular order (closed_solids.h counts them).
+  void crossings(glm::dvec3 origin, glm::dvec3 target, std::vector<std::uint32_t>& elements) const;
+
   // The nearest element hit by origin + t * direction with 0 < t < t_max, skipping `ignore`
   // (typically the element the ray starts on).
   std::optional<Hit> intersect(glm::dvec3 origin, glm::dvec3 direction,

@@ -11,6 +11,7 @@
 
 #include "radiosity/common/errors.h"
 #include "radiosity/mesh/bvh.h"
+#include "radiosity/mesh/closed_solids.h"
 #include "radiosity/mesh/element_builder.h"
 #include "radiosity/mesh/patch_gathering.h"
 
@@ -350,6 +351,7 @@ ElementMesh mesh_scene(const Scene& scene, const MeshingOptions& options) {
   if (options.gather_patches) gather_patches(mesh);
   assign_sides(mesh, scene.materials);
   move_centres_out_of_solids(mesh);
+  assign_closed_solids(mesh);
   return mesh;
 }
 

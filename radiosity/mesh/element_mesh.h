@@ -88,6 +88,12 @@ struct ElementMesh {
   std::vector<std::uint32_t> patch_back;    // per patch: k, or kNoBack
   static constexpr std::uint32_t kNoBack = 0xffffffffu;
 
+  // Per element, the closed solid it bounds (closed_solids.h: a part of the mesh enclosing a
+  // volume, its fronts facing out), or kNoSolid; empty when no element bounds one. A view from
+  // outside every solid may drop their elements' backs, which their fronts hide.
+  std::vector<std::uint32_t> element_solid;
+  static constexpr std::uint32_t kNoSolid = 0xffffffffu;
+
   double max_edge = 0.0;               // the bound the mesh was built with
   double patch_max_edge = 0.0;         // and that of its patches (max_edge when single-level)
   double crease_angle_degrees = 60.0;  // the welding's, which refinement welds with again
@@ -101,6 +107,9 @@ struct ElementMesh {
   }
   bool transmissive(std::size_t element) const {
     return !transmittance.empty() && transmittance[element] != glm::dvec3(0.0);
+  }
+  bool in_solid(std::size_t element) const {
+    return !element_solid.empty() && element_solid[element] != kNoSolid;
   }
   bool gathered(std::size_t patch) const {
     return !patch_gathered.empty() && patch_gathered[patch] != 0;

@@ -98,4 +98,11 @@ inline void add_block_outside(Scene& scene, glm::dvec3 low, glm::dvec3 high,
   add_quad(scene, {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}, material);  // top +z
 }
 
+// The outside of a whole axis-aligned box, its bottom too: a closed solid (closed_solids.h).
+inline void add_solid_box(Scene& scene, glm::dvec3 low, glm::dvec3 high, std::uint32_t material) {
+  add_block_outside(scene, low, high, material);
+  add_quad(scene, {low.x, low.y, low.z}, {low.x, high.y, low.z}, {high.x, high.y, low.z},
+           {high.x, low.y, low.z}, material);  // bottom, -z
+}
+
 }  // namespace rad::test

@@ -1,0 +1,119 @@
+// Closed solids (radiosity/mesh/closed_solids.h): which parts of a mesh enclose a volume with
+// their fronts facing out, and whether a point lies inside one.
+#include <set>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "radiosity/mesh/bvh.h"
+#include "radiosity/mesh/closed_solids.h"
+#include "radiosity/mesh/element_mesh.h"
+#include "tests/support/scene_builder.h"
+
+namespace {
+
+using glm::dvec3;
+
+rad::ElementMesh mesh_of(const rad::Scene& scene, double max_edge = 0.4) {
+  rad::MeshingOptions options;
+  options.max_edge = max_edge;
+  return rad::mesh_scene(scene, options);
+}
+
+std::size_t in_solids(const rad::ElementMesh& mesh) {
+  std::size_t count = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) count += mesh.in_solid(e);
+  return count;
+}
+
+TEST(ClosedSolids, AWholeBoxIsASolidAndAFloorIsNot) {
+  rad::Scene scene;
+  const auto grey = rad::test::add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_quad(scene, {-2, -2, 0}, {2, -2, 0}, {2, 2, 0}, {-2, 2, 0}, grey);
+  rad::test::add_solid_box(scene, {0, 0, 0.1}, {1, 1, 1.1}, grey);
+  // Split into many elements by the bound, each face's vertices apart from its neighbours' at
+  // the box's edges (the 90-degree crease is past the welding's angle).
+  const rad::ElementMesh mesh = mesh_of(scene);
+  ASSERT_EQ(mesh.element_solid.size(), mesh.element_count());
+  std::set<std::uint32_t> solids;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    const bool box = mesh.centroid[e].z > 0.05;
+    EXPECT_EQ(mesh.in_solid(e), box) << e;
+    if (box) solids.insert(mesh.element_solid[e]);
+  }
+  EXPECT_EQ(solids, (std::set<std::uint32_t>{0}));
+}
+
+TEST(ClosedSolids, AnOpenBoxAnInsideOutBoxAndGlassAreNone) {
+  rad::Scene open;
+  const auto grey = rad::test::add_material(open, "grey", dvec3(0.5));
+  rad::test::add_block_outside(open, {0, 0, 0}, {1, 1, 1}, grey);  // no bottom
+  EXPECT_TRUE(mesh_of(open).element_solid.empty());
+
+  rad::Scene inside_out;  // closed, but facing in: a room, whose free space is inside
+  rad::test::add_box_inside(inside_out, {0, 0, 0}, {1, 1, 1},
+                            {rad::test::add_material(inside_out, "grey", dvec3(0.5))});
+  EXPECT_TRUE(mesh_of(inside_out).element_solid.empty());
+
+  rad::Scene glass;  // its backs show through it
+  rad::Material pane;
+  pane.name = "glass";
+  pane.base_color = dvec3(1.0);
+  pane.transmission = 0.9;
+  glass.materials.push_back(pane);
+  rad::test::add_solid_box(glass, {0, 0, 0}, {1, 1, 1}, 0);
+  EXPECT_TRUE(mesh_of(glass).element_solid.empty());
+}
+
+TEST(ClosedSolids, AFaceLaidTwiceOrTurnedOpensTheBox) {
+  rad::Scene doubled;
+  const auto grey = rad::test::add_material(doubled, "grey", dvec3(0.5));
+  rad::test::add_solid_box(doubled, {0, 0, 0}, {1, 1, 1}, grey);
+  rad::test::add_quad(doubled, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}, grey);  // the top again
+  EXPECT_TRUE(mesh_of(doubled).element_solid.empty());
+
+  rad::Scene turned;
+  rad::test::add_material(turned, "grey", dvec3(0.5));
+  rad::test::add_block_outside(turned, {0, 0, 0}, {1, 1, 1}, 0);
+  rad::test::add_quad(turned, {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, 0);  // bottom facing in
+  EXPECT_TRUE(mesh_of(turned).element_solid.empty());
+}
+
+TEST(ClosedSolids, CornersComputedTwiceStillClose) {
+  // A seam whose two copies of a vertex differ in the last bits (as sin(2 pi) is not 0).
+  rad::Scene scene;
+  rad::test::add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_solid_box(scene, {0, 0, 0}, {1, 1, 1}, 0);
+  scene.corner_position[0] += dvec3(1e-14, -1e-14, 0.0);
+  const rad::ElementMesh mesh = mesh_of(scene);
+  EXPECT_EQ(in_solids(mesh), mesh.element_count());
+}
+
+TEST(ClosedSolids, TwoBoxesAreTwoSolidsAndAPointKnowsWhichItIsIn) {
+  rad::Scene scene;
+  rad::test::add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_solid_box(scene, {0, 0, 0}, {1, 1, 1}, 0);
+  rad::test::add_solid_box(scene, {2, 0, 0}, {3, 1, 1}, 0);
+  const rad::ElementMesh mesh = mesh_of(scene);
+  ASSERT_EQ(in_solids(mesh), mesh.element_count());
+  std::set<std::uint32_t> solids(mesh.element_solid.begin(), mesh.element_solid.end());
+  EXPECT_EQ(solids, (std::set<std::uint32_t>{0, 1}));
+  const rad::Bvh bvh(mesh);
+  EXPECT_TRUE(rad::inside_closed_solid(bvh, mesh, {0.5, 0.5, 0.5}));
+  EXPECT_TRUE(rad::inside_closed_solid(bvh, mesh, {2.3, 0.7, 0.2}));
+  EXPECT_FALSE(rad::inside_closed_solid(bvh, mesh, {1.5, 0.5, 0.5}));
+  EXPECT_FALSE(rad::inside_closed_solid(bvh, mesh, {0.5, 0.5, 1.0 + 1e-6}));  // just above a top
+  EXPECT_FALSE(rad::inside_closed_solid(bvh, mesh, {-5, 3, 2}));
+}
+
+TEST(ClosedSolids, AFinerMeshKeepsTheSolid) {
+  rad::Scene scene;
+  rad::test::add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_solid_box(scene, {0, 0, 0}, {1, 1, 1}, 0);
+  // A finer bound splits every face's triangles, conformingly: still closed.
+  const rad::ElementMesh mesh = mesh_of(scene, 0.1);
+  EXPECT_GT(mesh.element_count(), 12u * 16);
+  EXPECT_EQ(in_solids(mesh), mesh.element_count());
+}
+
+}  // namespace
