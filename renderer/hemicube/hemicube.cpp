@@ -8,6 +8,7 @@
 #include <string>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/mesh/closed_solids.h"
 #include "renderer/gl/gl_context.h"
 #include "renderer/gl/gl_turns.h"
 
@@ -129,6 +130,20 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options,
     for (auto& bits : face_bits_) bits.assign((count + 63) / 64, 0);
     const double diagonal = mesh.vertex_count() ? glm::length(high - low) : 0.0;
     box_margin_ = 1e-5 * diagonal;
+  }
+  if (options.cull_closed_backs && !mesh.element_solid.empty()) {
+    eye_in_solid_.assign(mesh.shooter_count(), -1);
+    if (!hierarchy_) solid_rays_ = culling_hierarchy(mesh);
+    back_planes_.assign(count, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    for (std::uint32_t e = 0; e < count; ++e) {
+      if (!mesh.in_solid(e)) continue;
+      const glm::dvec3 n = mesh.normal[e];
+      back_planes_[e] = glm::vec4(glm::vec3(n), float(-glm::dot(n, mesh.corner(e, 0) - origin_)));
+    }
+    // Far above the float rounding of the planes and of the eye (a few 2^-24 of the scene's
+    // size): an element seen nearly edge on is drawn.
+    const double diagonal = mesh.vertex_count() ? glm::length(high - low) : 0.0;
+    back_margin_ = static_cast<float>(kBackMargin * diagonal);
   }
   precision_.below = {options.half_resolution_below, options.quarter_resolution_below};
   for (std::size_t k = 0; k < precision_.levels.size(); ++k) {
@@ -268,6 +283,15 @@ void Hemicube::prepare(std::uint32_t shooter, int slot) {
   view.near = kNearFraction * std::sqrt(mesh_.patch_area[patch]);
   view.eye = mesh_.patch_centroid[patch] - origin_ + normal * (0.5 * view.near);
 
+  culling_backs_ = false;
+  if (!eye_in_solid_.empty()) {
+    std::int8_t& inside = eye_in_solid_[shooter];
+    if (inside < 0) {
+      const Bvh& rays = hierarchy_ ? *hierarchy_ : *solid_rays_;
+      inside = inside_closed_solid(rays, mesh_, view.eye + origin_) ? 1 : 0;
+    }
+    culling_backs_ = inside == 0;
+  }
   cull(view.frame, view.eye, slot);
   if (glass_) split_glass(slot, view.frame, view.eye, view.near);
   if (options_.single_draw) merge_faces(slot);

@@ -46,6 +46,11 @@ struct HemicubeOptions {
   // passes, instead of testing every triangle against every face. The rows are the same bit for
   // bit; off only to compare.
   bool hierarchical_culling = true;
+  // Leave out the backs of closed solids (ElementMesh::element_solid) that face away from the
+  // eye, which their fronts hide from any eye outside them: on a dense closed model half of its
+  // triangles. A shooter whose eye lies inside a solid draws them all. The rows are the same but
+  // where a silhouette's pixel showed a back by rounding; off only to compare.
+  bool cull_closed_backs = true;
   // Per-shot resolution: a shot carrying little light (importance, FormFactorSource) renders a
   // coarser hemicube, N/2 below `half_resolution_below` and N/4 below
   // `quarter_resolution_below`, never below kSmallestAdaptiveResolution (nor above N). The
@@ -141,6 +146,13 @@ class Hemicube final : public FormFactorSource {
   void cull(const glm::dmat3& frame, glm::dvec3 eye, int slot);
   void cull_every_element(const glm::dmat3& frame, glm::dvec3 eye, int slot);
   void cull_hierarchy(const glm::dmat3& frame, glm::dvec3 eye, int slot);
+  // Whether the shot being culled leaves out `element` as a closed solid's back turned away from
+  // `eye` (relative to origin_; HemicubeOptions::cull_closed_backs).
+  bool hidden_back(std::uint32_t element, glm::vec3 eye) const {
+    if (!culling_backs_) return false;
+    const glm::vec4& plane = back_planes_[element];
+    return plane.x * eye.x + plane.y * eye.y + plane.z * eye.z + plane.w < -back_margin_;
+  }
   // Laps of the phases into phases_, when measured.
   struct PhaseClock;
   // The view of a slot's shot: the shooter's frame (t, b, n as columns), the eye relative to
@@ -196,6 +208,9 @@ class Hemicube final : public FormFactorSource {
   // The near plane (and twice the eye's lift off the shooter) as a fraction of the shooter's
   // size: well inside any neighbour, far above float round-off.
   static constexpr double kNearFraction = 1e-3;
+  // The eye counts as behind a closed solid's element where it lies this fraction of the
+  // scene's size behind its plane.
+  static constexpr double kBackMargin = 1e-6;
 
   std::vector<glm::vec3> vertex_positions_;    // welded, relative to origin_
   std::vector<std::uint32_t> vertex_outside_;  // per vertex: the frustum planes it is outside
@@ -212,6 +227,17 @@ class Hemicube final : public FormFactorSource {
   double box_margin_ = 0.0;
   double cull_seconds_ = 0.0;
   HemicubePhaseSeconds phases_;
+  // Closed solids' backs: whether the shot being culled leaves them out, and per shooter whether
+  // its eye lies inside a solid (-1 until asked), found by rays through hierarchy_ or, with
+  // hierarchical culling off, solid_rays_.
+  bool culling_backs_ = false;
+  std::vector<std::int8_t> eye_in_solid_;
+  std::unique_ptr<Bvh> solid_rays_;
+  // Per element, its plane relative to origin_ (n, -n . corner): an eye e with
+  // dot(n, e) + w < -back_margin_ is behind it. (0, 0, 0, 1) for an element of no solid, which
+  // never is. Empty without solids.
+  std::vector<glm::vec4> back_planes_;
+  float back_margin_ = 0.0f;
   // Per slot of the batch: the elements drawn into each face, the faces one after another, and
   // where each face's run ends.
   std::vector<std::vector<std::uint32_t>> drawn_elements_;

@@ -86,7 +86,8 @@ void Hemicube::cull_every_element(const glm::dmat3& frame, glm::dvec3 eye, int s
   elements.clear();
   const std::size_t count = mesh_.element_count();
   for (int f = 0; f < 5; ++f) {
-    for (std::size_t element = 0; element < count; ++element) {
+    for (std::uint32_t element = 0; element < count; ++element) {
+      if (hidden_back(element, e)) continue;
       const auto& corners = mesh_.element_vertices[element];
       const std::uint32_t outside =
           vertex_outside_[corners[0]] & vertex_outside_[corners[1]] & vertex_outside_[corners[2]];
@@ -164,17 +165,16 @@ void Hemicube::cull_hierarchy(const glm::dmat3& frame, glm::dvec3 eye, int slot)
   auto visit = [&](std::span<const std::uint32_t> leaf, std::uint32_t state) {
     const std::uint32_t faces = state >> kFaceShift;
     const std::uint32_t undecided = faces & ~certain_faces(state);
-    for (int f = 0; f < 5; ++f) {
-      if ((faces & (1u << f)) == 0) continue;
-      std::vector<std::uint64_t>& bits = face_bits_[f];
-      const bool test = (undecided & (1u << f)) != 0;
-      for (std::uint32_t element : leaf) {
-        if (test) {
+    for (std::uint32_t element : leaf) {
+      if (hidden_back(element, e)) continue;
+      for (int f = 0; f < 5; ++f) {
+        if ((faces & (1u << f)) == 0) continue;
+        if (undecided & (1u << f)) {
           const auto& corners = mesh_.element_vertices[element];
           const std::uint32_t outside = code(corners[0]) & code(corners[1]) & code(corners[2]);
           if (outside & hierarchy_face_mask(f)) continue;
         }
-        bits[element / 64] |= std::uint64_t{1} << (element % 64);
+        face_bits_[f][element / 64] |= std::uint64_t{1} << (element % 64);
       }
     }
   };

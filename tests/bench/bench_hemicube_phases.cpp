@@ -5,6 +5,9 @@
 // BENCHMARKS.md ("Where a hemicube's time goes").
 //
 //   bench_hemicube_phases SCENE.gltf [--shots S] [--resolution N] [--batch B] [--culling on|off]
+//                         [--backs on|off]
+// --culling: through the element hierarchy or by a test of every element; --backs: whether the
+// backs of closed solids turned away from the eye are left out (HemicubeOptions).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -43,6 +46,7 @@ struct Arguments {
   int resolution = 128;
   int batch = 4;
   bool culling = true;
+  bool backs = true;
 };
 
 Arguments parse(int argc, char** argv) {
@@ -67,6 +71,8 @@ Arguments parse(int argc, char** argv) {
       arguments.batch = std::atoi(value);
     } else if (flag == "--culling") {
       arguments.culling = std::string(value) != "off";
+    } else if (flag == "--backs") {
+      arguments.backs = std::string(value) != "off";
     } else {
       std::fprintf(stderr, "bench_hemicube_phases: unknown flag %s\n", flag.c_str());
       std::exit(2);
@@ -75,7 +81,7 @@ Arguments parse(int argc, char** argv) {
   if (arguments.scene.empty() || arguments.shots < 1) {
     std::fprintf(stderr,
                  "usage: bench_hemicube_phases SCENE.gltf [--shots S] [--resolution N] "
-                 "[--batch B] [--culling on|off]\n");
+                 "[--batch B] [--culling on|off] [--backs on|off]\n");
     std::exit(2);
   }
   return arguments;
@@ -98,6 +104,7 @@ int main(int argc, char** argv) {
   options.resolution = arguments.resolution;
   options.batch = arguments.batch;
   options.hierarchical_culling = arguments.culling;
+  options.cull_closed_backs = arguments.backs;
   options.random_rotation = true;
   options.measure_phases = true;
   rad::gl::Hemicube hemicube(mesh, options);
@@ -126,9 +133,14 @@ int main(int argc, char** argv) {
   const rad::gl::HemicubePhaseSeconds& phases = hemicube.phase_seconds();
   const double per_shot = 1e3 / static_cast<double>(patches.size());
   const double bare = phases.submit + phases.raster;
-  std::printf("%s: %zu triangles, %zu elements, %zu patches; N = %d, batch %zu, culling %s\n",
-              arguments.scene.c_str(), scene.triangle_count(), mesh.element_count(),
-              mesh.patch_count(), arguments.resolution, batch, arguments.culling ? "on" : "off");
+  std::size_t in_solids = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) in_solids += mesh.in_solid(e);
+  std::printf(
+      "%s: %zu triangles, %zu elements (%zu in closed solids), %zu patches; N = %d, batch %zu, "
+      "culling %s, closed solids' backs %s\n",
+      arguments.scene.c_str(), scene.triangle_count(), mesh.element_count(), in_solids,
+      mesh.patch_count(), arguments.resolution, batch, arguments.culling ? "on" : "off",
+      arguments.backs ? "left out" : "drawn");
   std::printf("%zu hemicubes in %.2f s (%.1f ms each), about %.0f triangles drawn each\n",
               patches.size(), wall, wall * per_shot,
               static_cast<double>(drawn) / static_cast<double>(patches.size()));

@@ -415,6 +415,86 @@ TEST_F(HemicubeTest, HierarchicalCullingDrawsNoMoreTriangles) {
   EXPECT_LT(culled_triangles, every_triangles);
 }
 
+// A floor with a closed box standing on it and another floating above it: closed solids whose
+// backs a hemicube outside them may leave out.
+rad::ElementMesh floor_and_solids() {
+  rad::Scene scene;
+  const auto grey = add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_grid_quad(scene, {-1, -1, 0}, {2, -1, 0}, {2, 2, 0}, {-1, 2, 0}, grey, 4);
+  rad::test::add_solid_box(scene, {0, 0, 0}, {0.6, 0.5, 0.7}, grey);
+  rad::test::add_solid_box(scene, {0.9, 0.8, 0.4}, {1.5, 1.3, 0.9}, grey);
+  return mesh_with_edge(scene, 0.25);
+}
+
+TEST_F(HemicubeTest, ClosedSolidsBacksLeftOutChangeNoRowAndDrawFewerTriangles) {
+  const auto mesh = floor_and_solids();
+  ASSERT_FALSE(mesh.element_solid.empty());
+  rad::gl::HemicubeOptions options;
+  options.resolution = 64;
+  rad::gl::HemicubeOptions drawn = options;
+  drawn.cull_closed_backs = false;
+  rad::gl::Hemicube culled(mesh, options), all(mesh, drawn);
+  rad::FormFactorRow row, other;
+  std::size_t culled_triangles = 0, all_triangles = 0, identical = 0;
+  double worst = 0.0;
+  std::size_t shots = 0;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); p += 2, ++shots) {
+    culled.compute_row(p, row);
+    all.compute_row(p, other);
+    culled_triangles += culled.last_drawn_triangles();
+    all_triangles += all.last_drawn_triangles();
+    // The backs lie behind the fronts: the same pixels, but where a silhouette's pixel showed
+    // a back by rounding (a top-centre pixel is 3.1e-4 at N = 64; the worst row here moves 5).
+    std::vector<double> by_receiver(mesh.element_count(), 0.0);
+    for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+      by_receiver[row.receivers[k]] += row.factors[k];
+    }
+    for (std::size_t k = 0; k < other.receivers.size(); ++k) {
+      by_receiver[other.receivers[k]] -= other.factors[k];
+    }
+    double difference = std::abs(row.blocked - other.blocked);
+    for (const double d : by_receiver) difference += std::abs(d);
+    worst = std::max(worst, difference);
+    identical += row.factors == other.factors && row.receivers == other.receivers;
+  }
+  EXPECT_LT(worst, 5e-3);
+  EXPECT_GT(identical, shots * 3 / 4);
+  EXPECT_LT(culled_triangles, all_triangles * 3 / 4) << all_triangles;
+
+  // The hierarchy and the per-element test leave out the same backs.
+  rad::gl::HemicubeOptions per_element = options;
+  per_element.hierarchical_culling = false;
+  rad::gl::Hemicube every(mesh, per_element);
+  expect_same_rows(mesh, culled, every);
+}
+
+TEST_F(HemicubeTest, AShooterInsideAClosedSolidDrawsItsBacks) {
+  // A plate facing up inside a closed box, under a ceiling outside it: the plate sees the
+  // inside of the box's lid, a back, which blocks all its light. Left out, the plate would see
+  // the ceiling through it.
+  rad::Scene scene;
+  const auto grey = add_material(scene, "grey", dvec3(0.5));
+  const auto ceiling = add_material(scene, "ceiling", dvec3(0.5));
+  rad::test::add_solid_box(scene, {0, 0, 0}, {1, 1, 1}, grey);
+  add_quad(scene, {0.4, 0.4, 0.5}, {0.6, 0.4, 0.5}, {0.6, 0.6, 0.5}, {0.4, 0.6, 0.5}, grey);
+  add_quad(scene, {-2, -2, 2}, {-2, 3, 2}, {3, 3, 2}, {3, -2, 2}, ceiling);
+  const auto mesh = mesh_with_edge(scene, 0.3);
+  ASSERT_FALSE(mesh.element_solid.empty());
+  rad::gl::HemicubeOptions options;
+  options.resolution = 64;
+  rad::gl::Hemicube hemicube(mesh, options);
+  rad::FormFactorRow row;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    const dvec3 centre = mesh.patch_centroid[p];
+    if (std::abs(centre.z - 0.5) > 1e-9) continue;  // the plate's
+    hemicube.compute_row(p, row);
+    for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+      EXPECT_NE(mesh.element_material[row.receivers[k]], ceiling) << "patch " << p;
+    }
+    EXPECT_NEAR(row.blocked, 1.0, 1e-9) << "patch " << p;
+  }
+}
+
 TEST_F(HemicubeTest, AdaptiveResolutionRowsOfAClosedBoxSumToOne) {
   // Each resolution's table sums to 1, so a closed box's rows do at every level, mixed in one
   // batch; the full-resolution row is the fixed hemicube's, bit for bit.
