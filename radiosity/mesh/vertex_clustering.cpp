@@ -103,7 +103,9 @@ ClusteredTriangles cluster_vertices(std::span<const glm::dvec3> positions,
     }
   }
   // The triangles on their clusters: collapsed ones dropped, repeats (either winding) kept once.
-  std::vector<std::array<std::uint32_t, 4>> kept;  // sorted corners, then the triangle's index
+  // Sorted corners, the triangle's index, and its winding: 0 where its corners run as the sorted
+  // ones do (an even permutation of them), 1 the other way round.
+  std::vector<std::array<std::uint32_t, 5>> kept;
   kept.reserve(indices.size() / 3);
   for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
     std::array<std::uint32_t, 3> c{};
@@ -111,18 +113,30 @@ ClusteredTriangles cluster_vertices(std::span<const glm::dvec3> positions,
     if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
     std::array<std::uint32_t, 3> s = c;
     std::sort(s.begin(), s.end());
-    kept.push_back({s[0], s[1], s[2], static_cast<std::uint32_t>(t / 3)});
+    // Turned so that the smallest comes first, the corners are sorted exactly when they run the
+    // sorted way.
+    const int smallest = static_cast<int>(std::min_element(c.begin(), c.end()) - c.begin());
+    const std::uint32_t winding = c[(smallest + 1) % 3] < c[(smallest + 2) % 3] ? 0u : 1u;
+    kept.push_back({s[0], s[1], s[2], static_cast<std::uint32_t>(t / 3), winding});
   }
   std::sort(kept.begin(), kept.end());
-  std::vector<std::uint32_t> triangles;  // the first of each set of corners, in input order
+  // The first of each set of corners, and whether the set had one winding, in input order.
+  std::vector<std::pair<std::uint32_t, std::uint8_t>> triangles;
   for (std::size_t i = 0; i < kept.size(); ++i) {
-    if (i > 0 && std::equal(kept[i].begin(), kept[i].begin() + 3, kept[i - 1].begin())) continue;
-    triangles.push_back(kept[i][3]);
+    if (i > 0 && std::equal(kept[i].begin(), kept[i].begin() + 3, kept[i - 1].begin())) {
+      if (kept[i][4] != kept[i - 1][4]) triangles.back().second = 0;
+      continue;
+    }
+    triangles.emplace_back(kept[i][3], std::uint8_t{1});
   }
   std::sort(triangles.begin(), triangles.end());
   out.indices.reserve(3 * triangles.size());
-  for (const std::uint32_t t : triangles) {
+  out.source.reserve(triangles.size());
+  out.one_winding.reserve(triangles.size());
+  for (const auto& [t, one_winding] : triangles) {
     for (int k = 0; k < 3; ++k) out.indices.push_back(cluster_of[used[indices[3 * t + k]]]);
+    out.source.push_back(t);
+    out.one_winding.push_back(one_winding);
   }
   return out;
 }

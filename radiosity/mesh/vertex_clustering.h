@@ -26,6 +26,11 @@ namespace rad {
 struct ClusteredTriangles {
   std::vector<glm::dvec3> positions;
   std::vector<std::uint32_t> indices;  // three per triangle, into positions
+  // Per triangle: the input triangle it is (the first of those on its merged corners), and 1
+  // where all of those ran the corners the same way round, 0 where one faced the other way (a
+  // thin plate's two sides merged into one triangle, which then stands for both).
+  std::vector<std::uint32_t> source;
+  std::vector<std::uint8_t> one_winding;
 };
 
 // The triangles `indices` (three per triangle, into `positions`) with their vertices merged per

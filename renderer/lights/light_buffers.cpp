@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -63,6 +64,18 @@ bool is_drawn(const ElementMesh& mesh, DrawnElements drawn, std::size_t e) {
          mesh.transmissive(e) == (drawn == DrawnElements::transmissive);
 }
 
+std::vector<std::uint32_t> drawn_elements(const ElementMesh& mesh, DrawnElements drawn) {
+  std::vector<std::uint32_t> elements;
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    if (is_drawn(mesh, drawn, e)) elements.push_back(e);
+  }
+  return elements;
+}
+
+// A bin is left out of a view only where every normal in it lies this far (radians) past edge
+// on, turned away: a triangle seen nearly edge on is drawn.
+constexpr double kEdgeOnMargin = 0.02;
+
 // The corners of the elements drawn, three per element, into the mesh's welded vertices.
 std::vector<std::uint32_t> drawn_corners(const ElementMesh& mesh, DrawnElements drawn) {
   std::vector<std::uint32_t> indices;
@@ -86,8 +99,12 @@ ClusteredTriangles merged_depth_triangles(const ElementMesh& mesh,
       normals[v] += mesh.area[e] * mesh.normal[e];
     }
   }
-  return cluster_vertices(mesh.vertex_position, drawn_corners(mesh, options.drawn),
-                          options.cluster_cell, normals);
+  ClusteredTriangles merged = cluster_vertices(
+      mesh.vertex_position, drawn_corners(mesh, options.drawn), options.cluster_cell, normals);
+  // Their sources as elements, not as indices into the drawn ones.
+  const std::vector<std::uint32_t> drawn = drawn_elements(mesh, options.drawn);
+  for (std::uint32_t& source : merged.source) source = drawn[source];
+  return merged;
 }
 
 double parallel_pixel_size(glm::dvec3 low, glm::dvec3 high, glm::dvec3 direction, int resolution) {
@@ -124,6 +141,10 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
     vertices.positions = std::move(welded);
   }
   std::vector<std::uint32_t> indices;
+  // Depth passes may leave out closed solids' backs: which of their triangles may go.
+  const bool cull_backs =
+      !options.items && options.cull_closed_backs && !mesh.element_solid.empty();
+  std::vector<std::uint8_t> cullable;
   if (!options.items && options.cluster_cell > 0.0) {
     ClusteredTriangles made;
     if (!options.merged) made = merged_depth_triangles(mesh, options);
@@ -134,8 +155,23 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
     }
     vertices.items.assign(merged.positions.size(), 0);
     indices = merged.indices;
+    if (cull_backs) {
+      // A merged triangle that stands for faces of both windings (a thin solid's two sides)
+      // must be drawn from both.
+      cullable.resize(merged.source.size());
+      for (std::size_t t = 0; t < cullable.size(); ++t) {
+        cullable[t] = merged.one_winding[t] && mesh.in_solid(merged.source[t]);
+      }
+      bin_by_direction(indices, merged.positions, cullable);
+    }
   } else {
     indices = drawn_corners(mesh, options.drawn);
+    if (cull_backs) {
+      for (const std::uint32_t e : drawn_elements(mesh, options.drawn)) {
+        cullable.push_back(mesh.in_solid(e));
+      }
+      bin_by_direction(indices, mesh.vertex_position, cullable);
+    }
   }
   index_count_ = static_cast<GLsizei>(indices.size());
   geometry_ = std::make_unique<ItemGeometry>(vertices, indices);
@@ -155,6 +191,78 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
   view_projection_location_ = program_.uniform("view_projection");
   horizon_location_ = program_.uniform("horizon");
   depth_view_projection_location_ = depth_program_.uniform("view_projection");
+}
+
+void LightBuffers::bin_by_direction(std::vector<std::uint32_t>& indices,
+                                    std::span<const glm::dvec3> positions,
+                                    std::span<const std::uint8_t> cullable) {
+  constexpr int kBins = 96;  // direction_bin's
+  const std::size_t triangles = indices.size() / 3;
+  std::vector<glm::dvec3> normal(triangles, glm::dvec3(0.0));
+  std::vector<int> bin(triangles, -1);  // -1: always drawn
+  for (std::size_t t = 0; t < triangles; ++t) {
+    if (!cullable[t]) continue;
+    const glm::dvec3 a = positions[indices[3 * t]], b = positions[indices[3 * t + 1]],
+                     c = positions[indices[3 * t + 2]];
+    const glm::dvec3 n = glm::cross(b - a, c - a);
+    const double length = glm::length(n);
+    if (!(length > 0.0) || !std::isfinite(length)) continue;
+    normal[t] = n / length;
+    bin[t] = direction_bin(normal[t]);
+  }
+  // The triangles always drawn first, then bin by bin, each in its input order.
+  std::vector<std::size_t> start(kBins + 2, 0);
+  for (std::size_t t = 0; t < triangles; ++t) ++start[bin[t] + 2];
+  for (int k = 1; k < kBins + 2; ++k) start[k] += start[k - 1];
+  std::vector<std::uint32_t> sorted(indices.size());
+  std::vector<std::size_t> next(start.begin(), start.end() - 1);
+  bins_.assign(kBins, DirectionBin{});
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const std::size_t at = next[bin[t] + 1]++;
+    std::copy_n(indices.begin() + 3 * t, 3, sorted.begin() + 3 * at);
+    if (bin[t] >= 0) bins_[bin[t]].axis += normal[t];
+  }
+  always_drawn_ = start[1];
+  for (int k = 0; k < kBins; ++k) {
+    DirectionBin& b = bins_[k];
+    b.first = start[k + 1];
+    b.count = start[k + 2] - start[k + 1];
+    if (b.count == 0) continue;
+    b.axis = glm::length(b.axis) > 0.0 ? glm::normalize(b.axis) : glm::dvec3(0.0, 0.0, 1.0);
+  }
+  for (std::size_t t = 0; t < triangles; ++t) {
+    if (bin[t] < 0) continue;
+    DirectionBin& b = bins_[bin[t]];
+    b.spread = std::max(b.spread, std::acos(std::clamp(glm::dot(b.axis, normal[t]), -1.0, 1.0)));
+  }
+  indices.swap(sorted);
+}
+
+void LightBuffers::draw_facing(glm::dvec3 forward) {
+  // A triangle faces a parallel view where its normal points against the view's forward; a bin
+  // whose every normal points along it by more than the margin is wholly turned away.
+  const std::size_t count = static_cast<std::size_t>(index_count_) / 3;
+  std::size_t first = 0, end = bins_.empty() ? count : always_drawn_;
+  last_pass_triangles_ = 0;
+  const auto flush = [&] {
+    if (end > first) {
+      draw_triangles_in_turns(first, end - first, LightBufferOptions::kTrianglesPerDraw,
+                              options_.between_draws);
+      last_pass_triangles_ += end - first;
+    }
+  };
+  for (const DirectionBin& bin : bins_) {
+    if (bin.count == 0) continue;
+    const double angle = std::acos(std::clamp(glm::dot(bin.axis, forward), -1.0, 1.0));
+    const bool turned_away = angle + bin.spread + kEdgeOnMargin < 0.5 * std::numbers::pi;
+    if (turned_away) continue;
+    if (bin.first != end) {  // not adjacent to the run so far
+      flush();
+      first = bin.first;
+    }
+    end = bin.first + bin.count;
+  }
+  flush();
 }
 
 LightBuffers::~LightBuffers() {
@@ -192,8 +300,13 @@ void LightBuffers::draw(const glm::mat4& clip_from_mesh, int x, int y, int size,
   const GLuint vertex_array = geometry_->vertex_array();
   glVertexArrayElementBuffer(vertex_array, items ? item_indices_ : geometry_->index_buffer());
   glBindVertexArray(vertex_array);
-  draw_triangles_in_turns(0, static_cast<std::size_t>(index_count_) / 3,
-                          LightBufferOptions::kTrianglesPerDraw, options_.between_draws);
+  if (items) {
+    draw_triangles_in_turns(0, static_cast<std::size_t>(index_count_) / 3,
+                            LightBufferOptions::kTrianglesPerDraw, options_.between_draws);
+    last_pass_triangles_ = static_cast<std::size_t>(index_count_) / 3;
+  } else {
+    draw_facing(pass_forward_);
+  }
   glBindVertexArray(0);
   glUseProgram(0);
   glDisable(GL_SCISSOR_TEST);
@@ -236,6 +349,7 @@ ParallelView LightBuffers::render_parallel(glm::dvec3 direction, bool items, boo
   clip_from_mesh[3] = glm::dvec4(-view.centre.x / view.half, -view.centre.y / view.half,
                                  1.0 + view.depth_low / view.depth_span, 1.0);
   clear();
+  pass_forward_ = view.forward;
   draw(glm::mat4(clip_from_mesh), 0, 0, m, items);
   read_back(m, m, items || (depths && options_.facing), depths);
   ++parallel_passes_;

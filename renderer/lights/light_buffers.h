@@ -51,6 +51,12 @@ struct LightBufferOptions {
   // Those merged triangles, made beforehand by merged_depth_triangles() (CPU work, which a caller
   // holding a lock around GL work does outside it); null: made by the constructor.
   const ClusteredTriangles* merged = nullptr;
+  // Passes of depths alone leave out the triangles of closed solids (ElementMesh::element_solid)
+  // that face away from the view, which their fronts hide (radiosity/mesh/closed_solids.h): the
+  // eye of a parallel view lies outside every solid. The triangles are kept in bins of direction
+  // (radiosity/mesh/vertex_clustering.h's direction_bin) and a pass skips the bins wholly turned
+  // away. Off only to compare.
+  bool cull_closed_backs = true;
   // Called between the draws of a pass, which then draws its triangles kTrianglesPerDraw at a
   // time, and while the read-back waits for the rasteriser (HemicubeOptions::between_draws has
   // the why). Empty: one draw a pass.
@@ -109,14 +115,22 @@ class LightBuffers {
   glm::dvec3 origin() const { return origin_; }
   int parallel_resolution() const { return options_.parallel_resolution; }
   std::uint64_t parallel_passes() const { return parallel_passes_; }
-  // The triangles a pass draws (fewer than the elements drawn where cluster_cell merged some).
+  // The triangles a pass may draw (fewer than the elements drawn where cluster_cell merged some),
+  // and those the last pass did draw (fewer where it left out closed solids' backs).
   std::size_t triangles_drawn() const { return static_cast<std::size_t>(index_count_) / 3; }
+  std::size_t last_pass_triangles() const { return last_pass_triangles_; }
 
  private:
   void clear();
   // Draws every element into the pixels (x, y, size, size) of the atlas.
   void draw(const glm::mat4& clip_from_mesh, int x, int y, int size, bool items = true);
   void read_back(int width, int height, bool with_items, bool with_depth);
+  // Sorts the depth passes' triangles (`indices`, three per triangle into `positions`; those of
+  // `cullable` may be left out) into the bins below.
+  void bin_by_direction(std::vector<std::uint32_t>& indices, std::span<const glm::dvec3> positions,
+                        std::span<const std::uint8_t> cullable);
+  // Draws the depth passes' triangles that may face a view along `forward`.
+  void draw_facing(glm::dvec3 forward);
 
   const ElementMesh& mesh_;
   LightBufferOptions options_;
@@ -128,6 +142,18 @@ class LightBuffers {
   std::vector<std::uint32_t> items_;  // read back: element id + 1, or 0
   std::vector<float> depths_;
   GLsizei index_count_ = 0;  // of the elements drawn
+  // Depth passes leaving out closed solids' backs: the triangles always drawn come first, then
+  // each bin of direction's, [first, first + count); a bin's normals lie within `spread`
+  // radians of its unit `axis`. Empty otherwise.
+  struct DirectionBin {
+    std::size_t first = 0, count = 0;
+    glm::dvec3 axis{0.0};
+    double spread = 0.0;
+  };
+  std::size_t always_drawn_ = 0;
+  std::vector<DirectionBin> bins_;
+  glm::dvec3 pass_forward_{0.0};  // the view's of the pass being drawn
+  std::size_t last_pass_triangles_ = 0;
   int atlas_width_ = 0, atlas_height_ = 0;
   std::uint64_t parallel_passes_ = 0;
 

@@ -119,6 +119,7 @@ SkyPasses::SkyPasses(const ElementMesh& mesh, const SkyOptions& options)
   LightBufferOptions buffer_options;
   buffer_options.parallel_resolution = options.resolution;
   buffer_options.between_draws = options.between_draws;
+  buffer_options.cull_closed_backs = options.cull_closed_backs;
   if (options.cluster_pixels > 0.0) {
     // The smallest pixel of the K views, so that a cube is at most cluster_pixels in each.
     Box bounds;
@@ -264,10 +265,25 @@ void SkyPasses::sample(const Maps& maps) {
         turn(corner[0], corner[1], glm::dvec2(corner[2])) > 0.0 ? 1u : 2u;
     int visible = 0;
     glm::dvec3 tinted(0.0);  // the visible points' transmittances, where a pane is in the way
-    for (const glm::dvec3& b : points) {
-      const glm::dvec3 q = b.x * corner[0] + b.y * corner[1] + b.z * corner[2];
-      const int x = std::clamp(static_cast<int>((q.x - low.x) * pixels_per_unit), 0, m - 1);
-      const int y = std::clamp(static_cast<int>((q.y - low.y) * pixels_per_unit), 0, m - 1);
+    // Points in one pixel compare the plane's depth at its centre with the same map values, so
+    // they come out alike: on a mesh as fine as the pixels (most of a dense model's elements)
+    // one test stands for all of them. Not so where a pane is in the way: its rays start at the
+    // points themselves.
+    std::array<glm::dvec3, 3> at;
+    std::array<int, 3> pixel_x{}, pixel_y{};
+    bool one_pixel = pane_depths.empty();
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const glm::dvec3& b = points[k];
+      at[k] = b.x * corner[0] + b.y * corner[1] + b.z * corner[2];
+      pixel_x[k] = std::clamp(static_cast<int>((at[k].x - low.x) * pixels_per_unit), 0, m - 1);
+      pixel_y[k] = std::clamp(static_cast<int>((at[k].y - low.y) * pixels_per_unit), 0, m - 1);
+      one_pixel = one_pixel && pixel_x[k] == pixel_x[0] && pixel_y[k] == pixel_y[0];
+    }
+    const std::size_t tested = one_pixel ? 1 : points.size();
+    for (std::size_t k = 0; k < tested; ++k) {
+      const glm::dvec3& b = points[k];
+      const glm::dvec3 q = at[k];
+      const int x = pixel_x[k], y = pixel_y[k];
       const glm::dvec2 centre = low + (glm::dvec2(x, y) + 0.5) / pixels_per_unit;
       const double own = q.z + glm::dot(slope, centre - glm::dvec2(q));
       const std::size_t pixel = static_cast<std::size_t>(y) * m + x;
@@ -298,6 +314,7 @@ void SkyPasses::sample(const Maps& maps) {
         ++visible;
       }
     }
+    if (one_pixel) visible *= static_cast<int>(points.size());
     // All points clear adds exactly cos, so that an unoccluded side's ratio is exactly 1.
     seen_[s] += visible == static_cast<int>(points.size())
                     ? glm::dvec3(cosine)

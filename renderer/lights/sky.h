@@ -60,6 +60,9 @@ struct SkyOptions {
   // pixels, far fewer triangles. 0: the elements as they are. The default from the measurements
   // in BENCHMARKS.md ("The sky's maps of dense meshes").
   double cluster_pixels = 1.0;
+  // The maps leave out the backs of closed solids turned away from the sky
+  // (LightBufferOptions::cull_closed_backs); off only to compare.
+  bool cull_closed_backs = true;
   // Points per element: 1 (its centroid) or 3 (a degree-2 rule's, for the element's mean).
   int samples = 3;
   std::uint64_t seed = 1;  // turns the directions' pattern (the same seed, the same sky)

@@ -102,6 +102,20 @@ TEST(VertexClustering, CollapsedAndRepeatedTrianglesAreDropped) {
   EXPECT_EQ(out.positions[out.indices[0]], dvec3(0.0005, 0.0, 0.0));  // 0 and 1 at their mean
   EXPECT_EQ(out.positions[out.indices[1]], dvec3(1.0, 0.0, 0.0));
   EXPECT_EQ(out.positions[out.indices[2]], dvec3(0.0, 1.0, 0.0));
+  // The one kept is triangle 1, and it stood for a face of the other winding too (triangle 2).
+  ASSERT_EQ(out.source.size(), 1u);
+  EXPECT_EQ(out.source[0], 1u);
+  EXPECT_EQ(out.one_winding[0], 0u);
+}
+
+TEST(VertexClustering, RepeatsOfOneWindingKeepIt) {
+  // Triangles 0 and 1 are the same corners the same way round (1 turned); 2 stands alone.
+  const std::vector<dvec3> positions = {
+      {0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {3.0, 0.0, 0.0}, {3.0, 1.0, 0.0}};
+  const std::vector<std::uint32_t> indices = {0, 1, 2, 1, 2, 0, 1, 3, 4};
+  const rad::ClusteredTriangles out = rad::cluster_vertices(positions, indices, 0.1);
+  ASSERT_EQ(out.source, (std::vector<std::uint32_t>{0, 2}));
+  EXPECT_EQ(out.one_winding, (std::vector<std::uint8_t>{1, 1}));
 }
 
 TEST(VertexClustering, AcrossACreaseVerticesStayOnTheirOwnSurfaces) {

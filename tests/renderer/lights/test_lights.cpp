@@ -480,6 +480,51 @@ rad::Scene bumpy_sheet() {
   return scene;
 }
 
+TEST(Sky, ClosedSolidsBacksLeftOutChangeNoSkyAndDrawFewerTriangles) {
+  // A floor with a closed box standing on it and one floating above it, a sphere-like solid of
+  // many small faces besides: the maps without the backs turned away from each direction show
+  // the same depths but at a few silhouette pixels, so every side sees the same sky.
+  rad::test::shared_gl_context();
+  rad::Scene scene = floor_scene(6.0);
+  const auto grey = rad::test::add_material(scene, "grey", dvec3(0.6));
+  rad::test::add_solid_box(scene, {-1.5, -1.0, 0.0}, {0.0, 0.5, 1.2}, grey);
+  rad::test::add_solid_box(scene, {0.5, 0.5, 0.6}, {1.7, 1.5, 1.4}, grey);
+  const rad::ElementMesh mesh = mesh_of(scene, 0.2);
+  ASSERT_FALSE(mesh.element_solid.empty());
+  for (const double cluster : {0.0, 1.0}) {
+    SCOPED_TRACE(cluster);
+    rad::gl::SkyOptions options;
+    options.directions = 48;
+    options.resolution = 256;
+    options.cluster_pixels = cluster;
+    rad::gl::SkyOptions drawn = options;
+    drawn.cull_closed_backs = false;
+    const std::vector<dvec3> culled = rad::gl::sky_fractions(mesh, options);
+    const std::vector<dvec3> all = rad::gl::sky_fractions(mesh, drawn);
+    double worst = 0.0, sum = 0.0;
+    for (std::size_t s = 0; s < culled.size(); ++s) {
+      const double off = std::abs(culled[s].x - all[s].x);
+      worst = std::max(worst, off);
+      sum += off;
+    }
+    EXPECT_LT(sum / culled.size(), 1e-4);
+    EXPECT_LT(worst, 0.03);  // one direction's point of 48, on an element at a silhouette
+  }
+  // The triangles a pass draws: the floor's, and from a direction along no axis half of the
+  // boxes' (three faces of each turned away; along an axis only one is, the others edge on).
+  rad::gl::LightBufferOptions buffer_options;
+  buffer_options.parallel_resolution = 256;
+  rad::gl::LightBuffers buffers(mesh, buffer_options);
+  std::size_t floor_triangles = 0;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) floor_triangles += !mesh.in_solid(e);
+  for (const dvec3 direction :
+       {dvec3(0.3, -0.5, -0.8), dvec3(-0.6, 0.2, -0.77), dvec3(0.5, 0.5, 0.7)}) {
+    buffers.render_parallel(glm::normalize(direction), false, true);
+    EXPECT_EQ(buffers.last_pass_triangles(),
+              floor_triangles + (buffers.triangles_drawn() - floor_triangles) / 2);
+  }
+}
+
 TEST(Sky, ADenseCurvedSurfaceSeesTheSkyAsRaysFindIt) {
   // Against shadow rays along the same 64 directions from the same points, on 800 of the
   // sheet's elements. Each element's plane, extended to the centre of the pixel a point falls
