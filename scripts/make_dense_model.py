@@ -20,8 +20,10 @@ def lumpy_sphere(rings, segments):
         theta = math.pi * j / rings
         for i in range(segments + 1):
             phi = 2.0 * math.pi * i / segments
+            # Every term that varies with phi vanishes at the poles (sin 5 theta, sin theta),
+            # so that each pole is one point and the surface is closed, as a sculpt is.
             bump = 1.0 + 0.08 * math.sin(5 * theta) * math.cos(7 * phi) + \
-                0.03 * math.sin(23 * theta + 3 * phi)
+                0.03 * math.sin(theta) * math.sin(23 * theta + 3 * phi)
             r = bump
             points.append([r * math.sin(theta) * math.cos(phi), 1.2 + r * math.cos(theta),
                            -r * math.sin(theta) * math.sin(phi)])
