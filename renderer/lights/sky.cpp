@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <future>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -177,17 +178,41 @@ void SkyPasses::make_buffers(const ElementMesh& mesh, LightBufferOptions buffer_
 SkyPasses::~SkyPasses() = default;
 
 void SkyPasses::render(int passes) {
-  for (; passes > 0 && !complete(); --passes) {
-    draw_next();
-    sample_drawn();
+  if (drawn_ > sampled_) sample_drawn();  // a pass draw_next() left
+  // On llvmpipe a pass's draws keep one core submitting triangles while its rasteriser waits
+  // for them; the previous pass's sampling (processor work alone) takes the rest meanwhile.
+  std::future<void> sampling;
+  const auto finish_sampling = [&] {
+    if (!sampling.valid()) return;
+    sampling.get();
+    ++sampled_;
+  };
+  try {
+    for (; passes > 0 && drawn_ < directions_.size(); --passes) {
+      if (!spare_maps_) spare_maps_ = std::make_unique<Maps>();
+      draw_into(*spare_maps_);
+      finish_sampling();
+      // The maps just drawn go to the sampler; those it had are drawn into next.
+      std::swap(spare_maps_, drawn_maps_);
+      sampling = std::async(std::launch::async, [this, &maps = *drawn_maps_] { sample(maps); });
+    }
+    finish_sampling();
+  } catch (...) {
+    if (sampling.valid()) sampling.wait();  // it uses the maps and the sums
+    throw;
   }
+  spare_maps_.reset();
+  if (complete()) drawn_maps_.reset();
 }
 
 void SkyPasses::draw_next() {
   if (drawn_ > sampled_) throw std::logic_error("SkyPasses: a pass drawn is not yet sampled");
   if (drawn_ == directions_.size()) return;
   if (!drawn_maps_) drawn_maps_ = std::make_unique<Maps>();
-  Maps& maps = *drawn_maps_;
+  draw_into(*drawn_maps_);
+}
+
+void SkyPasses::draw_into(Maps& maps) {
   maps.w = directions_[drawn_++];
   maps.view = buffers_->render_parallel(-maps.w, false, true);
   buffers_->swap_depths(maps.depths);

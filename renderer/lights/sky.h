@@ -115,7 +115,9 @@ class SkyPasses {
   int done() const { return static_cast<int>(sampled_); }
   bool complete() const { return sampled_ == directions_.size(); }
   // Renders and samples the next `passes` directions (fewer where fewer are left); the GL
-  // buffers go with the last.
+  // buffers go with the last. Each pass's sampling runs on another thread while the next pass
+  // is drawn, the passes sampled in order, one at a time: the same sums, to the bit, as
+  // draw_next() and sample_drawn() in turn.
   void render(int passes);
   // One pass of render() in its two halves, for a caller that holds a lock around GL work
   // alone (the viewer's worker): draw_next() renders the next direction's maps and reads them
@@ -134,6 +136,8 @@ class SkyPasses {
   struct Maps;
   // The constructor's buffers, and with glass the panes' ray structures.
   void make_buffers(const ElementMesh& mesh, LightBufferOptions buffer_options, bool glass);
+  // Renders the next direction's maps into `maps` and reads them back (draw_next()'s GL).
+  void draw_into(Maps& maps);
   // Adds every side's samples of the maps to seen_ and weight_.
   void sample(const Maps& maps);
   // What of each channel reaches `point` of element e from the sky along -w, through the panes.
@@ -144,6 +148,7 @@ class SkyPasses {
   std::vector<glm::dvec3> directions_;
   std::size_t drawn_ = 0, sampled_ = 0;
   std::unique_ptr<Maps> drawn_maps_;       // those drawn and not yet sampled
+  std::unique_ptr<Maps> spare_maps_;       // render()'s second set, drawn while one is sampled
   std::unique_ptr<LightBuffers> buffers_;  // the opaque elements (all of them without glass)
   glm::dvec3 origin_{0.0};                 // the maps' (buffers_->origin())
   std::size_t triangles_per_pass_ = 0;
