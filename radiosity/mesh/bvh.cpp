@@ -169,6 +169,18 @@ Bvh::Bvh(const ElementMesh& mesh, std::uint32_t leaf_size) {
     tasks.push_back({children + 1, task.depth + 1});
   }
 
+  // Every node's range in leaf order: a leaf's, or the span of its children's.
+  spans_.resize(nodes_.size());
+  for (std::size_t k = nodes_.size(); k-- > 0;) {
+    const Node& node = nodes_[k];
+    if (node.count > 0) {
+      spans_[k] = {node.first, node.count};
+    } else {
+      const auto& left = spans_[node.first];
+      const auto& right = spans_[node.first + 1];
+      spans_[k] = {left[0], right[0] + right[1] - left[0]};
+    }
+  }
   triangles_.reserve(count);
   elements_ = order;
   for (std::uint32_t element : order) {

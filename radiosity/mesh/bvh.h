@@ -78,13 +78,18 @@ class Bvh {
   bool any_element_in_box(glm::dvec3 low, glm::dvec3 high, Accept&& accept) const;
 
   // Hierarchical culling, for sets that a box test can prune (a hemicube's frusta): each node's
-  // box is classified as classify(low, high, state) -> the state its subtree keeps, starting from
-  // `state` at the root; a state of 0 drops the subtree. visit(elements, state) is then called
-  // with the elements of each leaf reached (a span of ids) and that leaf's state.
+  // box is classified as classify(node, low, high, state) -> the state its subtree keeps,
+  // starting from `state` at the root; a state of 0 drops the subtree. visit(elements, state) is
+  // then called with the elements of each leaf reached (a span of ids) and that leaf's state.
   template <typename Classify, typename Visit>
   void cull(std::uint32_t state, Classify&& classify, Visit&& visit) const;
 
   std::size_t node_count() const { return nodes_.size(); }
+  // The elements of node `node`'s subtree (node 0 is the root), which lie together in leaf
+  // order: for what a caller keeps per node (the hemicube's cones of closed solids' normals).
+  std::span<const std::uint32_t> subtree_elements(std::uint32_t node) const {
+    return {elements_.data() + spans_[node][0], spans_[node][1]};
+  }
   int depth() const { return depth_; }
 
  private:
@@ -122,8 +127,9 @@ class Bvh {
   bool intersect_triangle(std::uint32_t triangle, const Ray& ray, Hit& hit) const;
 
   std::vector<Node> nodes_;
-  std::vector<Triangle> triangles_;      // in leaf order
-  std::vector<std::uint32_t> elements_;  // element id of each triangle in leaf order
+  std::vector<Triangle> triangles_;                  // in leaf order
+  std::vector<std::uint32_t> elements_;              // element id of each triangle in leaf order
+  std::vector<std::array<std::uint32_t, 2>> spans_;  // per node: its subtree's first, count
   int depth_ = 0;
 };
 
@@ -172,7 +178,7 @@ void Bvh::cull(std::uint32_t state, Classify&& classify, Visit&& visit) const {
   while (pending > 0) {
     const Pending next = stack[--pending];
     const Node& node = nodes_[next.node];
-    const std::uint32_t kept = classify(node.low, node.high, next.state);
+    const std::uint32_t kept = classify(next.node, node.low, node.high, next.state);
     if (kept == 0) continue;
     if (node.count == 0) {
       stack[pending++] = {node.first + 1, kept};

@@ -144,6 +144,7 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options,
     // size): an element seen nearly edge on is drawn.
     const double diagonal = mesh.vertex_count() ? glm::length(high - low) : 0.0;
     back_margin_ = static_cast<float>(kBackMargin * diagonal);
+    if (hierarchy_) make_normal_cones();
   }
   precision_.below = {options.half_resolution_below, options.quarter_resolution_below};
   for (std::size_t k = 0; k < precision_.levels.size(); ++k) {

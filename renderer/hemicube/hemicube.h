@@ -238,6 +238,18 @@ class Hemicube final : public FormFactorSource {
   // never is. Empty without solids.
   std::vector<glm::vec4> back_planes_;
   float back_margin_ = 0.0f;
+  // Per node of hierarchy_ whose elements are all closed solids', a cone about `axis` of
+  // half-angle `spread` holding their normals, so that a subtree wholly turned away from the eye
+  // is dropped at once (turned_away()); `spread` > pi / 2 where none is. Empty without solids.
+  struct NormalCone {
+    glm::dvec3 axis{0.0};
+    double spread = 4.0;
+  };
+  std::vector<NormalCone> normal_cones_;
+  void make_normal_cones();
+  // Whether every element under hierarchy_'s `node`, in the box [low, high], turns its back to
+  // `eye` (in mesh coordinates) by more than hidden_back()'s margin.
+  bool turned_away(std::uint32_t node, glm::dvec3 low, glm::dvec3 high, glm::dvec3 eye) const;
   // Per slot of the batch: the elements drawn into each face, the faces one after another, and
   // where each face's run ends.
   std::vector<std::vector<std::uint32_t>> drawn_elements_;

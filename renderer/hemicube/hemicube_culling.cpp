@@ -3,6 +3,7 @@
 // their rows agree bit for bit. On llvmpipe a hemicube costs what its triangles cost.
 #include <algorithm>
 #include <bit>
+#include <numbers>
 
 #include <time.h>
 
@@ -77,6 +78,47 @@ void Hemicube::cull(const glm::dmat3& frame, glm::dvec3 eye, int slot) {
   cull_seconds_ += thread_seconds() - start;
 }
 
+void Hemicube::make_normal_cones() {
+  normal_cones_.assign(hierarchy_->node_count(), NormalCone{});
+  for (std::uint32_t node = 0; node < normal_cones_.size(); ++node) {
+    const std::span<const std::uint32_t> elements = hierarchy_->subtree_elements(node);
+    glm::dvec3 sum(0.0);
+    bool all_solid = true;
+    for (const std::uint32_t e : elements) {
+      all_solid = all_solid && mesh_.in_solid(e);
+      sum += mesh_.normal[e];
+    }
+    const double length = glm::length(sum);
+    if (!all_solid || !(length > 0.0)) continue;
+    NormalCone& cone = normal_cones_[node];
+    cone.axis = sum / length;
+    double least = 1.0;
+    for (const std::uint32_t e : elements)
+      least = std::min(least, glm::dot(cone.axis, mesh_.normal[e]));
+    cone.spread = std::acos(std::clamp(least, -1.0, 1.0));
+  }
+}
+
+bool Hemicube::turned_away(std::uint32_t node, glm::dvec3 low, glm::dvec3 high,
+                           glm::dvec3 eye) const {
+  // Each element's normal lies within `spread` of the axis and each of its points within the
+  // box's sphere, seen from the eye within `alpha` of the direction to its centre: the eye is
+  // behind every element's plane when the direction from the centre to the eye lies within
+  // pi / 2 - spread - alpha of -axis. By an angle to spare, so that each element is behind its
+  // plane by more than the per-element test's margin.
+  constexpr double kSpareAngle = 0.01;
+  const NormalCone& cone = normal_cones_[node];
+  if (!(cone.spread < 0.5 * std::numbers::pi)) return false;
+  const glm::dvec3 centre = 0.5 * (low + high);
+  const double radius = 0.5 * glm::length(high - low);
+  const glm::dvec3 to_eye = eye - centre;
+  const double distance = glm::length(to_eye);
+  if (!((distance - radius) * kSpareAngle > 4.0 * back_margin_)) return false;  // too near
+  const double theta = std::acos(std::clamp(-glm::dot(cone.axis, to_eye) / distance, -1.0, 1.0));
+  const double alpha = std::asin(radius / distance);
+  return theta + alpha + cone.spread + kSpareAngle < 0.5 * std::numbers::pi;
+}
+
 void Hemicube::cull_every_element(const glm::dmat3& frame, glm::dvec3 eye, int slot) {
   const glm::vec3 t(frame[0]), b(frame[1]), n(frame[2]), e(eye);
   for (std::size_t v = 0; v < vertex_positions_.size(); ++v) {
@@ -125,7 +167,10 @@ void Hemicube::cull_hierarchy(const glm::dmat3& frame, glm::dvec3 eye, int slot)
     }
     return certain;
   };
-  auto classify = [&](const glm::dvec3& low, const glm::dvec3& high, std::uint32_t state) {
+  const bool cones = culling_backs_ && !normal_cones_.empty();
+  auto classify = [&](std::uint32_t node, const glm::dvec3& low, const glm::dvec3& high,
+                      std::uint32_t state) {
+    if (cones && turned_away(node, low, high, eye_in_mesh)) return 0u;
     std::uint32_t faces = state >> kFaceShift;
     const std::uint32_t undecided = faces & ~certain_faces(state);
     if (undecided == 0) return state;

@@ -119,24 +119,37 @@ TEST(Bvh, FindsElementsOverlappingABox) {
   EXPECT_TRUE(corners_match);
 }
 
-// The nearest hit by plain plane intersection and inside-edge tests, for every triangle.
+// Where origin + t direction, t_min < t < t_max, crosses element e, by plain plane intersection
+// and inside-edge tests; nothing where it does not.
+std::optional<double> crossing(const ElementMesh& mesh, std::uint32_t e, dvec3 origin,
+                               dvec3 direction, double t_min, double t_max) {
+  const dvec3 a = mesh.corner(e, 0), b = mesh.corner(e, 1), c = mesh.corner(e, 2);
+  const dvec3 normal = glm::cross(b - a, c - a);
+  const double along = glm::dot(normal, direction);
+  if (along == 0.0) return std::nullopt;
+  const double t = glm::dot(normal, a - origin) / along;
+  if (!(t > t_min && t < t_max)) return std::nullopt;
+  const dvec3 p = origin + t * direction;
+  if (glm::dot(glm::cross(b - a, p - a), normal) < 0.0 ||
+      glm::dot(glm::cross(c - b, p - b), normal) < 0.0 ||
+      glm::dot(glm::cross(a - c, p - c), normal) < 0.0) {
+    return std::nullopt;
+  }
+  return t;
+}
+
+bool crosses(const ElementMesh& mesh, std::uint32_t e, dvec3 origin, dvec3 direction, double t_min,
+             double t_max) {
+  return crossing(mesh, e, origin, direction, t_min, t_max).has_value();
+}
+
+// The nearest hit, for every triangle.
 std::optional<Hit> brute_force_intersect(const ElementMesh& mesh, dvec3 origin, dvec3 direction,
                                          double t_min, double t_max) {
   std::optional<Hit> nearest;
   for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
-    const dvec3 a = mesh.corner(e, 0), b = mesh.corner(e, 1), c = mesh.corner(e, 2);
-    const dvec3 normal = glm::cross(b - a, c - a);
-    const double along = glm::dot(normal, direction);
-    if (along == 0.0) continue;
-    const double t = glm::dot(normal, a - origin) / along;
-    if (!(t > t_min && t < t_max) || (nearest && t >= nearest->t)) continue;
-    const dvec3 p = origin + t * direction;
-    if (glm::dot(glm::cross(b - a, p - a), normal) < 0.0 ||
-        glm::dot(glm::cross(c - b, p - b), normal) < 0.0 ||
-        glm::dot(glm::cross(a - c, p - c), normal) < 0.0) {
-      continue;
-    }
-    nearest = Hit{e, t, {}};
+    const std::optional<double> t = crossing(mesh, e, origin, direction, t_min, t_max);
+    if (t && (!nearest || *t < nearest->t)) nearest = Hit{e, *t, {}};
   }
   return nearest;
 }
@@ -174,6 +187,49 @@ TEST(Bvh, AgreesWithBruteForceOnRandomTriangles) {
   }
   EXPECT_GT(hits, 1000);  // both outcomes are well represented
   EXPECT_LT(hits, 2900);
+}
+
+TEST(Bvh, ASubtreesElementsAreItsLeavesAndTheCrossingsAreTheHits) {
+  std::mt19937 random(7);
+  const ElementMesh mesh = random_triangles(2000, random);
+  const Bvh bvh(mesh, 8);
+  // The root's subtree is every element once, and a leaf's subtree is its own elements.
+  const auto root = bvh.subtree_elements(0);
+  std::vector<std::uint32_t> all(root.begin(), root.end());
+  std::sort(all.begin(), all.end());
+  ASSERT_EQ(all.size(), mesh.element_count());
+  for (std::uint32_t e = 0; e < all.size(); ++e) ASSERT_EQ(all[e], e);
+  std::uint32_t classified = 0;  // the node classified last, which a leaf visited is
+  std::size_t leaves = 0;
+  bvh.cull(
+      1u,
+      [&](std::uint32_t node, const dvec3&, const dvec3&, std::uint32_t state) {
+        classified = node;
+        return state;
+      },
+      [&](std::span<const std::uint32_t> leaf, std::uint32_t) {
+        ++leaves;
+        const auto last = bvh.subtree_elements(classified);
+        EXPECT_EQ(leaf.data(), last.data());
+        EXPECT_EQ(leaf.size(), last.size());
+      });
+  EXPECT_GT(leaves, 100u);
+  // crossings() lists every element crossing the open segment, as a plain test of each finds.
+  std::uniform_real_distribution<double> unit(-0.2, 1.2);
+  std::size_t crossings = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const dvec3 origin(unit(random), unit(random), unit(random));
+    const dvec3 target(unit(random), unit(random), unit(random));
+    std::vector<std::uint32_t> crossed, expected;
+    bvh.crossings(origin, target, crossed);
+    std::sort(crossed.begin(), crossed.end());
+    for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+      if (crosses(mesh, e, origin, target - origin, 1e-7, 1.0 - 1e-7)) expected.push_back(e);
+    }
+    EXPECT_EQ(crossed, expected) << trial;
+    crossings += expected.size();
+  }
+  EXPECT_GT(crossings, 300u);
 }
 
 TEST(Bvh, StaysShallowAtAHundredThousandElements) {
