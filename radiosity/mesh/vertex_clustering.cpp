@@ -17,18 +17,18 @@ constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();
 
 }  // namespace
 
-int direction_bin(glm::dvec3 d) {
+int direction_bin(glm::dvec3 d, int bands) {
   const glm::dvec3 a = glm::abs(d);
   int axis = 0;
   if (a.y > a[axis]) axis = 1;
   if (a.z > a[axis]) axis = 2;
   if (!(a[axis] > 0.0)) return 0;
   const int face = 2 * axis + (d[axis] < 0.0 ? 1 : 0);
-  // The other two coordinates over the major one, in [-1, 1], in four bands each.
+  // The other two coordinates over the major one, in [-1, 1], in `bands` bands each.
   const auto band = [&](double c) {
-    return std::clamp(static_cast<int>((c / a[axis] + 1.0) * 2.0), 0, 3);
+    return std::clamp(static_cast<int>((c / a[axis] + 1.0) * 0.5 * bands), 0, bands - 1);
   };
-  return 16 * face + 4 * band(d[(axis + 1) % 3]) + band(d[(axis + 2) % 3]);
+  return bands * bands * face + bands * band(d[(axis + 1) % 3]) + band(d[(axis + 2) % 3]);
 }
 
 ClusteredTriangles cluster_vertices(std::span<const glm::dvec3> positions,

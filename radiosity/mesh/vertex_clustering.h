@@ -44,7 +44,8 @@ ClusteredTriangles cluster_vertices(std::span<const glm::dvec3> positions,
                                     std::span<const std::uint32_t> indices, double cell,
                                     std::span<const glm::dvec3> normals = {});
 
-// The bin (0..95) of a direction: the cube's face it points through, and a 4 x 4 grid on it.
-int direction_bin(glm::dvec3 direction);
+// The bin (0 .. 6 bands^2 - 1) of a direction: the cube's face it points through, and a
+// bands x bands grid on it (4 x 4 for clustering, 96 bins about 21 degrees across).
+int direction_bin(glm::dvec3 direction, int bands = 4);
 
 }  // namespace rad

@@ -196,7 +196,9 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
 void LightBuffers::bin_by_direction(std::vector<std::uint32_t>& indices,
                                     std::span<const glm::dvec3> positions,
                                     std::span<const std::uint8_t> cullable) {
-  constexpr int kBins = 96;  // direction_bin's
+  // direction_bin's at 8 bands: 384 bins about 10 degrees across, so that few near edge on stay.
+  constexpr int kBands = 8;
+  constexpr int kBins = 6 * kBands * kBands;
   const std::size_t triangles = indices.size() / 3;
   std::vector<glm::dvec3> normal(triangles, glm::dvec3(0.0));
   std::vector<int> bin(triangles, -1);  // -1: always drawn
@@ -208,7 +210,7 @@ void LightBuffers::bin_by_direction(std::vector<std::uint32_t>& indices,
     const double length = glm::length(n);
     if (!(length > 0.0) || !std::isfinite(length)) continue;
     normal[t] = n / length;
-    bin[t] = direction_bin(normal[t]);
+    bin[t] = direction_bin(normal[t], kBands);
   }
   // The triangles always drawn first, then bin by bin, each in its input order.
   std::vector<std::size_t> start(kBins + 2, 0);

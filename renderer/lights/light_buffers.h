@@ -53,9 +53,9 @@ struct LightBufferOptions {
   const ClusteredTriangles* merged = nullptr;
   // Passes of depths alone leave out the triangles of closed solids (ElementMesh::element_solid)
   // that face away from the view, which their fronts hide (radiosity/mesh/closed_solids.h): the
-  // eye of a parallel view lies outside every solid. The triangles are kept in bins of direction
-  // (radiosity/mesh/vertex_clustering.h's direction_bin) and a pass skips the bins wholly turned
-  // away. Off only to compare.
+  // eye of a parallel view lies outside every solid. The triangles are kept in 384 bins of
+  // direction (radiosity/mesh/vertex_clustering.h's direction_bin) and a pass skips the bins
+  // wholly turned away. Off only to compare.
   bool cull_closed_backs = true;
   // Called between the draws of a pass, which then draws its triangles kTrianglesPerDraw at a
   // time, and while the read-back waits for the rasteriser (HemicubeOptions::between_draws has
