@@ -138,7 +138,7 @@ void assign_closed_solids(ElementMesh& mesh) {
   mesh.element_solid = find_closed_solids(mesh);
 }
 
-bool inside_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point) {
+bool inside_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point, double reach) {
   if (mesh.element_solid.empty()) return false;
   // Directions turned away from the axes and from one another, so that a ray rarely runs along
   // an edge of an axis-aligned or regular mesh.
@@ -147,7 +147,6 @@ bool inside_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 poi
       {-0.7071, 0.3012, -0.6398},
       {0.2113, -0.9129, 0.3492},
   }};
-  const double reach = ray_reach(mesh);
   std::vector<std::uint32_t> crossed, solids;
   for (const glm::dvec3& d : kDirections) {
     crossed.clear();

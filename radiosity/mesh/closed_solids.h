@@ -14,7 +14,10 @@
 // hard edges still closes. Glass (ElementMesh::transmissive), whose backs show through it, and
 // elements of no area bound no solid.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -33,7 +36,38 @@ void assign_closed_solids(ElementMesh& mesh);
 
 // Whether `point` lies inside one of the mesh's closed solids (ElementMesh::element_solid), by
 // the parity of the crossings of each solid's elements along three rays from it: inside where
-// any ray finds an odd count for some solid. `bvh` is over `mesh`.
-bool inside_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point);
+// any ray finds an odd count for some solid. `bvh` is over `mesh`, and `reach` is
+// ray_reach(mesh), which a caller asking for many points keeps.
+bool inside_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point, double reach);
+
+// A cone of directions about the unit `axis`, `spread` radians wide each way, holding the
+// normals of a set of solids' triangles: whether all of them turn away from a view is one test
+// (the hemicube's nodes, the sky's bins of direction). A spread past pi / 2 holds no turn.
+struct NormalCone {
+  glm::dvec3 axis{0.0, 0.0, 1.0};
+  double spread = 4.0;
+  // Whether every direction in the cone, widened by `widen` radians, lies less than pi / 2
+  // from the unit `direction`.
+  bool within_quarter_turn_of(glm::dvec3 direction, double widen) const {
+    const double angle = std::acos(std::clamp(glm::dot(axis, direction), -1.0, 1.0));
+    return angle + spread + widen < 0.5 * std::numbers::pi;
+  }
+};
+
+// The cone about the mean of the unit normals normal(0) .. normal(count - 1), just wide enough
+// for all of them; no cone (spread past pi / 2) where they cancel out.
+template <typename Normal>
+NormalCone normal_cone(std::size_t count, Normal&& normal) {
+  glm::dvec3 sum(0.0);
+  for (std::size_t k = 0; k < count; ++k) sum += normal(k);
+  const double length = glm::length(sum);
+  NormalCone cone;
+  if (!(length > 0.0)) return cone;
+  cone.axis = sum / length;
+  double least = 1.0;
+  for (std::size_t k = 0; k < count; ++k) least = std::min(least, glm::dot(cone.axis, normal(k)));
+  cone.spread = std::acos(std::clamp(least, -1.0, 1.0));
+  return cone;
+}
 
 }  // namespace rad

@@ -124,15 +124,16 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options,
     vertex_positions_[v] = glm::vec3(mesh.vertex_position[v] - origin_);
   }
   vertex_outside_.resize(mesh.vertex_count());
+  const double diagonal = mesh.vertex_count() ? glm::length(high - low) : 0.0;
   if (options.hierarchical_culling) {
     hierarchy_ = hierarchy ? std::move(hierarchy) : culling_hierarchy(mesh);
     vertex_stamp_.assign(mesh.vertex_count(), 0);
     for (auto& bits : face_bits_) bits.assign((count + 63) / 64, 0);
-    const double diagonal = mesh.vertex_count() ? glm::length(high - low) : 0.0;
     box_margin_ = 1e-5 * diagonal;
   }
   if (options.cull_closed_backs && !mesh.element_solid.empty()) {
     eye_in_solid_.assign(mesh.shooter_count(), -1);
+    solid_ray_reach_ = ray_reach(mesh);
     if (!hierarchy_) solid_rays_ = culling_hierarchy(mesh);
     back_planes_.assign(count, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
     for (std::uint32_t e = 0; e < count; ++e) {
@@ -142,7 +143,6 @@ Hemicube::Hemicube(const ElementMesh& mesh, const HemicubeOptions& options,
     }
     // Far above the float rounding of the planes and of the eye (a few 2^-24 of the scene's
     // size): an element seen nearly edge on is drawn.
-    const double diagonal = mesh.vertex_count() ? glm::length(high - low) : 0.0;
     back_margin_ = static_cast<float>(kBackMargin * diagonal);
     if (hierarchy_) make_normal_cones();
   }
@@ -289,7 +289,7 @@ void Hemicube::prepare(std::uint32_t shooter, int slot) {
     std::int8_t& inside = eye_in_solid_[shooter];
     if (inside < 0) {
       const Bvh& rays = hierarchy_ ? *hierarchy_ : *solid_rays_;
-      inside = inside_closed_solid(rays, mesh_, view.eye + origin_) ? 1 : 0;
+      inside = inside_closed_solid(rays, mesh_, view.eye + origin_, solid_ray_reach_) ? 1 : 0;
     }
     culling_backs_ = inside == 0;
   }

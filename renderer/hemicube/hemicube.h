@@ -23,6 +23,7 @@
 #include "radiosity/form_factors/form_factors.h"
 #include "radiosity/form_factors/hemicube_layout.h"
 #include "radiosity/mesh/bvh.h"
+#include "radiosity/mesh/closed_solids.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "renderer/gl/gl.h"
 #include "renderer/gl/gl_turns.h"
@@ -229,22 +230,19 @@ class Hemicube final : public FormFactorSource {
   HemicubePhaseSeconds phases_;
   // Closed solids' backs: whether the shot being culled leaves them out, and per shooter whether
   // its eye lies inside a solid (-1 until asked), found by rays through hierarchy_ or, with
-  // hierarchical culling off, solid_rays_.
+  // hierarchical culling off, solid_rays_, as long as solid_ray_reach_.
   bool culling_backs_ = false;
   std::vector<std::int8_t> eye_in_solid_;
   std::unique_ptr<Bvh> solid_rays_;
+  double solid_ray_reach_ = 0.0;
   // Per element, its plane relative to origin_ (n, -n . corner): an eye e with
   // dot(n, e) + w < -back_margin_ is behind it. (0, 0, 0, 1) for an element of no solid, which
   // never is. Empty without solids.
   std::vector<glm::vec4> back_planes_;
   float back_margin_ = 0.0f;
-  // Per node of hierarchy_ whose elements are all closed solids', a cone about `axis` of
-  // half-angle `spread` holding their normals, so that a subtree wholly turned away from the eye
-  // is dropped at once (turned_away()); `spread` > pi / 2 where none is. Empty without solids.
-  struct NormalCone {
-    glm::dvec3 axis{0.0};
-    double spread = 4.0;
-  };
+  // Per node of hierarchy_ whose elements are all closed solids', the cone of their normals, so
+  // that a subtree wholly turned away from the eye is dropped at once (turned_away()); no cone
+  // (NormalCone's default) elsewhere. Empty without solids.
   std::vector<NormalCone> normal_cones_;
   void make_normal_cones();
   // Whether every element under hierarchy_'s `node`, in the box [low, high], turns its back to

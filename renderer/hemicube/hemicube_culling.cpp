@@ -82,20 +82,12 @@ void Hemicube::make_normal_cones() {
   normal_cones_.assign(hierarchy_->node_count(), NormalCone{});
   for (std::uint32_t node = 0; node < normal_cones_.size(); ++node) {
     const std::span<const std::uint32_t> elements = hierarchy_->subtree_elements(node);
-    glm::dvec3 sum(0.0);
-    bool all_solid = true;
-    for (const std::uint32_t e : elements) {
-      all_solid = all_solid && mesh_.in_solid(e);
-      sum += mesh_.normal[e];
+    if (!std::all_of(elements.begin(), elements.end(),
+                     [&](std::uint32_t e) { return mesh_.in_solid(e); })) {
+      continue;
     }
-    const double length = glm::length(sum);
-    if (!all_solid || !(length > 0.0)) continue;
-    NormalCone& cone = normal_cones_[node];
-    cone.axis = sum / length;
-    double least = 1.0;
-    for (const std::uint32_t e : elements)
-      least = std::min(least, glm::dot(cone.axis, mesh_.normal[e]));
-    cone.spread = std::acos(std::clamp(least, -1.0, 1.0));
+    normal_cones_[node] =
+        normal_cone(elements.size(), [&](std::size_t k) { return mesh_.normal[elements[k]]; });
   }
 }
 
@@ -114,9 +106,8 @@ bool Hemicube::turned_away(std::uint32_t node, glm::dvec3 low, glm::dvec3 high,
   const glm::dvec3 to_eye = eye - centre;
   const double distance = glm::length(to_eye);
   if (!((distance - radius) * kSpareAngle > 4.0 * back_margin_)) return false;  // too near
-  const double theta = std::acos(std::clamp(-glm::dot(cone.axis, to_eye) / distance, -1.0, 1.0));
   const double alpha = std::asin(radius / distance);
-  return theta + alpha + cone.spread + kSpareAngle < 0.5 * std::numbers::pi;
+  return cone.within_quarter_turn_of(-to_eye / distance, alpha + kSpareAngle);
 }
 
 void Hemicube::cull_every_element(const glm::dmat3& frame, glm::dvec3 eye, int slot) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -76,13 +75,14 @@ std::vector<std::uint32_t> drawn_elements(const ElementMesh& mesh, DrawnElements
 // on, turned away: a triangle seen nearly edge on is drawn.
 constexpr double kEdgeOnMargin = 0.02;
 
-// The corners of the elements drawn, three per element, into the mesh's welded vertices.
-std::vector<std::uint32_t> drawn_corners(const ElementMesh& mesh, DrawnElements drawn) {
+// The corners of `elements`, three per element, into the mesh's welded vertices.
+std::vector<std::uint32_t> corners_of(const ElementMesh& mesh,
+                                      std::span<const std::uint32_t> elements) {
   std::vector<std::uint32_t> indices;
-  indices.reserve(3 * mesh.element_count());
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+  indices.reserve(3 * elements.size());
+  for (const std::uint32_t e : elements) {
     const auto& corners = mesh.element_vertices[e];
-    if (is_drawn(mesh, drawn, e)) indices.insert(indices.end(), corners.begin(), corners.end());
+    indices.insert(indices.end(), corners.begin(), corners.end());
   }
   return indices;
 }
@@ -91,18 +91,17 @@ std::vector<std::uint32_t> drawn_corners(const ElementMesh& mesh, DrawnElements 
 
 ClusteredTriangles merged_depth_triangles(const ElementMesh& mesh,
                                           const LightBufferOptions& options) {
+  const std::vector<std::uint32_t> drawn = drawn_elements(mesh, options.drawn);
   // Each vertex faces as the drawn elements around it do, by area.
   std::vector<glm::dvec3> normals(mesh.vertex_count(), glm::dvec3(0.0));
-  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
-    if (!is_drawn(mesh, options.drawn, e)) continue;
+  for (const std::uint32_t e : drawn) {
     for (const std::uint32_t v : mesh.element_vertices[e]) {
       normals[v] += mesh.area[e] * mesh.normal[e];
     }
   }
-  ClusteredTriangles merged = cluster_vertices(
-      mesh.vertex_position, drawn_corners(mesh, options.drawn), options.cluster_cell, normals);
+  ClusteredTriangles merged = cluster_vertices(mesh.vertex_position, corners_of(mesh, drawn),
+                                               options.cluster_cell, normals);
   // Their sources as elements, not as indices into the drawn ones.
-  const std::vector<std::uint32_t> drawn = drawn_elements(mesh, options.drawn);
   for (std::uint32_t& source : merged.source) source = drawn[source];
   return merged;
 }
@@ -165,11 +164,10 @@ LightBuffers::LightBuffers(const ElementMesh& mesh, const LightBufferOptions& op
       bin_by_direction(indices, merged.positions, cullable);
     }
   } else {
-    indices = drawn_corners(mesh, options.drawn);
+    const std::vector<std::uint32_t> drawn = drawn_elements(mesh, options.drawn);
+    indices = corners_of(mesh, drawn);
     if (cull_backs) {
-      for (const std::uint32_t e : drawn_elements(mesh, options.drawn)) {
-        cullable.push_back(mesh.in_solid(e));
-      }
+      for (const std::uint32_t e : drawn) cullable.push_back(mesh.in_solid(e));
       bin_by_direction(indices, mesh.vertex_position, cullable);
     }
   }
@@ -216,28 +214,22 @@ void LightBuffers::bin_by_direction(std::vector<std::uint32_t>& indices,
   std::vector<std::size_t> start(kBins + 2, 0);
   for (std::size_t t = 0; t < triangles; ++t) ++start[bin[t] + 2];
   for (int k = 1; k < kBins + 2; ++k) start[k] += start[k - 1];
-  std::vector<std::uint32_t> sorted(indices.size());
+  std::vector<std::uint32_t> order(triangles);
   std::vector<std::size_t> next(start.begin(), start.end() - 1);
-  bins_.assign(kBins, DirectionBin{});
-  for (std::size_t t = 0; t < triangles; ++t) {
-    const std::size_t at = next[bin[t] + 1]++;
-    std::copy_n(indices.begin() + 3 * t, 3, sorted.begin() + 3 * at);
-    if (bin[t] >= 0) bins_[bin[t]].axis += normal[t];
+  for (std::uint32_t t = 0; t < triangles; ++t) order[next[bin[t] + 1]++] = t;
+  std::vector<std::uint32_t> sorted(indices.size());
+  for (std::size_t at = 0; at < triangles; ++at) {
+    std::copy_n(indices.begin() + 3 * order[at], 3, sorted.begin() + 3 * at);
   }
+  indices.swap(sorted);
   always_drawn_ = start[1];
+  bins_.assign(kBins, DirectionBin{});
   for (int k = 0; k < kBins; ++k) {
     DirectionBin& b = bins_[k];
     b.first = start[k + 1];
     b.count = start[k + 2] - start[k + 1];
-    if (b.count == 0) continue;
-    b.axis = glm::length(b.axis) > 0.0 ? glm::normalize(b.axis) : glm::dvec3(0.0, 0.0, 1.0);
+    b.cone = normal_cone(b.count, [&](std::size_t i) { return normal[order[b.first + i]]; });
   }
-  for (std::size_t t = 0; t < triangles; ++t) {
-    if (bin[t] < 0) continue;
-    DirectionBin& b = bins_[bin[t]];
-    b.spread = std::max(b.spread, std::acos(std::clamp(glm::dot(b.axis, normal[t]), -1.0, 1.0)));
-  }
-  indices.swap(sorted);
 }
 
 void LightBuffers::draw_facing(glm::dvec3 forward) {
@@ -255,9 +247,7 @@ void LightBuffers::draw_facing(glm::dvec3 forward) {
   };
   for (const DirectionBin& bin : bins_) {
     if (bin.count == 0) continue;
-    const double angle = std::acos(std::clamp(glm::dot(bin.axis, forward), -1.0, 1.0));
-    const bool turned_away = angle + bin.spread + kEdgeOnMargin < 0.5 * std::numbers::pi;
-    if (turned_away) continue;
+    if (bin.cone.within_quarter_turn_of(forward, kEdgeOnMargin)) continue;  // turned away
     if (bin.first != end) {  // not adjacent to the run so far
       flush();
       first = bin.first;

@@ -18,6 +18,7 @@
 #include <glm/glm.hpp>
 
 #include "radiosity/form_factors/form_factors.h"
+#include "radiosity/mesh/closed_solids.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "radiosity/mesh/vertex_clustering.h"
 #include "radiosity/solve/light_rays.h"
@@ -143,12 +144,10 @@ class LightBuffers {
   std::vector<float> depths_;
   GLsizei index_count_ = 0;  // of the elements drawn
   // Depth passes leaving out closed solids' backs: the triangles always drawn come first, then
-  // each bin of direction's, [first, first + count); a bin's normals lie within `spread`
-  // radians of its unit `axis`. Empty otherwise.
+  // each bin of direction's, [first, first + count), its normals in `cone`. Empty otherwise.
   struct DirectionBin {
     std::size_t first = 0, count = 0;
-    glm::dvec3 axis{0.0};
-    double spread = 0.0;
+    NormalCone cone;
   };
   std::size_t always_drawn_ = 0;
   std::vector<DirectionBin> bins_;

@@ -99,11 +99,13 @@ TEST(ClosedSolids, TwoBoxesAreTwoSolidsAndAPointKnowsWhichItIsIn) {
   std::set<std::uint32_t> solids(mesh.element_solid.begin(), mesh.element_solid.end());
   EXPECT_EQ(solids, (std::set<std::uint32_t>{0, 1}));
   const rad::Bvh bvh(mesh);
-  EXPECT_TRUE(rad::inside_closed_solid(bvh, mesh, {0.5, 0.5, 0.5}));
-  EXPECT_TRUE(rad::inside_closed_solid(bvh, mesh, {2.3, 0.7, 0.2}));
-  EXPECT_FALSE(rad::inside_closed_solid(bvh, mesh, {1.5, 0.5, 0.5}));
-  EXPECT_FALSE(rad::inside_closed_solid(bvh, mesh, {0.5, 0.5, 1.0 + 1e-6}));  // just above a top
-  EXPECT_FALSE(rad::inside_closed_solid(bvh, mesh, {-5, 3, 2}));
+  const double reach = rad::ray_reach(mesh);
+  EXPECT_TRUE(rad::inside_closed_solid(bvh, mesh, {0.5, 0.5, 0.5}, reach));
+  EXPECT_TRUE(rad::inside_closed_solid(bvh, mesh, {2.3, 0.7, 0.2}, reach));
+  EXPECT_FALSE(rad::inside_closed_solid(bvh, mesh, {1.5, 0.5, 0.5}, reach));
+  EXPECT_FALSE(
+      rad::inside_closed_solid(bvh, mesh, {0.5, 0.5, 1.0 + 1e-6}, reach));  // just above a top
+  EXPECT_FALSE(rad::inside_closed_solid(bvh, mesh, {-5, 3, 2}, reach));
 }
 
 TEST(ClosedSolids, AFinerMeshKeepsTheSolid) {
