@@ -49,6 +49,10 @@ double point_triangle_distance(glm::dvec3 p, const Triangle& t) {
 
 namespace {
 
+double triangle_area(const Triangle& t) {
+  return 0.5 * glm::length(glm::cross(t[1] - t[0], t[2] - t[0]));
+}
+
 struct Integrator {
   glm::dvec3 from_normal;
   const Triangle& to;
@@ -110,6 +114,13 @@ struct Integrator {
 
 double triangle_form_factor(const Triangle& from, glm::dvec3 from_normal, const Triangle& to,
                             glm::dvec3 to_normal, const AreaQuadrature& quadrature) {
+  // The integrand varies on the scale of the distance to the other triangle, so a large triangle
+  // next to a small one would need many pieces near it: the smaller one is integrated over, and
+  // reciprocity (A_from F(from -> to) = A_to F(to -> from)) gives the factor asked for.
+  const double from_area = triangle_area(from), to_area = triangle_area(to);
+  if (to_area < from_area) {
+    return to_area / from_area * Integrator{to_normal, from, from_normal, quadrature}.mean(to, 0);
+  }
   return Integrator{from_normal, to, to_normal, quadrature}.mean(from, 0);
 }
 

@@ -20,7 +20,10 @@ struct AreaQuadrature {
   int max_depth = 4;
 };
 
-// F(from -> to) for triangles with unit front normals; 0 when `to` faces away everywhere.
+// F(from -> to) for triangles with unit front normals; 0 when `to` faces away everywhere. The
+// rule runs over the smaller of the two, and reciprocity gives the factor: a wall a tenth the
+// floor's size and 0.003 from it came out 1.1% off over the floor, 1e-5 over the wall
+// (TriangleFormFactor.ASmallTriangleNextToALargeOne).
 double triangle_form_factor(const Triangle& from, glm::dvec3 from_normal, const Triangle& to,
                             glm::dvec3 to_normal, const AreaQuadrature& quadrature = {});
 

@@ -375,8 +375,8 @@ double NearFieldCorrection::exact_factor(std::uint32_t shooter, const Triangle& 
         const double reach = reach_ * (longest_edge_[e] + receiver_edge);
         if (glm::dot(offset, offset) < reach * reach) {
           const Triangle from{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
-          weighted += mesh_.area[e] *
-                      triangle_form_factor(from, facing * mesh_.normal[e], to, receiver_normal);
+          weighted += mesh_.area[e] * triangle_form_factor(from, facing * mesh_.normal[e], to,
+                                                           receiver_normal, kGatheredQuadrature);
         } else {
           weighted += mesh_.area[e] * from_point(mesh_.centroid[e], mesh_.normal[e]);
         }

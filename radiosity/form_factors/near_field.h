@@ -87,6 +87,12 @@ class NearFieldCorrection final : public FormFactorSource {
   // the near factors 2% off the element-by-element sum at 1x, 0.56% at 2x, but 2x costs a
   // 250k-triangle atrium's hemicubes 2.2 times their time, and the row's sum is kept either way.
   static constexpr double kClusterReach = 1.0;
+  // A gathered patch's elements near the receiver are integrated area to area with two splits
+  // at most, not four: at a fifth to a tenth of the time, touching pairs folded 5 to 55 degrees
+  // come out 2.3e-3 off at worst (1.4e-4 with four), and a square 1% of its size from its
+  // neighbour 1.0% off (TriangleFormFactor.TouchingAndNearlyTouchingWithTwoSplits), within the
+  // clusters' 2%. These integrals were the largest part of the gas station's solve.
+  static constexpr AreaQuadrature kGatheredQuadrature{2.0, 2};
 
   // A row of the batch between the steps of its correction.
   struct RowNear {

@@ -1,4 +1,5 @@
 // The exact area-to-area triangle form factor, the near-field correction and the row cache.
+#include <array>
 #include <cmath>
 #include <span>
 #include <vector>
@@ -43,6 +44,45 @@ TEST(TriangleFormFactor, PerpendicularSquaresSharingAnEdge) {
   EXPECT_NEAR(squares_form_factor(floor, dvec3(0, 0, 1), wall, dvec3(0, 1, 0)) / exact, 1.0, 1e-3);
   // Reciprocity: equal areas, equal factors.
   EXPECT_NEAR(squares_form_factor(wall, dvec3(0, 1, 0), floor, dvec3(0, 0, 1)) / exact, 1.0, 1e-3);
+}
+
+// F(floor -> wall) for the unit floor z = 0 and a wall over its edge y = 0 from z = low to
+// z = high, each as two triangles, and Howell's closed form (C-14, by additivity over the wall).
+struct FloorToWall {
+  double factor;
+  double exact;
+};
+FloorToWall floor_to_wall(double low, double high, const rad::AreaQuadrature& quadrature = {}) {
+  const rad::Triangle floor[2] = {{dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(1, 1, 0)},
+                                  {dvec3(0, 0, 0), dvec3(1, 1, 0), dvec3(0, 1, 0)}};
+  const rad::Triangle wall[2] = {{dvec3(0, 0, low), dvec3(0, 0, high), dvec3(1, 0, high)},
+                                 {dvec3(0, 0, low), dvec3(1, 0, high), dvec3(1, 0, low)}};
+  using rad::test::perpendicular_rectangles_common_edge;
+  const double exact = perpendicular_rectangles_common_edge(1, 1, high) -
+                       (low > 0.0 ? perpendicular_rectangles_common_edge(1, 1, low) : 0.0);
+  return {squares_form_factor(floor, dvec3(0, 0, 1), wall, dvec3(0, 1, 0), quadrature), exact};
+}
+
+// A wall a tenth as high as the floor is wide, 0.003 above its edge: the rule runs over the
+// wall's triangles, not the floor's, whose pieces near the wall stay larger than the gap after
+// four splits. Over the floor's it was 1.1% off; over the wall's, 1e-5.
+TEST(TriangleFormFactor, ASmallTriangleNextToALargeOne) {
+  const FloorToWall f = floor_to_wall(0.003, 0.103);
+  EXPECT_NEAR(f.factor / f.exact, 1.0, 1e-4);
+}
+
+// The near field's quadrature for a gathered patch's elements (near_field.h), two splits: a
+// square wall on the floor's edge is 1e-8 off (the symmetric case), one 0.01 above it 1.0% off,
+// where the default four splits keep 1.7e-4; a low wall, 4.4e-4.
+TEST(TriangleFormFactor, TouchingAndNearlyTouchingWithTwoSplits) {
+  const rad::AreaQuadrature two_splits{2.0, 2};
+  for (const auto [low, high, tolerance] :
+       {std::array{0.0, 1.0, 1e-6}, {0.01, 1.01, 1.5e-2}, {0.0, 0.1, 1e-3}, {0.01, 0.11, 1e-3}}) {
+    const FloorToWall f = floor_to_wall(low, high, two_splits);
+    EXPECT_NEAR(f.factor / f.exact, 1.0, tolerance) << low << " to " << high;
+    const FloorToWall fine = floor_to_wall(low, high);
+    EXPECT_NEAR(fine.factor / fine.exact, 1.0, 3e-4) << low << " to " << high;
+  }
 }
 
 TEST(TriangleFormFactor, ParallelSquaresAndOneSidedness) {
