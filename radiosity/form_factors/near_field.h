@@ -88,10 +88,11 @@ class NearFieldCorrection final : public FormFactorSource {
   // 250k-triangle atrium's hemicubes 2.2 times their time, and the row's sum is kept either way.
   static constexpr double kClusterReach = 1.0;
   // A gathered patch's elements near the receiver are integrated area to area with two splits
-  // at most, not four: at a fifth to a tenth of the time, touching pairs folded 5 to 55 degrees
-  // come out 2.3e-3 off at worst (1.4e-4 with four), and a square 1% of its size from its
-  // neighbour 1.0% off (TriangleFormFactor.TouchingAndNearlyTouchingWithTwoSplits), within the
-  // clusters' 2%. These integrals were the largest part of the gas station's solve.
+  // at most, not four: at a tenth of the time, pairs that share an edge, folded 5 to 55 degrees,
+  // come out 1.2e-3 off at worst (7.6e-5 with four; bench_area_quadrature), and a square 1% of
+  // its size from its neighbour 1.0% off
+  // (TriangleFormFactor.TouchingAndNearlyTouchingWithTwoSplits), within the clusters' 2%. These
+  // integrals were the largest part of the gas station's solve.
   static constexpr AreaQuadrature kGatheredQuadrature{2.0, 2};
 
   // A row of the batch between the steps of its correction.

@@ -40,3 +40,8 @@ target_link_libraries(bench_hemicube_phases PRIVATE radiosity_hemicube radiosity
 # scene (BENCHMARKS.md, "The first picture in the viewer").
 radiosity_add_executable(bench_first_picture bench_first_picture.cpp)
 target_link_libraries(bench_first_picture PRIVATE radiosity_worker)
+
+# The area-to-area triangle form factor's error and time against its quadrature's depth
+# (BENCHMARKS.md, "The near field's area integrals").
+radiosity_add_executable(bench_area_quadrature bench_area_quadrature.cpp)
+target_link_libraries(bench_area_quadrature PRIVATE radiosity_form_factors)
