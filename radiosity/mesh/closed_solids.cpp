@@ -166,4 +166,23 @@ bool inside_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 poi
   return false;
 }
 
+bool near_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point, glm::dvec3 normal,
+                       double radius, std::uint32_t own) {
+  if (mesh.element_solid.empty()) return false;
+  const glm::dvec3 half(radius);
+  return bvh.any_element_in_box(
+      point - half, point + half,
+      [&](std::uint32_t e, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+        if (mesh.element_solid[e] == ElementMesh::kNoSolid || mesh.element_patch[e] == own) {
+          return false;
+        }
+        const glm::dvec3 cross = glm::cross(b - a, c - a);
+        const double length = glm::length(cross);
+        const double height = glm::dot(cross, point - a);  // times length
+        if (!(height > 0.0 && height <= radius * length)) return false;
+        return glm::dot(normal, a - point) > 0.0 || glm::dot(normal, b - point) > 0.0 ||
+               glm::dot(normal, c - point) > 0.0;
+      });
+}
+
 }  // namespace rad

@@ -289,7 +289,13 @@ void Hemicube::prepare(std::uint32_t shooter, int slot) {
     std::int8_t& inside = eye_in_solid_[shooter];
     if (inside < 0) {
       const Bvh& rays = hierarchy_ ? *hierarchy_ : *solid_rays_;
-      inside = inside_closed_solid(rays, mesh_, view.eye + origin_, solid_ray_reach_) ? 1 : 0;
+      // An eye inside a solid sees its backs; one nearer a solid's front than the near plane
+      // would see past the part that plane cuts away, into the solid.
+      const glm::dvec3 eye = view.eye + origin_;
+      inside = inside_closed_solid(rays, mesh_, eye, solid_ray_reach_) ||
+                       near_closed_solid(rays, mesh_, eye, normal, kNearReach * view.near, patch)
+                   ? 1
+                   : 0;
     }
     culling_backs_ = inside == 0;
   }

@@ -212,6 +212,9 @@ class Hemicube final : public FormFactorSource {
   // The eye counts as behind a closed solid's element where it lies this fraction of the
   // scene's size behind its plane.
   static constexpr double kBackMargin = 1e-6;
+  // What the near plane cuts away lies within sqrt(3) near distances of the eye (a face's near
+  // rectangle's corners); a closed solid's element within this many draws the backs.
+  static constexpr double kNearReach = 1.8;
 
   std::vector<glm::vec3> vertex_positions_;    // welded, relative to origin_
   std::vector<std::uint32_t> vertex_outside_;  // per vertex: the frustum planes it is outside

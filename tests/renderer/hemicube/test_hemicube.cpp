@@ -495,6 +495,45 @@ TEST_F(HemicubeTest, AShooterInsideAClosedSolidDrawsItsBacks) {
   }
 }
 
+TEST_F(HemicubeTest, AShooterAtASolidsFootDrawsItsBacks) {
+  // A floor patch whose eye lies closer to a closed box's wall than its near plane: that plane
+  // cuts the wall away from the hemicube's +x face, which then looks into the box. With the
+  // box's backs left out it would see a wall beyond the box through it; drawn, they block it,
+  // and the row is the one with no backs left out, bit for bit.
+  rad::Scene scene;
+  const auto grey = add_material(scene, "grey", dvec3(0.5));
+  const auto beyond = add_material(scene, "beyond", dvec3(0.5));
+  rad::test::add_triangle(scene, {-1, -1, 0}, {2, -1, 0}, {-1, 2, 0}, grey);  // centroid 0
+  // The floor's near plane is 1e-3 of sqrt(4.5): 2.1e-3; the box stands 5e-4 from its centre.
+  rad::test::add_solid_box(scene, {5e-4, -0.25, -0.1}, {0.5005, 0.25, 0.5}, grey);
+  add_quad(scene, {3, -3, 0}, {3, -3, 3}, {3, 3, 3}, {3, 3, 0}, beyond);  // facing -x
+  const auto mesh = mesh_with_edge(scene, 5.0);
+  ASSERT_FALSE(mesh.element_solid.empty());
+  std::uint32_t floor = rad::no_element;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    if (mesh.patch_normal[p].z > 0.9 && std::abs(mesh.patch_centroid[p].z) < 1e-9) floor = p;
+  }
+  ASSERT_NE(floor, rad::no_element);
+  ASSERT_LT(glm::length(mesh.patch_centroid[floor]), 1e-9);
+  rad::gl::HemicubeOptions options;
+  options.resolution = 64;
+  options.random_rotation = false;
+  rad::gl::Hemicube culling(mesh, options);
+  options.cull_closed_backs = false;
+  rad::gl::Hemicube drawing(mesh, options);
+  rad::FormFactorRow row, reference;
+  culling.compute_row(floor, row);
+  drawing.compute_row(floor, reference);
+  double through = 0.0;
+  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+    if (mesh.element_material[row.receivers[k]] == beyond) through += row.factors[k];
+  }
+  EXPECT_EQ(through, 0.0);
+  EXPECT_EQ(row.receivers, reference.receivers);
+  EXPECT_EQ(row.factors, reference.factors);
+  EXPECT_EQ(row.blocked, reference.blocked);
+}
+
 TEST_F(HemicubeTest, AdaptiveResolutionRowsOfAClosedBoxSumToOne) {
   // Each resolution's table sums to 1, so a closed box's rows do at every level, mixed in one
   // batch; the full-resolution row is the fixed hemicube's, bit for bit.
