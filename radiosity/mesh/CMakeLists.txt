@@ -10,5 +10,6 @@ radiosity_add_library(radiosity_mesh
   patch_gathering.cpp
   vertex_clustering.cpp
   bvh.cpp
-  closed_solids.cpp)
+  closed_solids.cpp
+  closest_point.cpp)
 target_link_libraries(radiosity_mesh PUBLIC radiosity_scene Threads::Threads)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "radiosity/mesh/box.h"
+#include "radiosity/mesh/closest_point.h"
 #include "radiosity/mesh/element_builder.h"
 
 namespace rad {
@@ -167,11 +168,13 @@ void gather_patches(ElementMesh& mesh) {
       const glm::dvec3 best = mesh.centroid[nearest] - centre;
       if (glm::dot(offset, offset) < glm::dot(best, best)) nearest = order[k];
     }
-    // The centre itself where the patch is flat; on a curve it lies off the surface (inside a
-    // convex one), so it goes onto the plane of the element nearest it.
-    const glm::dvec3 on_surface =
-        centre -
-        glm::dot(centre - mesh.centroid[nearest], mesh.normal[nearest]) * mesh.normal[nearest];
+    // The centre itself where it lies on the patch; on a curve it lies off the surface (inside
+    // a convex one), and over a gap of a patch that is not convex, so it goes to the nearest
+    // point of the element nearest it. On that element's plane but off the element, it could
+    // lie inside the solid that a dent of the surface bounds, and shoot into it (6% of a lumpy
+    // sculpt's patches did).
+    const glm::dvec3 on_surface = closest_point_on_triangle(
+        centre, mesh.corner(nearest, 0), mesh.corner(nearest, 1), mesh.corner(nearest, 2));
     patches.patch_area.push_back(area);
     patches.patch_normal.push_back(glm::normalize(normal));
     patches.patch_centroid.push_back(on_surface);

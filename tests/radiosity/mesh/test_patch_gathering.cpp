@@ -10,6 +10,9 @@
 #include <numbers>
 #include <vector>
 
+#include "radiosity/mesh/bvh.h"
+#include "radiosity/mesh/closed_solids.h"
+#include "radiosity/mesh/closest_point.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "radiosity/mesh/patch_gathering.h"
 #include "tests/support/mesh_checks.h"
@@ -52,7 +55,7 @@ MeshingOptions two_level(double max_edge, bool gather = true) {
 
 // What every patch of a gathered mesh must be: a contiguous run of one material whose area is
 // its elements', within the size bound across, its faces within the gathering angle of its
-// first one, and (gathered) standing in the plane of one of its own elements.
+// first one, and (gathered) standing on one of its own elements.
 void expect_well_formed_patches(const ElementMesh& mesh) {
   ASSERT_EQ(mesh.patch_first_element.size(), mesh.patch_count() + 1);
   ASSERT_EQ(mesh.patch_first_element.back(), mesh.element_count());
@@ -72,8 +75,10 @@ void expect_well_formed_patches(const ElementMesh& mesh) {
         low = glm::min(low, mesh.corner(e, k));
         high = glm::max(high, mesh.corner(e, k));
       }
-      stands_on_an_element |=
-          std::abs(glm::dot(mesh.patch_centroid[p] - mesh.centroid[e], mesh.normal[e])) < 1e-12;
+      const dvec3 centre = mesh.patch_centroid[p];
+      stands_on_an_element |= glm::length(centre - closest_point_on_triangle(
+                                                       centre, mesh.corner(e, 0), mesh.corner(e, 1),
+                                                       mesh.corner(e, 2))) < 1e-12;
     }
     EXPECT_NEAR(mesh.patch_area[p], area, 1e-12 * area) << "patch " << p;
     if (mesh.gathered(p)) {
@@ -140,6 +145,49 @@ TEST(PatchGathering, ACurveIsGatheredWithinTheAngle) {
   // A coarse polygon: 8 facets, 45 degrees apart, never share a patch.
   const ElementMesh octagon = mesh_scene(cylinder(8, 20), two_level(0.12));
   expect_well_formed_patches(octagon);
+}
+
+// A lumpy ball, a closed solid facing out, of rings x 2 rings quads (fans at the poles).
+Scene lumpy_ball(int rings) {
+  Scene scene;
+  const auto material = test::add_material(scene, "ball", dvec3(0.5));
+  auto point = [&](int ring, int segment) {
+    const double theta = std::numbers::pi * ring / rings;
+    const double phi = std::numbers::pi * segment / rings;
+    const double r = 1.0 + 0.12 * std::sin(5.0 * theta) * std::cos(4.0 * phi);
+    return r *
+           dvec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+  };
+  for (int ring = 0; ring < rings; ++ring) {
+    for (int segment = 0; segment < 2 * rings; ++segment) {
+      const dvec3 a = ring == 0 ? dvec3(0, 0, 1) : point(ring, segment);
+      const dvec3 b = ring == 0 ? dvec3(0, 0, 1) : point(ring, segment + 1);
+      const dvec3 c = ring + 1 == rings ? dvec3(0, 0, -1) : point(ring + 1, segment);
+      const dvec3 d = ring + 1 == rings ? dvec3(0, 0, -1) : point(ring + 1, segment + 1);
+      if (ring > 0) test::add_triangle(scene, a, c, b, material);
+      if (ring + 1 < rings) test::add_triangle(scene, b, c, d, material);
+    }
+  }
+  return scene;
+}
+
+TEST(PatchGathering, AGatheredPatchShootsFromOutsideTheSolidItBounds) {
+  // On a curve a patch's centre lies off its surface. Put on the plane of its nearest element
+  // but off the element, it lay inside the ball where the ball has dents: 65 of this ball's
+  // 1,033 gathered patches shot from inside it, into it. On the element itself, none does.
+  const ElementMesh mesh = mesh_scene(lumpy_ball(40), two_level(0.12));
+  ASSERT_FALSE(mesh.element_solid.empty());
+  expect_well_formed_patches(mesh);
+  const Bvh bvh(mesh);
+  const double reach = ray_reach(mesh);
+  int gathered = 0;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    if (!mesh.gathered(p)) continue;
+    ++gathered;
+    const dvec3 eye = mesh.patch_centroid[p] + 1e-6 * mesh.patch_normal[p];
+    EXPECT_FALSE(inside_closed_solid(bvh, mesh, eye, reach)) << "patch " << p;
+  }
+  EXPECT_GT(gathered, 50);
 }
 
 TEST(PatchGathering, LargeTrianglesAreLeftExactlyAsTheyWere) {
