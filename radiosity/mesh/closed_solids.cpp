@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "radiosity/mesh/box.h"
+#include "radiosity/mesh/closest_point.h"
 
 namespace rad {
 
@@ -176,12 +177,29 @@ bool near_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point
         if (mesh.element_solid[e] == ElementMesh::kNoSolid || mesh.element_patch[e] == own) {
           return false;
         }
-        const glm::dvec3 cross = glm::cross(b - a, c - a);
-        const double length = glm::length(cross);
-        const double height = glm::dot(cross, point - a);  // times length
-        if (!(height > 0.0 && height <= radius * length)) return false;
-        return glm::dot(normal, a - point) > 0.0 || glm::dot(normal, b - point) > 0.0 ||
-               glm::dot(normal, c - point) > 0.0;
+        // Facing the point: a back is left out anyway.
+        if (!(glm::dot(glm::cross(b - a, c - a), point - a) > 0.0)) return false;
+        // Its part above the horizon (at most four corners), and whether that comes within the
+        // radius.
+        const std::array<glm::dvec3, 3> corners{a, b, c};
+        std::array<glm::dvec3, 4> above;
+        int count = 0;
+        for (int k = 0; k < 3; ++k) {
+          const glm::dvec3& from = corners[k];
+          const glm::dvec3& to = corners[(k + 1) % 3];
+          const double h_from = glm::dot(normal, from - point);
+          const double h_to = glm::dot(normal, to - point);
+          if (h_from >= 0.0) above[count++] = from;
+          if ((h_from >= 0.0) != (h_to >= 0.0)) {
+            above[count++] = from + (h_from / (h_from - h_to)) * (to - from);
+          }
+        }
+        for (int k = 1; k + 1 < count; ++k) {
+          const glm::dvec3 nearest =
+              closest_point_on_triangle(point, above[0], above[k], above[k + 1]);
+          if (glm::length(nearest - point) <= radius) return true;
+        }
+        return false;
       });
 }
 

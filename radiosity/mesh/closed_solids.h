@@ -41,12 +41,10 @@ void assign_closed_solids(ElementMesh& mesh);
 bool inside_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point, double reach);
 
 // Whether an element of one of the mesh's closed solids, other than patch `own`'s (the surface
-// the point stands on), may come within `radius` of `point`, facing it and rising above its
-// horizon (the plane through it of unit normal `normal`): its bounding box overlaps the cube of
-// that half-width about the point, the point lies in front of its plane by at most `radius`, and
-// a corner of it lies above the horizon (a test that errs towards yes). A hemicube's eye that
-// close to a solid's front has it cut away by a near plane of that distance, and would see into
-// the solid, and through it where its backs are left out: such an eye draws them.
+// the point stands on), faces `point` and has a part above its horizon (the plane through it of
+// unit normal `normal`) within `radius` of it. A hemicube's eye that close to a solid's front
+// has that part cut away by a near plane of about that distance, and would see into the solid,
+// and through it where its backs are left out: such an eye draws them.
 bool near_closed_solid(const Bvh& bvh, const ElementMesh& mesh, glm::dvec3 point, glm::dvec3 normal,
                        double radius, std::uint32_t own);
 

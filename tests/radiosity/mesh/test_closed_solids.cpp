@@ -118,4 +118,42 @@ TEST(ClosedSolids, AFinerMeshKeepsTheSolid) {
   EXPECT_EQ(in_solids(mesh), mesh.element_count());
 }
 
+// near_closed_solid: an eye by a box's wall, facing it and with part of it above the horizon
+// within the radius, is near; one by the wall whose horizon turns the wall away, one the same
+// distance behind the wall, one farther than the radius, or one standing on the box's lid, is
+// not, whatever its horizon, where the lid is its own patch.
+TEST(ClosedSolids, AnEyeByASolidsFrontIsNearIt) {
+  rad::Scene scene;
+  const auto grey = rad::test::add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_solid_box(scene, {0, 0, 0}, {1, 1, 1}, grey);
+  const rad::ElementMesh mesh = mesh_of(scene, 2.0);  // two elements a face, one patch each
+  ASSERT_FALSE(mesh.element_solid.empty());
+  const rad::Bvh bvh(mesh);
+  const double radius = 1e-3;
+  const dvec3 by_wall(-5e-4, 0.5, 0.5);  // 5e-4 in front of the x = 0 face
+  EXPECT_TRUE(rad::near_closed_solid(bvh, mesh, by_wall, {0, 0, 1}, radius, rad::no_element));
+  EXPECT_TRUE(rad::near_closed_solid(bvh, mesh, by_wall, {1, 0, 0}, radius, rad::no_element));
+  EXPECT_FALSE(rad::near_closed_solid(bvh, mesh, by_wall, {-1, 0, 0}, radius, rad::no_element));
+  EXPECT_FALSE(rad::near_closed_solid(bvh, mesh, by_wall, {0, 0, 1}, 0.5 * 5e-4, rad::no_element));
+  EXPECT_FALSE(
+      rad::near_closed_solid(bvh, mesh, {5e-4, 0.5, 0.5}, {0, 0, 1}, radius, rad::no_element));
+  // On the lid, 5e-4 above its middle, looking up: only the lid is that near.
+  std::uint32_t lid = rad::no_element;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    const dvec3 c = mesh.patch_centroid[p];
+    if (mesh.patch_normal[p].z > 0.9 && std::abs(c.x - 2.0 / 3.0) < 1e-9 &&
+        std::abs(c.y - 1.0 / 3.0) < 1e-9) {
+      lid = p;
+    }
+  }
+  ASSERT_NE(lid, rad::no_element) << "the lid's triangle with centroid (2/3, 1/3, 1)";
+  const dvec3 on_lid(2.0 / 3.0, 1.0 / 3.0, 1.0 + 5e-4);
+  EXPECT_FALSE(rad::near_closed_solid(bvh, mesh, on_lid, {0, 0, 1}, radius, rad::no_element));
+  // A horizon tilted 45 degrees has the lid rise above it within the radius: the lid is the
+  // eye's own surface, and does not count.
+  const dvec3 tilted = glm::normalize(dvec3(1, 0, 1));
+  EXPECT_TRUE(rad::near_closed_solid(bvh, mesh, on_lid, tilted, radius, rad::no_element));
+  EXPECT_FALSE(rad::near_closed_solid(bvh, mesh, on_lid, tilted, radius, lid));
+}
+
 }  // namespace
