@@ -351,7 +351,7 @@ glm::dvec3 Bvh::transmittance(glm::dvec3 origin, glm::dvec3 target,
 void Bvh::crossings(glm::dvec3 origin, glm::dvec3 target,
                     std::vector<std::uint32_t>& elements) const {
   const glm::dvec3 direction = target - origin;
-  Ray ray{origin, direction, safe_inverse(direction), segment_end_margin, 1.0 - segment_end_margin};
+  Ray ray{origin, direction, safe_inverse(direction), 0.0, 1.0};
   Hit hit;
   traverse(ray, [&](std::uint32_t k, const Ray& query) {
     if (intersect_triangle(k, query, hit)) elements.push_back(elements_[k]);

@@ -59,8 +59,10 @@ class Bvh {
                            std::uint32_t ignore_a = no_element,
                            std::uint32_t ignore_b = no_element) const;
 
-  // Appends to `elements` every element that crosses the open segment origin -> target, as
-  // occluded() finds them, in no particular order (closed_solids.h counts them).
+  // Appends to `elements` every element that crosses the open segment origin -> target, in no
+  // particular order (closed_solids.h counts them). Unlike occluded(), the segment keeps its
+  // whole length: a count of crossings from a point a hair off a surface, a hemicube's eye over
+  // a tiny patch, must not lose that surface to a margin of the segment's length.
   void crossings(glm::dvec3 origin, glm::dvec3 target, std::vector<std::uint32_t>& elements) const;
 
   // The nearest element hit by origin + t * direction with 0 < t < t_max, skipping `ignore`

@@ -214,7 +214,8 @@ TEST(Bvh, ASubtreesElementsAreItsLeavesAndTheCrossingsAreTheHits) {
         EXPECT_EQ(leaf.size(), last.size());
       });
   EXPECT_GT(leaves, 100u);
-  // crossings() lists every element crossing the open segment, as a plain test of each finds.
+  // crossings() lists every element crossing the open segment, its whole length, as a plain test
+  // of each finds.
   std::uniform_real_distribution<double> unit(-0.2, 1.2);
   std::size_t crossings = 0;
   for (int trial = 0; trial < 300; ++trial) {
@@ -224,7 +225,7 @@ TEST(Bvh, ASubtreesElementsAreItsLeavesAndTheCrossingsAreTheHits) {
     bvh.crossings(origin, target, crossed);
     std::sort(crossed.begin(), crossed.end());
     for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
-      if (crosses(mesh, e, origin, target - origin, 1e-7, 1.0 - 1e-7)) expected.push_back(e);
+      if (crosses(mesh, e, origin, target - origin, 0.0, 1.0)) expected.push_back(e);
     }
     EXPECT_EQ(crossed, expected) << trial;
     crossings += expected.size();

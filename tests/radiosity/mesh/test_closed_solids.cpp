@@ -118,6 +118,25 @@ TEST(ClosedSolids, AFinerMeshKeepsTheSolid) {
   EXPECT_EQ(in_solids(mesh), mesh.element_count());
 }
 
+// A point a hair outside a face, far nearer it than a margin of the rays' length would be (the
+// eye of a tiny patch: 1e-8 against rays of 4.5), is outside: each ray that heads into the box
+// counts the face it enters by. With the shadow rays' margins (1e-7 of the length) the entry was
+// lost and the exit made the count odd.
+TEST(ClosedSolids, APointAHairOffAFaceIsOutside) {
+  rad::Scene scene;
+  const auto grey = rad::test::add_material(scene, "grey", dvec3(0.5));
+  rad::test::add_solid_box(scene, {0, 0, 0}, {1, 1, 1}, grey);
+  const rad::ElementMesh mesh = mesh_of(scene);
+  ASSERT_FALSE(mesh.element_solid.empty());
+  const rad::Bvh bvh(mesh);
+  const double reach = rad::ray_reach(mesh);
+  for (const dvec3 point :
+       {dvec3(-1e-8, 0.37, 0.61), dvec3(0.43, 0.58, 1.0 + 1e-8), dvec3(0.52, -1e-8, 0.29)}) {
+    EXPECT_FALSE(rad::inside_closed_solid(bvh, mesh, point, reach)) << point.x << " " << point.z;
+  }
+  EXPECT_TRUE(rad::inside_closed_solid(bvh, mesh, dvec3(1e-8, 0.37, 0.61), reach));
+}
+
 // near_closed_solid: an eye by a box's wall, facing it and with part of it above the horizon
 // within the radius, is near; one by the wall whose horizon turns the wall away, one the same
 // distance behind the wall, one farther than the radius, or one standing on the box's lid, is
