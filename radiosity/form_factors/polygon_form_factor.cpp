@@ -5,19 +5,22 @@
 
 namespace rad {
 
+double contour_term(glm::dvec3 point, glm::dvec3 normal, glm::dvec3 from, glm::dvec3 to) {
+  const glm::dvec3 a = from - point;
+  const glm::dvec3 b = to - point;
+  const glm::dvec3 a_cross_b = glm::cross(a, b);
+  const double cross_length = glm::length(a_cross_b);
+  if (cross_length == 0.0) return 0.0;  // an edge pointing at the point subtends no angle
+  // atan2 of |a x b| and a.b is accurate for tiny and for nearly straight angles alike.
+  return std::atan2(cross_length, glm::dot(a, b)) * glm::dot(normal, a_cross_b) / cross_length;
+}
+
 double point_to_polygon_form_factor(glm::dvec3 point, glm::dvec3 normal,
                                     std::span<const glm::dvec3> polygon) {
   const std::size_t count = polygon.size();
   double sum = 0.0;
   for (std::size_t k = 0; k < count; ++k) {
-    const glm::dvec3 a = polygon[k] - point;
-    const glm::dvec3 b = polygon[(k + 1) % count] - point;
-    const glm::dvec3 a_cross_b = glm::cross(a, b);
-    const double cross_length = glm::length(a_cross_b);
-    if (cross_length == 0.0) continue;  // an edge pointing at the point subtends no angle
-    // atan2 of |a x b| and a.b is accurate for tiny and for nearly straight angles alike.
-    const double angle = std::atan2(cross_length, glm::dot(a, b));
-    sum += angle * glm::dot(normal, a_cross_b) / cross_length;
+    sum += contour_term(point, normal, polygon[k], polygon[(k + 1) % count]);
   }
   return std::abs(sum) / (2.0 * std::numbers::pi);
 }

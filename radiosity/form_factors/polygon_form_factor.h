@@ -13,6 +13,12 @@
 
 namespace rad {
 
+// One edge's term of that sum, angle(r_from, r_to) * n . unit(r_from x r_to), signed by the
+// edge's direction. A surface of triangles wound alike, every one in front of the point and
+// above its plane, has the sum of its triangles' terms: the terms of the edges two of them share
+// cancel, so its outline's edges alone give F (times 2 pi, up to sign).
+double contour_term(glm::dvec3 point, glm::dvec3 normal, glm::dvec3 from, glm::dvec3 to);
+
 // F(dA at `point` with unit `normal` -> polygon); the polygon's winding does not matter.
 double point_to_polygon_form_factor(glm::dvec3 point, glm::dvec3 normal,
                                     std::span<const glm::dvec3> polygon);

@@ -1,6 +1,8 @@
 #include "radiosity/form_factors/receiver_side.h"
 
 #include <algorithm>
+#include <numbers>
+#include <utility>
 
 #include "radiosity/common/thread_shares.h"
 #include "radiosity/form_factors/polygon_form_factor.h"
@@ -20,12 +22,13 @@ constexpr double kMissablePixels = 4.0;
 // N = 64, 1 ring left the worst element 0.71% off, 3 rings 0.24%, 8 rings 0.21% (rows then 0.9986
 // to 1); the rest is the point rule's.
 constexpr int kMissedRings = 8;
-// A gathered patch of more elements than this is left to the inner source: integrating over
-// each of them at every receiver would cost more than the hemicube.
-constexpr std::size_t kMaxPieces = 64;
+// A gathered patch of more elements than this is left to the inner source. Far from a receiver
+// its pieces cost what their outline's edges cost; near it, an area integral each.
+constexpr std::size_t kMaxPieces = 1024;
 // Shadow rays aim at the Gauss points of each piece while that makes at most this many targets,
-// else at the pieces' centroids.
+// else at the centroids of at most kMaxTargets pieces spread over the patch.
 constexpr std::size_t kMaxGaussTargets = 32;
+constexpr std::size_t kMaxTargets = 64;
 // Heights above a plane below this fraction of the element's size count as in the plane, so
 // that coplanar neighbours never see each other by rounding.
 constexpr double kPlaneTolerance = 1e-9;
@@ -126,6 +129,11 @@ void ReceiverSideFormFactors::do_compute_rows(std::span<const std::uint32_t> sho
 bool ReceiverSideFormFactors::shooter_pieces(std::uint32_t shooter) {
   pieces_.clear();
   piece_normals_.clear();
+  piece_centroids_.clear();
+  piece_sizes_.clear();
+  outline_.clear();
+  outline_checks_.clear();
+  flat_ = false;
   targets_.clear();
   if (!mesh_.gathered(shooter)) {
     const auto& corners = mesh_.patch_corners[shooter];
@@ -140,10 +148,17 @@ bool ReceiverSideFormFactors::shooter_pieces(std::uint32_t shooter) {
       piece_normals_.push_back(mesh_.normal[e]);
     }
   }
+  for (const Triangle& piece : pieces_) {
+    piece_centroids_.push_back((piece[0] + piece[1] + piece[2]) / 3.0);
+    piece_sizes_.push_back(longest(piece));
+  }
+  if (mesh_.gathered(shooter)) {
+    make_outline(mesh_.patch_first_element[shooter], mesh_.patch_first_element[shooter + 1]);
+  }
   probe_targets_.clear();
   if (!mesh_.gathered(shooter)) {
     const Triangle& piece = pieces_.front();
-    const glm::dvec3 centre = (piece[0] + piece[1] + piece[2]) / 3.0;
+    const glm::dvec3 centre = piece_centroids_.front();
     for (const glm::dvec3& corner : piece) {
       probe_targets_.push_back(corner + kCornerInset * (centre - corner));
     }
@@ -152,19 +167,58 @@ bool ReceiverSideFormFactors::shooter_pieces(std::uint32_t shooter) {
     // The centres of four pieces spread over the patch's list (neighbours lie near in it).
     const std::size_t count = pieces_.size();
     for (std::size_t k = 0; k < std::min<std::size_t>(count, 4); ++k) {
-      const Triangle& piece = pieces_[count <= 4 ? k : k * (count - 1) / 3];
-      probe_targets_.push_back((piece[0] + piece[1] + piece[2]) / 3.0);
+      probe_targets_.push_back(piece_centroids_[count <= 4 ? k : k * (count - 1) / 3]);
     }
   }
-  const bool gauss = pieces_.size() * kGauss7.size() <= kMaxGaussTargets;
-  for (const Triangle& piece : pieces_) {
-    if (!gauss) {
-      targets_.push_back((piece[0] + piece[1] + piece[2]) / 3.0);
-      continue;
+  if (pieces_.size() * kGauss7.size() <= kMaxGaussTargets) {
+    for (const Triangle& piece : pieces_) {
+      for (const TrianglePoint& g : kGauss7) targets_.push_back(gauss_point(piece, g));
     }
-    for (const TrianglePoint& g : kGauss7) targets_.push_back(gauss_point(piece, g));
+  } else {
+    const std::size_t count = std::min(pieces_.size(), kMaxTargets);
+    for (std::size_t k = 0; k < count; ++k) {
+      targets_.push_back(piece_centroids_[k * pieces_.size() / count]);
+    }
   }
   return true;
+}
+
+void ReceiverSideFormFactors::make_outline(std::uint32_t first, std::uint32_t last) {
+  // The pieces' edges as pairs of vertex indices, wound as the pieces are: an edge two pieces
+  // share appears once each way.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  edges.reserve(3 * (last - first));
+  for (std::uint32_t e = first; e < last; ++e) {
+    const auto& v = mesh_.element_vertices[e];
+    for (int q = 0; q < 3; ++q) edges.emplace_back(v[q], v[(q + 1) % 3]);
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> sorted = edges;
+  std::sort(sorted.begin(), sorted.end());
+  for (const auto& [from, to] : edges) {
+    if (std::binary_search(sorted.begin(), sorted.end(), std::pair(to, from))) continue;
+    outline_.push_back({mesh_.vertex_position[from], mesh_.vertex_position[to]});
+  }
+  // Worth it only where the pieces share edges.
+  if (2 * outline_.size() > edges.size()) {
+    outline_.clear();
+    return;
+  }
+  // In one plane, a receiver's plane has the pieces above it if it has their outline's corners.
+  const double size = *std::max_element(piece_sizes_.begin(), piece_sizes_.end());
+  flat_ = true;
+  for (std::size_t k = 0; k < pieces_.size() && flat_; ++k) {
+    flat_ = glm::dot(piece_normals_[k], piece_normals_[0]) > 1.0 - 1e-12;
+    for (const glm::dvec3& corner : pieces_[k]) {
+      flat_ = flat_ && std::abs(glm::dot(corner - pieces_[0][0], piece_normals_[0])) <=
+                           kPlaneTolerance * size;
+    }
+  }
+  if (flat_) {
+    for (const auto& edge : outline_) outline_checks_.push_back(edge[0]);
+  } else {
+    for (const Triangle& piece : pieces_)
+      outline_checks_.insert(outline_checks_.end(), piece.begin(), piece.end());
+  }
 }
 
 bool ReceiverSideFormFactors::near(std::uint32_t shooter, std::uint32_t receiver) const {
@@ -174,14 +228,77 @@ bool ReceiverSideFormFactors::near(std::uint32_t shooter, std::uint32_t receiver
   return glm::dot(offset, offset) < reach * reach;
 }
 
-double ReceiverSideFormFactors::point_to_shooter(glm::dvec3 point, glm::dvec3 normal) const {
+bool ReceiverSideFormFactors::outline_holds(glm::dvec3 point, glm::dvec3 normal) const {
+  if (outline_.empty()) return false;
+  if (flat_) {
+    // Twice the pieces' own tolerance (below), for the plane's own rounding.
+    const double height = glm::dot(point - pieces_[0][0], piece_normals_[0]);
+    const double size = *std::max_element(piece_sizes_.begin(), piece_sizes_.end());
+    if (height <= 2.0 * kPlaneTolerance * size) return false;
+  } else {
+    for (std::size_t k = 0; k < pieces_.size(); ++k) {
+      const double height = glm::dot(point - pieces_[k][0], piece_normals_[k]);
+      if (height <= kPlaneTolerance * piece_sizes_[k]) return false;
+    }
+  }
+  for (const glm::dvec3& check : outline_checks_) {
+    if (glm::dot(check - point, normal) < 0.0) return false;
+  }
+  return true;
+}
+
+double ReceiverSideFormFactors::point_to_shooter(glm::dvec3 point, glm::dvec3 normal,
+                                                 std::span<const std::uint32_t> left_out) const {
+  if (outline_.size() + 3 * left_out.size() < 3 * (pieces_.size() - left_out.size()) &&
+      outline_holds(point, normal)) {
+    double sum = 0.0;
+    for (const auto& edge : outline_) sum += contour_term(point, normal, edge[0], edge[1]);
+    for (const std::uint32_t k : left_out) {
+      const Triangle& piece = pieces_[k];
+      for (int q = 0; q < 3; ++q) sum -= contour_term(point, normal, piece[q], piece[(q + 1) % 3]);
+    }
+    return std::abs(sum) / (2.0 * std::numbers::pi);
+  }
   double factor = 0.0;
+  std::size_t next = 0;  // in left_out
   for (std::size_t k = 0; k < pieces_.size(); ++k) {
+    if (next < left_out.size() && left_out[next] == k) {
+      ++next;
+      continue;
+    }
     const Triangle& piece = pieces_[k];
     // The shooter sends light from its front only.
     const double height = glm::dot(point - piece[0], piece_normals_[k]);
-    if (height <= kPlaneTolerance * longest(piece)) continue;
+    if (height <= kPlaneTolerance * piece_sizes_[k]) continue;
     factor += point_to_triangle_above(point, normal, piece);
+  }
+  return factor;
+}
+
+double ReceiverSideFormFactors::unoccluded(std::uint32_t shooter, std::uint32_t receiver,
+                                           bool gauss) const {
+  const Triangle from{mesh_.corner(receiver, 0), mesh_.corner(receiver, 1),
+                      mesh_.corner(receiver, 2)};
+  const glm::dvec3 normal = mesh_.normal[receiver];
+  // The pieces near enough for the point rule to be off: a single triangle's whole, or a
+  // gathered patch's pieces each by its own size.
+  std::vector<std::uint32_t> close;
+  if (near(shooter, receiver)) {
+    const glm::dvec3 centre = mesh_.centroid[receiver];
+    for (std::uint32_t k = 0; k < pieces_.size(); ++k) {
+      const double reach = options_.near_reach * (piece_sizes_[k] + longest_edge_[receiver]);
+      const glm::dvec3 offset = piece_centroids_[k] - centre;
+      if (!mesh_.gathered(shooter) || glm::dot(offset, offset) < reach * reach) close.push_back(k);
+    }
+  }
+  double factor = 0.0;
+  for (const std::uint32_t k : close) {
+    factor += triangle_form_factor(from, normal, pieces_[k], piece_normals_[k]);
+  }
+  if (close.size() == pieces_.size()) return factor;
+  if (!gauss) return factor + point_to_shooter(mesh_.centroid[receiver], normal, close);
+  for (const TrianglePoint& g : kGauss7) {
+    factor += g.weight * point_to_shooter(gauss_point(from, g), normal, close);
   }
   return factor;
 }
@@ -203,22 +320,13 @@ void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow
   // A_e F(e -> shooter) / A_shooter, unoccluded: from the receiver's centre, or area to area
   // where it is near enough for the point rule to be off.
   auto at_receiver = [&](std::uint32_t e) {
-    double factor = 0.0;
-    if (near(shooter, e)) {
-      const Triangle from{mesh_.corner(e, 0), mesh_.corner(e, 1), mesh_.corner(e, 2)};
-      for (std::size_t k = 0; k < pieces_.size(); ++k) {
-        factor += triangle_form_factor(from, mesh_.normal[e], pieces_[k], piece_normals_[k]);
-      }
-    } else {
-      factor = point_to_shooter(mesh_.centroid[e], mesh_.normal[e]);
-    }
-    return factor * mesh_.area[e] / shooter_area;
+    return unoccluded(shooter, e, false) * mesh_.area[e] / shooter_area;
   };
   // The same with the shadows that rays from the receiver's Gauss points find: for a receiver
   // the source saw only in part, and too coarsely to say how much (a shadow's edge runs across
   // it, or it lost a pixel), and for one it missed.
   auto with_rays_at = [&](std::uint32_t e, std::uint64_t& rays) {
-    return receiver_factor_with_rays(shooter, e, rays) * mesh_.area[e] / shooter_area;
+    return receiver_factor_with_rays(shooter, e, false, rays) * mesh_.area[e] / shooter_area;
   };
   // Whether rays from the receiver's corners (drawn in a little) and centre all reach the
   // shooter's centre: a small receiver the source saw nearly whole that is also clear of every
@@ -238,7 +346,20 @@ void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow
   for (const std::uint32_t receiver : row.receivers) marks_[receiver] = stamp_;
   for_each_in_shares(seen_count, [&](std::size_t k, std::uint64_t& rays) {
     const std::uint32_t receiver = row.receivers[k];
-    if (mesh_.element_patch[receiver] == shooter || near(shooter, receiver)) return;
+    if (mesh_.element_patch[receiver] == shooter) return;
+    if (near(shooter, receiver)) {
+      // A single triangle's near field is exact and reciprocal. A gathered patch's takes its far
+      // elements in clusters, 2% off (near_field.h), which is most of a near receiver's column:
+      // 0.69% on a furnace of 3,072 elements in 96 patches. Such a receiver integrates the
+      // pieces itself, with the source's visibility where it saw the receiver nearly whole and a
+      // probe finds nothing in the way, else with shadow rays.
+      if (!mesh_.gathered(shooter)) return;
+      const double whole = at_receiver(receiver);
+      const bool clear =
+          whole > 0.0 && row.factors[k] >= kSeenWhole * whole && probe_clear(receiver, rays);
+      row.factors[k] = own_share(receiver) * (clear ? whole : with_rays_at(receiver, rays));
+      return;
+    }
     const double from_point = from_centre(receiver);
     if (!(from_point > 0.0)) return;
     // Seen nearly whole: whole, if small only where a probe finds nothing in the way. Seen less,
@@ -298,7 +419,7 @@ void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow
 }
 
 double ReceiverSideFormFactors::receiver_factor_with_rays(std::uint32_t shooter,
-                                                          std::uint32_t receiver,
+                                                          std::uint32_t receiver, bool gauss,
                                                           std::uint64_t& rays) const {
   const Triangle to{mesh_.corner(receiver, 0), mesh_.corner(receiver, 1),
                     mesh_.corner(receiver, 2)};
@@ -330,26 +451,17 @@ double ReceiverSideFormFactors::receiver_factor_with_rays(std::uint32_t shooter,
   if (near(shooter, receiver)) {
     // The point rule is off this close; the area-to-area factor is exact, and the shadow is
     // the mean over the receiver of the part of the shooter seen.
-    double unoccluded = 0.0;
-    for (std::size_t k = 0; k < pieces_.size(); ++k) {
-      unoccluded += triangle_form_factor(to, normal, pieces_[k], piece_normals_[k]);
-    }
-    if (!(unoccluded > 0.0) || clear) return unoccluded;
-    return unoccluded * visible_mean(
-                            to,
-                            [&](glm::dvec3 point) {
-                              return std::pair(1.0, visible_fraction(point, receiver, rays));
-                            },
-                            kShadowSplits)
-                            .visible;
+    const double whole = unoccluded(shooter, receiver, gauss);
+    if (!(whole > 0.0) || clear) return whole;
+    return whole * visible_mean(
+                       to,
+                       [&](glm::dvec3 point) {
+                         return std::pair(1.0, visible_fraction(point, receiver, rays));
+                       },
+                       kShadowSplits)
+                       .visible;
   }
-  if (clear) {
-    double factor = 0.0;
-    for (const TrianglePoint& g : kGauss7) {
-      factor += g.weight * point_to_shooter(gauss_point(to, g), normal);
-    }
-    return factor;
-  }
+  if (clear) return unoccluded(shooter, receiver, gauss);
   // In a shadow's edge, on pieces of the receiver that follow it.
   return visible_mean(
              to,
@@ -379,7 +491,7 @@ void ReceiverSideFormFactors::with_rays(std::uint32_t shooter, FormFactorRow& ro
     const auto receiver = static_cast<std::uint32_t>(k);
     if (mesh_.element_patch[receiver] == shooter) return;
     if (coincident_ && coincident_->sealed[receiver]) return;
-    factors_[receiver] = receiver_factor_with_rays(shooter, receiver, rays);
+    factors_[receiver] = receiver_factor_with_rays(shooter, receiver, true, rays);
   });
   const double blocked = row.blocked;
   row.clear();

@@ -19,9 +19,14 @@
 //   it is sure of it (seen nearly whole, or large enough for its measure of the part seen to
 //   hold), shadow rays deciding for small receivers seen in part; the factor itself comes from
 //   the receiver's centre. Receivers the source missed between its pixels are found again among
-//   the neighbours of those it saw. Near receivers keep the near field's exact value, reciprocal
-//   already. A closed furnace is then within 0.25% on every element at N = 64 to 256; on the
-//   Cornell box it costs 3x the solve for no gain in the 99th percentile, so it is off by default.
+//   the neighbours of those it saw. Near a single triangle, receivers keep the near field's exact
+//   value, reciprocal already; near a gathered patch, whose near field takes its far elements in
+//   clusters, they integrate its pieces themselves. A closed furnace is then within 0.25% on
+//   every element at N = 64 to 256, one patch per element or gathered; on the Cornell box it
+//   costs 3x the solve for no gain in the 99th percentile, so it is off by default.
+// - A receiver integrates a gathered patch's pieces near it area to area, and the others by the
+//   point rule over their outline, the edges no two pieces share (polygon_form_factor.h's
+//   contour_term): a patch of 128 small triangles costs 32 edges, not 384.
 //
 // Not yet on meshes with two-sided surfaces or glass: there every row stays the inner source's.
 //
@@ -32,8 +37,10 @@
 // (progressive_solver.h), whose escaped light is the shot's 1 - row sum, never goes negative and
 // still balances, shot = received + escaped, to rounding.
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "radiosity/form_factors/coincident_faces.h"
@@ -85,6 +92,8 @@ class ReceiverSideFormFactors final : public FormFactorSource {
   // The shooter as polygons (its triangle, or a gathered patch's elements) and the points its
   // shadow rays aim at; false when it has too many pieces to integrate over.
   bool shooter_pieces(std::uint32_t shooter);
+  // The outline of the gathered patch of elements [first, last), from its pieces.
+  void make_outline(std::uint32_t first, std::uint32_t last);
   // `pixel_factor`: the top-centre pixel's form factor of the hemicube that made the row.
   void receiver_side(std::uint32_t shooter, FormFactorRow& row, double pixel_factor);
   void with_rays(std::uint32_t shooter, FormFactorRow& row);
@@ -93,14 +102,23 @@ class ReceiverSideFormFactors final : public FormFactorSource {
   // shadow rays it casts in `rays`, and must write only what belongs to its k.
   template <typename Compute>
   void for_each_in_shares(std::size_t count, Compute&& compute);
-  // F(j -> shooter) with the visibility shadow rays find, for one receiver.
-  double receiver_factor_with_rays(std::uint32_t shooter, std::uint32_t receiver,
+  // F(j -> shooter) with the visibility shadow rays find, for one receiver; where nothing is in
+  // the way, by the point rule at its Gauss points (`gauss`) or at its centre, as weak rows have
+  // it (the pieces near it area to area either way).
+  double receiver_factor_with_rays(std::uint32_t shooter, std::uint32_t receiver, bool gauss,
                                    std::uint64_t& rays) const;
   // The part of the shadow rays from `point` on `receiver` to the shooter's targets that arrive;
   // `rays` counts them.
   double visible_fraction(glm::dvec3 point, std::uint32_t receiver, std::uint64_t& rays) const;
-  // F(dA at `point` with `normal` -> the shooter's pieces), unoccluded.
-  double point_to_shooter(glm::dvec3 point, glm::dvec3 normal) const;
+  // F(dA at `point` with `normal` -> the shooter's pieces but those in `left_out` (ascending)),
+  // unoccluded: by the shooter's outline where every piece is in front of the point and above
+  // its plane, else piece by piece.
+  double point_to_shooter(glm::dvec3 point, glm::dvec3 normal,
+                          std::span<const std::uint32_t> left_out = {}) const;
+  bool outline_holds(glm::dvec3 point, glm::dvec3 normal) const;
+  // F(receiver -> the shooter), unoccluded: area to area from the pieces near the receiver, by
+  // the point rule (at its centre, or its Gauss points) from the others.
+  double unoccluded(std::uint32_t shooter, std::uint32_t receiver, bool gauss) const;
   bool near(std::uint32_t shooter, std::uint32_t receiver) const;
   // A row must not hold more than the shooter's hemisphere.
   static void cap_row_sum(FormFactorRow& row);
@@ -118,6 +136,15 @@ class ReceiverSideFormFactors final : public FormFactorSource {
   // The shooter of the row being made: its pieces, their normals and the rays' targets.
   std::vector<Triangle> pieces_;
   std::vector<glm::dvec3> piece_normals_;
+  std::vector<glm::dvec3> piece_centroids_;
+  std::vector<double> piece_sizes_;  // longest edges
+  // A gathered shooter's outline: the edges of its pieces that no other piece shares (wound as
+  // their pieces are), the points that must be above a receiver's plane for the outline to give
+  // the pieces' sum (the outline's own if the pieces lie in one plane, else every corner), and
+  // that plane (`flat`).
+  std::vector<std::array<glm::dvec3, 2>> outline_;
+  std::vector<glm::dvec3> outline_checks_;
+  bool flat_ = false;
   std::vector<glm::dvec3> targets_;
   std::vector<glm::dvec3> probe_targets_;  // a few of the shooter's points, for a first look
   std::vector<double> factors_;            // scratch, per element

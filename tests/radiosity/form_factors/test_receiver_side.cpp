@@ -6,11 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <numbers>
 #include <span>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "radiosity/form_factors/element_form_factor.h"
 #include "radiosity/form_factors/near_field.h"
 #include "radiosity/form_factors/polygon_form_factor.h"
 #include "radiosity/form_factors/receiver_side.h"
@@ -167,6 +170,111 @@ TEST(ReceiverSide, ShadowRaysFollowTheExactFactorsUnderABlocker) {
   EXPECT_LT(worst_lit, 1e-6);
   // The floor's share of the light, penumbra included.
   EXPECT_NEAR(floor_rays / floor_exact, 1.0, 0.01);
+}
+
+// A source whose rows are empty: rows with shadow rays keep only its `blocked`.
+class EmptySource final : public rad::test::CountingSource {
+ public:
+  EmptySource() : CountingSource("empty") {}
+
+ private:
+  void fill_row(std::uint32_t, double, rad::FormFactorRow&) override {}
+};
+
+TEST(ReceiverSide, AGatheredPatchIsItsOutlineFarAndItsPiecesNear) {
+  // A panel 0.4 across facing down 1 above a unit floor, cut into hundreds of small triangles
+  // and gathered into one patch: flat, then a roof of two halves 10 degrees apart. A wall
+  // stands under one of its edges. Far receivers take the point rule at their Gauss points over
+  // the patch's outline, which must be what the panel's own rectangles give; receivers near it
+  // take the pieces near them area to area, which must come to the panel's exact area-to-area
+  // factor.
+  for (const double tilt_degrees : {0.0, 5.0}) {
+    const double rise = 0.2 * std::tan(tilt_degrees * std::numbers::pi / 180.0);
+    const dvec3 a(0.3, 0.3, 1.0), b(0.3, 0.5, 1.0 + rise), c(0.7, 0.5, 1.0 + rise),
+        d(0.7, 0.3, 1.0), e(0.3, 0.7, 1.0), f(0.7, 0.7, 1.0);
+    // Facing down: the halves a-b-c-d and b-e-f-c.
+    const std::vector<std::array<dvec3, 4>> rectangles = {{a, b, c, d}, {b, e, f, c}};
+    rad::Scene scene;
+    const auto white = rad::test::add_material(scene, "white", dvec3(0.5));
+    const auto panel = rad::test::add_material(scene, "panel", dvec3(0.5));
+    rad::test::add_grid_quad(scene, dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(1, 1, 0), dvec3(0, 1, 0),
+                             white, 8);
+    for (const auto& r : rectangles)
+      rad::test::add_grid_quad(scene, r[0], r[1], r[2], r[3], panel, 8);
+    rad::test::add_grid_quad(scene, dvec3(0.3, 0.3, 0.6), dvec3(0.3, 0.7, 0.6),
+                             dvec3(0.3, 0.7, 1.0), dvec3(0.3, 0.3, 1.0), white, 4);
+    rad::MeshingOptions meshing;
+    meshing.max_edge = 0.2;
+    meshing.patch_max_edge = 0.6;
+    const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+    std::uint32_t shooter = 0;
+    while (shooter < mesh.patch_count() && !(mesh.patch_normal[shooter].z < -0.9)) ++shooter;
+    ASSERT_LT(shooter, mesh.patch_count());
+    ASSERT_TRUE(mesh.gathered(shooter));
+    ASSERT_EQ(mesh.patch_first_element[shooter + 1] - mesh.patch_first_element[shooter], 256u)
+        << "the whole panel, more than the 64 pieces that used to be left to the inner source";
+
+    EmptySource empty;
+    rad::ReceiverSideFormFactors receiver_side(mesh, empty);
+    rad::FormFactorRow row;
+    const double importance = 1.0;
+    receiver_side.compute_rows(std::span(&shooter, 1), std::span(&row, 1),
+                               std::span(&importance, 1));
+    ASSERT_EQ(receiver_side.rows_with_rays(), 1u);
+    std::vector<double> by_element(mesh.element_count(), 0.0);
+    for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+      by_element[row.receivers[k]] = row.factors[k];
+    }
+    double panel_area = 0.0;
+    std::vector<std::array<dvec3, 3>> halves;
+    for (const auto& r : rectangles) {
+      halves.push_back({r[0], r[1], r[2]});
+      halves.push_back({r[0], r[2], r[3]});
+      panel_area += glm::length(glm::cross(r[1] - r[0], r[3] - r[0]));
+    }
+    double worst_far = 0.0, worst_near = 0.0;
+    int far = 0, near = 0;
+    for (std::uint32_t r = 0; r < mesh.element_count(); ++r) {
+      if (mesh.element_patch[r] == shooter) continue;
+      const std::array<dvec3, 3> from{mesh.corner(r, 0), mesh.corner(r, 1), mesh.corner(r, 2)};
+      const dvec3 n = mesh.normal[r];
+      // The wall's shadow falls on the floor on its far side.
+      if (n.z > 0.9 && std::min({from[0].x, from[1].x, from[2].x}) < 0.3 - 1e-9) continue;
+      double expected = 0.0;
+      if (n.z > 0.9) {
+        // The floor, far: the 7-point rule over the panel's own rectangles.
+        for (const rad::TrianglePoint& g : rad::kGauss7) {
+          const dvec3 point =
+              g.barycentric.x * from[0] + g.barycentric.y * from[1] + g.barycentric.z * from[2];
+          for (const auto& half : halves) {
+            expected += g.weight * rad::point_to_triangle_above(point, n, half);
+          }
+        }
+      } else {
+        // The wall, near: exact area to area.
+        for (const auto& half : halves) {
+          const dvec3 normal = glm::normalize(glm::cross(half[1] - half[0], half[2] - half[0]));
+          expected += rad::triangle_form_factor(from, n, half, normal);
+        }
+      }
+      expected *= mesh.area[r] / panel_area;
+      ASSERT_GT(expected, 0.0) << r;
+      const double error = std::abs(by_element[r] / expected - 1.0);
+      if (n.z > 0.9) {
+        worst_far = std::max(worst_far, error);
+        ++far;
+      } else {
+        worst_near = std::max(worst_near, error);
+        ++near;
+      }
+    }
+    EXPECT_EQ(far, 80);
+    EXPECT_EQ(near, 32);
+    // Measured 2e-15 (rounding) and 4e-6 flat, 4e-5 as a roof (the point rule's, from the
+    // pieces farther than near_reach from the wall's elements).
+    EXPECT_LT(worst_far, 1e-12) << tilt_degrees << " degrees";
+    EXPECT_LT(worst_near, 1e-3) << tilt_degrees << " degrees";
+  }
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 // furnace on every element. A shooting solver needs each column, sum_i A_i F_ij / A_j, to be 1
 // too (reciprocity), which the hemicube's aliasing of small receivers breaks: bench_furnace
 // measures that (BENCHMARKS.md, "The furnace per element"). Factors taken at the receivers
-// (receiver_side.h) restore it: the last test shoots the furnace with them.
+// (receiver_side.h) restore it: the last two tests shoot the furnace with them, one patch per
+// element at 3,072 elements, and patches gathered from the elements, as a dense export meshes,
+// at 3,072 and 12,288 through the progressive solver itself.
 #include <algorithm>
 #include <cmath>
 #include <span>
@@ -14,8 +16,10 @@
 
 #include <gtest/gtest.h>
 
+#include "radiosity/form_factors/form_factor_cache.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "radiosity/solve/direct_solver.h"
+#include "radiosity/solve/progressive_solver.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
 #include "tests/support/furnace_rows.h"
 #include "tests/support/gl_test_context.h"
@@ -25,14 +29,17 @@ namespace {
 
 using glm::dvec3;
 
-// The furnace with faces of cells x cells quads, one element per triangle, each its own patch.
-rad::ElementMesh furnace(int cells) {
+// The furnace with faces of cells x cells quads, one element per triangle: each its own patch, or
+// gathered into patches about 1 / patch_cells of a face across.
+rad::ElementMesh furnace(int cells, int patch_cells = 0) {
   rad::Scene scene;
   rad::test::add_box_inside(scene, dvec3(0.0), dvec3(1.0),
                             {rad::test::add_material(scene, "furnace", dvec3(0.9))}, cells);
   rad::MeshingOptions meshing;
   meshing.max_edge = 1.5 / cells;  // above a cell's diagonal: no splits
-  meshing.gather_patches = false;
+  meshing.gather_patches = patch_cells > 0;
+  meshing.patch_max_edge = patch_cells > 0 ? 1.5 / patch_cells : 0.0;
+  // Emitters are never gathered: the walls are lit after meshing, as if switched on then.
   rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
   for (auto& emission : mesh.emission) emission = dvec3(1.0);
   return mesh;
@@ -127,6 +134,49 @@ TEST(Furnace, ShotWithReceiverSideFactorsEveryElementIsTen) {
     for (const rad::FormFactorRow& row : rows) EXPECT_LE(row.sum(), 1.0 + 1e-12);
     // The target is 0.5%; measured 0.20% at N = 64 and 128, 0.18% at 256 (bench_furnace).
     EXPECT_LT(rad::test::worst_shot_furnace_error(mesh, rows), 5e-3) << "N = " << n;
+  }
+}
+
+TEST(Furnace, GatheredPatchesShotWithReceiverSideFactorsEveryElementIsTen) {
+  // The furnace at 3,072 and 12,288 elements gathered into 96 patches (a quarter of a face
+  // across: 32 and 128 elements each) and, at 12,288, into 384, shot by the progressive solver
+  // with the receivers' factors: weak rows on, and the rows of the first shots, whose overshoot
+  // lifts them past rays_from, with shadow rays. Each element's column is then its own view of
+  // the patches: the pieces near it area to area, the others by the point rule over their
+  // outline. Before the receivers integrated the near patches' pieces themselves (a gathered
+  // patch's near field takes its far elements in clusters, 2% off) the worst of the 3,072 was
+  // 0.69% off, and patches of more than 64 elements kept the plain rows: 30% off at N = 64 and
+  // 4.3% at 256 in 96 patches, 0.84% in 384. Measured now: 0.13% at 3,072 elements, 0.15% at
+  // 12,288 in 96 patches, 0.14% in 384.
+  rad::test::shared_gl_context();
+  struct Case {
+    int cells, patch_cells, resolution;
+  };
+  for (const Case c : {Case{16, 4, 64}, Case{16, 4, 128}, Case{16, 4, 256}, Case{32, 4, 64},
+                       Case{32, 4, 256}, Case{32, 8, 128}}) {
+    const rad::ElementMesh mesh = furnace(c.cells, c.patch_cells);
+    ASSERT_EQ(mesh.element_count(), 12u * c.cells * c.cells);
+    ASSERT_EQ(mesh.patch_count(), 6u * c.patch_cells * c.patch_cells);
+    rad::gl::HemicubeOptions options;
+    options.resolution = c.resolution;
+    options.random_rotation = true;
+    rad::ReceiverSideOptions receiver_side;
+    receiver_side.weak_rows = true;
+    rad::gl::HemicubeFormFactors form_factors(mesh, options, rad::FormFactorCache::kDefaultBudget,
+                                              {}, receiver_side);
+    rad::ProgressiveSolver solver(mesh, form_factors, true);
+    rad::SolverOptions until;
+    until.stop_unshot = 1e-5;
+    ASSERT_EQ(solver.run(until), rad::StopReason::Converged);
+    EXPECT_LE(form_factors.hemicubes_rendered(), mesh.patch_count()) << "rows cached";
+    double worst = 0.0;
+    for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+      worst = std::max(worst, std::abs(solver.radiosity_with_ambient()[e].x / 10.0 - 1.0));
+    }
+    EXPECT_LT(worst, 5e-3) << mesh.element_count() << " elements in " << mesh.patch_count()
+                           << " patches, N = " << c.resolution;
+    const rad::EnergyLedger& ledger = solver.ledger();
+    EXPECT_NEAR(ledger.shot.x, ledger.received.x + ledger.escaped.x, 1e-9 * ledger.shot.x);
   }
 }
 
