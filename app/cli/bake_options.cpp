@@ -113,6 +113,11 @@ Meshing and form factors:
   --hemicube N            hemicube resolution, 16..1024 (default 128)
   --rotate-hemicube on|off  turn the hemicube by a random angle each shot (default on: the
                           aliasing then averages out, 2.5x less error at N = 128)
+  --receiver-side direct|all
+                          the shots whose form factors each receiver takes from its own view
+                          of the shooter, in place of the hemicube's pixels: the direct
+                          light's (an emitter's first shots; default) or all of them (a closed
+                          furnace within 0.5% on every element at any density; slower)
   --adaptive-resolution on|off
                           render shots that carry little light with a coarser hemicube
                           (N/2, N/4, not below 32) (default on)
@@ -264,6 +269,10 @@ BakeOptions parse_bake_options(int argc, const char* const* argv) {
   if (options.adaptive && options.form_factors == FormFactorMethod::Reference) {
     // Refined elements stay in their coarse parents' patches, which the reference cannot shoot.
     throw UsageError("--adaptive on needs --form-factors hemicube");
+  }
+  if (options.solver.receivers_every_shot && options.form_factors == FormFactorMethod::Reference) {
+    // The reference's rows are exact already.
+    throw UsageError("--receiver-side all needs --form-factors hemicube");
   }
   if (options.form_factors == FormFactorMethod::Reference) {
     // The exact reference shoots from elements: single-level unless patches were asked for.

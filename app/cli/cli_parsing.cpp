@@ -151,6 +151,12 @@ bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverS
     settings.hemicube = parse_int_in(flag, arguments.value(), 16, 1024);
   } else if (flag == "--rotate-hemicube") {
     settings.rotate_hemicube = parse_switch(flag, arguments.value());
+  } else if (flag == "--receiver-side") {
+    const std::string_view shots = arguments.value();
+    if (shots != "direct" && shots != "all") {
+      throw UsageError("--receiver-side expects direct or all, got '" + std::string(shots) + "'");
+    }
+    settings.receivers_every_shot = shots == "all";
   } else if (flag == "--overshoot") {
     settings.overshoot = parse_switch(flag, arguments.value());
   } else if (flag == "--stop-unshot") {

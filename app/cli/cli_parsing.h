@@ -48,14 +48,18 @@ struct SolverSettings {
   // Turn each hemicube by a random angle about the normal, so that its aliasing does not line
   // up from shot to shot (on by default from the accuracy bench in BENCHMARKS.md).
   bool rotate_hemicube = true;
+  // Every shot's form factors taken at the receivers (radiosity/form_factors/receiver_side.h's
+  // weak rows), not only the direct light's: a closed furnace right on every element at any
+  // density and N, for several times the solve.
+  bool receivers_every_shot = false;
   bool overshoot = true;
   double stop_unshot = 1e-3;
   std::uint64_t max_shots = 0;  // 0: no limit
 };
 
 // If `flag` is one of --max-edge, --patch-max-edge, --gather-patches, --hemicube,
-// --rotate-hemicube, --overshoot, --stop-unshot or --max-shots, reads its value into `settings` and
-// returns true.
+// --rotate-hemicube, --receiver-side, --overshoot, --stop-unshot or --max-shots, reads its value
+// into `settings` and returns true.
 bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverSettings& settings);
 
 // Which glTF scene and camera to use, as both executables take them.

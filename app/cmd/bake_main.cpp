@@ -54,7 +54,10 @@ class FormFactors {
     settings.random_rotation = options.solver.rotate_hemicube;
     settings.adaptive_resolution = options.adaptive_resolution;
     settings.single_draw = options.single_draw;
-    hemicube_ = std::make_unique<rad::gl::HemicubeFormFactors>(mesh, settings);
+    rad::ReceiverSideOptions receiver_side;
+    receiver_side.weak_rows = options.solver.receivers_every_shot;
+    hemicube_ = std::make_unique<rad::gl::HemicubeFormFactors>(
+        mesh, settings, rad::FormFactorCache::kDefaultBudget, rad::SetupProgress{}, receiver_side);
   }
   rad::FormFactorSource& source() {
     return reference_ ? static_cast<rad::FormFactorSource&>(*reference_) : *hemicube_;

@@ -38,6 +38,8 @@ Solver (also in the window):
                       (default on)
   --hemicube N        hemicube resolution, 16..1024 (default 128)
   --rotate-hemicube on|off  a random turn of the hemicube each shot (default on)
+  --receiver-side direct|all  form factors at the receivers for the direct light, or every
+                      shot (default direct)
   --overshoot on|off  overshooting (default on)
   --stop-unshot F     stop when the unshot power is at most F of the emitted (default 0.001)
   --max-shots K       stop after K shots (default 0: no limit)

@@ -48,7 +48,8 @@ bool needs_new_mesh(const SolverSettings& built, const SolverSettings& wanted) {
 
 bool needs_new_form_factors(const SolverSettings& built, const SolverSettings& wanted) {
   return built.hemicube != wanted.hemicube || built.overshoot != wanted.overshoot ||
-         built.rotate_hemicube != wanted.rotate_hemicube;
+         built.rotate_hemicube != wanted.rotate_hemicube ||
+         built.receivers_every_shot != wanted.receivers_every_shot;
 }
 
 std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
@@ -84,9 +85,11 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
   // can be cancelled) and its exact factors, the receivers' and the cache run outside it.
   hemicube.between_draws = [] { DriverLock::yield(); };
   hemicube.gl_section = under_driver_lock();
+  ReceiverSideOptions receiver_side;
+  receiver_side.weak_rows = settings.receivers_every_shot;
   solve->form_factors_ = std::make_unique<gl::HemicubeFormFactors>(
       *solve->geometry_, hemicube, FormFactorCache::kDefaultBudget,
-      [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); });
+      [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); }, receiver_side);
   solve->rows_ = std::make_unique<HookedRows>(*solve->form_factors_);
   progress.begin("lights", 0.5);
   // The lights' direct light is shadow rays through the BVH: no GL, so no lock.

@@ -405,7 +405,8 @@ void ReceiverSideFormFactors::receiver_side(std::uint32_t shooter, FormFactorRow
     candidate_factors_.assign(candidates_.size(), 0.0);
     for_each_in_shares(candidates_.size(), [&](std::size_t k, std::uint64_t& rays) {
       const std::uint32_t e = candidates_[k];
-      candidate_factors_[k] = own_share(e) * with_rays_at(e, rays);
+      candidate_factors_[k] =
+          own_share(e) * (probe_clear(e, rays) ? at_receiver(e) : with_rays_at(e, rays));
     });
     for (std::size_t k = 0; k < candidates_.size(); ++k) {
       if (!(candidate_factors_[k] > 0.0)) continue;

@@ -1,6 +1,7 @@
 // radiosity-bake as scripts use it: exit codes, one clear error line for bad input, no partial
 // output files.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -112,9 +113,9 @@ TEST(BakeCli, SummaryTimesEveryPhaseAndCountsTheSkysHemicubes) {
 TEST(BakeCli, HelpDocumentsEveryFlagAndExitsZero) {
   const auto result = run_command(kBake + " --help");
   EXPECT_EQ(result.exit_code, 0);
-  for (const char* flag :
-       {"--out-png", "--width", "--height", "--gl", "--max-edge", "--quiet", "--adaptive",
-        "--element-budget", "--min-edge", "--adaptive-threshold", "--adaptive-passes"}) {
+  for (const char* flag : {"--out-png", "--width", "--height", "--gl", "--max-edge", "--quiet",
+                           "--adaptive", "--element-budget", "--min-edge", "--adaptive-threshold",
+                           "--adaptive-passes", "--receiver-side"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
 }
@@ -130,6 +131,8 @@ TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
         cornell + " --out-png x.png --adaptive yes",
         cornell + " --out-png x.png --adaptive-passes 0",
         cornell + " --out-png x.png --adaptive on --form-factors reference",
+        cornell + " --out-png x.png --receiver-side every",
+        cornell + " --out-png x.png --receiver-side all --form-factors reference",
         // On a missing scene, so that a value wrongly accepted ends in exit 1, not in a bake:
         // --stop-unshot 0 alone would never end.
         missing + " --out-png x.png --stop-unshot 0", missing + " --out-png x.png --exposure 1e39",
@@ -366,6 +369,39 @@ TEST(BakeCli, AdaptiveRefinesWithinTheBudget) {
   const auto lines = std::count(std::istreambuf_iterator<char>(rows), {}, '\n');
   EXPECT_GT(lines, 484 + 1);
   EXPECT_LE(lines, 600 + 1);  // with the header
+  fs::remove(csv);
+}
+
+// The furnace (rho 0.9, E 1: B = 10 everywhere) at 3,072 elements in 768 patches and a hemicube
+// of N = 32, as a user asks for it: by default its elements scatter by the hemicube's aliasing
+// of receivers a few pixels wide; with every shot taken at the receivers, each is right.
+TEST(BakeCli, ReceiverSideAllKeepsADenseFurnaceRightOnEveryElement) {
+  const fs::path csv = rad::test::scratch_directory("bake-receiver-side") / "elements.csv";
+  auto worst_error = [&](const std::string& shots) {
+    fs::remove(csv);
+    const auto result =
+        run_command(kBake + " " + (kAssets / "closed_cube.gltf").string() +
+                    " --max-edge 0.1 --hemicube 32 --stop-unshot 1e-4" + " --receiver-side " +
+                    shots + " --out-elements " + csv.string());
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    EXPECT_NE(result.err.find("3072 elements in 768 patches"), std::string::npos) << result.err;
+    std::ifstream rows(csv);
+    std::string line;
+    std::getline(rows, line);  // the header; b_r is the 15th column
+    double worst = 0.0;
+    int count = 0;
+    while (std::getline(rows, line)) {
+      std::size_t at = 0;
+      for (int column = 0; column < 14; ++column) at = line.find(',', at) + 1;
+      worst = std::max(worst, std::abs(std::stod(line.substr(at)) / 10.0 - 1.0));
+      ++count;
+    }
+    EXPECT_EQ(count, 3072);
+    return worst;
+  };
+  // Measured 8.8% and 0.08%.
+  EXPECT_GT(worst_error("direct"), 0.03);
+  EXPECT_LT(worst_error("all"), 5e-3);
   fs::remove(csv);
 }
 

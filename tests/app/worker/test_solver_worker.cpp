@@ -301,6 +301,40 @@ double mean_red(const rad::app::SolverSnapshot& snapshot) {
   return sum / std::max<std::size_t>(snapshot.radiosity.size(), 1);
 }
 
+// The viewer's "every shot at the receivers": applied to a solved dense furnace (rho 0.9, E 1:
+// B = 10; 768 elements at N = 16, whose aliasing scatters the plain rows' elements), it
+// rebuilds the form factors on the same mesh and solves again, each vertex now right.
+TEST(SolverWorker, EveryShotAtTheReceiversResolvesTheSameMesh) {
+  rad::app::SolverSettings settings;
+  settings.max_edge = 0.2;
+  settings.hemicube = 16;
+  settings.stop_unshot = 1e-4;
+  rad::app::SolverWorker worker(worker_context(), settings);
+  worker.open(RADIOSITY_ASSETS_DIR "/closed_cube.gltf");
+  auto worst = [](const rad::app::SolverSnapshot& s) {
+    double error = 0.0;
+    for (const glm::vec3& b : s.radiosity_with_ambient) {
+      error = std::max(error, std::abs(double(b.x) / 10.0 - 1.0));
+    }
+    return error;
+  };
+  const auto plain = wait_for(worker, rad::app::WorkerState::Converged);
+  ASSERT_EQ(plain->state, rad::app::WorkerState::Converged) << plain->message;
+  ASSERT_EQ(plain->mesh->element_count(), 768u);
+  settings.receivers_every_shot = true;
+  worker.apply(settings);
+  const auto exact = wait_until(worker, [&](const rad::app::SolverSnapshot& s) {
+    return s.state == rad::app::WorkerState::Converged && s.settings.receivers_every_shot;
+  });
+  ASSERT_EQ(exact->state, rad::app::WorkerState::Converged) << exact->message;
+  EXPECT_EQ(exact->mesh, plain->mesh) << "the mesh is kept";
+  std::printf("worst vertex: %.4f with the plain rows, %.5f at the receivers\n", worst(*plain),
+              worst(*exact));
+  // Measured 8.6% and 0.13%.
+  EXPECT_GT(worst(*plain), 0.01);
+  EXPECT_LT(worst(*exact), 5e-3);
+}
+
 // Issue 13: after an edit, a re-mesh rebuilt from the file's materials while the panel still
 // showed the edited values (mean red radiosity 1.224, 0.895 after the edit, 1.127 after the
 // re-mesh). The worker now applies its edits to every mesh it builds.
