@@ -4,5 +4,6 @@ radiosity_add_library(radiosity_cli cli_parsing.cpp bake_options.cpp progress_ba
                       bundled_assets.cpp)
 target_compile_definitions(radiosity_cli PRIVATE
   RADIOSITY_ASSETS_FROM_BIN="${RADIOSITY_ASSETS_FROM_BIN}")
-target_link_libraries(radiosity_cli PUBLIC radiosity_gltf radiosity_mesh radiosity_display radiosity_gl
+target_link_libraries(radiosity_cli PUBLIC radiosity_gltf radiosity_mesh radiosity_form_factors
+                                           radiosity_display radiosity_gl
                                            radiosity_common)

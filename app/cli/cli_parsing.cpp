@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "radiosity/form_factors/form_factor_cache.h"
+
 namespace rad::app {
 namespace {
 
@@ -138,6 +140,12 @@ MeshingOptions meshing_options(const SolverSettings& settings) {
     meshing.patch_max_edge = settings.patch_max_edge;
   }
   return meshing;
+}
+
+std::size_t row_cache_budget(const SolverSettings& settings, const ElementMesh& mesh) {
+  return settings.receivers_every_shot
+             ? FormFactorCache::dense_rows_budget(mesh.patch_count(), mesh.element_count())
+             : FormFactorCache::kDefaultBudget;
 }
 
 bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverSettings& settings) {

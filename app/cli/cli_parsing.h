@@ -62,6 +62,10 @@ struct SolverSettings {
 // into `settings` and returns true.
 bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverSettings& settings);
 
+// The form factors' row cache for `mesh` under `settings`: larger where every row holds every
+// receiver (FormFactorCache::dense_rows_budget).
+std::size_t row_cache_budget(const SolverSettings& settings, const ElementMesh& mesh);
+
 // Which glTF scene and camera to use, as both executables take them.
 struct SceneSelection {
   int scene_index = -1;         // --scene INDEX; -1: the file's default

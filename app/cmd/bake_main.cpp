@@ -57,7 +57,8 @@ class FormFactors {
     rad::ReceiverSideOptions receiver_side;
     receiver_side.weak_rows = options.solver.receivers_every_shot;
     hemicube_ = std::make_unique<rad::gl::HemicubeFormFactors>(
-        mesh, settings, rad::FormFactorCache::kDefaultBudget, rad::SetupProgress{}, receiver_side);
+        mesh, settings, rad::app::row_cache_budget(options.solver, mesh), rad::SetupProgress{},
+        receiver_side);
   }
   rad::FormFactorSource& source() {
     return reference_ ? static_cast<rad::FormFactorSource&>(*reference_) : *hemicube_;

@@ -88,7 +88,7 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
   ReceiverSideOptions receiver_side;
   receiver_side.weak_rows = settings.receivers_every_shot;
   solve->form_factors_ = std::make_unique<gl::HemicubeFormFactors>(
-      *solve->geometry_, hemicube, FormFactorCache::kDefaultBudget,
+      *solve->geometry_, hemicube, row_cache_budget(settings, *solve->geometry_),
       [&](double done) { progress.begin("form factors", 0.2 + 0.2 * done); }, receiver_side);
   solve->rows_ = std::make_unique<HookedRows>(*solve->form_factors_);
   progress.begin("lights", 0.5);

@@ -5,6 +5,13 @@
 
 namespace rad {
 
+std::size_t FormFactorCache::dense_rows_budget(std::size_t patches, std::size_t elements) {
+  constexpr std::size_t kMost = std::size_t(1) << 30;
+  const double wanted =
+      double(patches) * double(elements) * double(sizeof(std::uint32_t) + sizeof(double));
+  return std::max(kDefaultBudget, std::size_t(std::min(wanted, double(kMost))));
+}
+
 FormFactorCache::FormFactorCache(FormFactorSource& source, std::size_t shooter_count,
                                  std::size_t budget_bytes)
     : source_(source), traits_(source.traits()), budget_(budget_bytes), entries_(shooter_count) {}

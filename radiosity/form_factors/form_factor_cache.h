@@ -25,6 +25,11 @@ class FormFactorCache final : public FormFactorSource {
   // Enough for every row of a few thousand elements; small enough that a 100,000-element
   // scene stays well under 300 MB in all.
   static constexpr std::size_t kDefaultBudget = std::size_t(96) << 20;
+  // For rows that hold every receiver facing the shooter (the receivers' own factors for every
+  // shot, receiver_side.h's weak rows): every patch's row over every element, 12 bytes a
+  // receiver, between the default and 1 GiB. A dense furnace of 12,288 elements in 3,072
+  // patches needs 450 MB; with the default its every shot drew its hemicube again.
+  static std::size_t dense_rows_budget(std::size_t patches, std::size_t elements);
 
   FormFactorTraits traits() const override { return traits_; }
 

@@ -170,6 +170,15 @@ TEST(FormFactorCache, EvictsTheLeastRecentlyUsedUnderItsBudget) {
   EXPECT_EQ(source.rows_computed(), asked + 1) << "1 was evicted";
 }
 
+TEST(FormFactorCache, RowsOfEveryReceiverGetRoomForEveryPatchUpToAGibibyte) {
+  // The dense furnace of the bake's --receiver-side all: 3,072 rows of 12,288 receivers.
+  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(3072, 12288), std::size_t(3072) * 12288 * 12);
+  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(100, 100),
+            rad::FormFactorCache::kDefaultBudget);
+  // The gas station: 18,370 patches, 110,134 elements.
+  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(18370, 110134), std::size_t(1) << 30);
+}
+
 // A source whose precision grows with importance, in three steps, as the adaptive hemicube's
 // resolution does; each row records the precision it was computed at in its one factor. Its
 // other traits are not the defaults either, so that a decorator that drops one shows.
