@@ -133,7 +133,7 @@ bool ReceiverSideFormFactors::shooter_pieces(std::uint32_t shooter) {
   piece_sizes_.clear();
   outline_.clear();
   outline_checks_.clear();
-  flat_ = false;
+  flat_height_.reset();
   targets_.clear();
   if (!mesh_.gathered(shooter)) {
     const auto& corners = mesh_.patch_corners[shooter];
@@ -205,15 +205,17 @@ void ReceiverSideFormFactors::make_outline(std::uint32_t first, std::uint32_t la
   }
   // In one plane, a receiver's plane has the pieces above it if it has their outline's corners.
   const double size = *std::max_element(piece_sizes_.begin(), piece_sizes_.end());
-  flat_ = true;
-  for (std::size_t k = 0; k < pieces_.size() && flat_; ++k) {
-    flat_ = glm::dot(piece_normals_[k], piece_normals_[0]) > 1.0 - 1e-12;
+  bool flat = true;
+  for (std::size_t k = 0; k < pieces_.size() && flat; ++k) {
+    flat = glm::dot(piece_normals_[k], piece_normals_[0]) > 1.0 - 1e-12;
     for (const glm::dvec3& corner : pieces_[k]) {
-      flat_ = flat_ && std::abs(glm::dot(corner - pieces_[0][0], piece_normals_[0])) <=
-                           kPlaneTolerance * size;
+      flat = flat && std::abs(glm::dot(corner - pieces_[0][0], piece_normals_[0])) <=
+                         kPlaneTolerance * size;
     }
   }
-  if (flat_) {
+  if (flat) {
+    // Twice the pieces' own tolerance (point_to_shooter's), for the plane's own rounding.
+    flat_height_ = 2.0 * kPlaneTolerance * size;
     for (const auto& edge : outline_) outline_checks_.push_back(edge[0]);
   } else {
     for (const Triangle& piece : pieces_)
@@ -230,11 +232,8 @@ bool ReceiverSideFormFactors::near(std::uint32_t shooter, std::uint32_t receiver
 
 bool ReceiverSideFormFactors::outline_holds(glm::dvec3 point, glm::dvec3 normal) const {
   if (outline_.empty()) return false;
-  if (flat_) {
-    // Twice the pieces' own tolerance (below), for the plane's own rounding.
-    const double height = glm::dot(point - pieces_[0][0], piece_normals_[0]);
-    const double size = *std::max_element(piece_sizes_.begin(), piece_sizes_.end());
-    if (height <= 2.0 * kPlaneTolerance * size) return false;
+  if (flat_height_) {
+    if (glm::dot(point - pieces_[0][0], piece_normals_[0]) <= *flat_height_) return false;
   } else {
     for (std::size_t k = 0; k < pieces_.size(); ++k) {
       const double height = glm::dot(point - pieces_[k][0], piece_normals_[k]);

@@ -40,6 +40,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -140,11 +141,11 @@ class ReceiverSideFormFactors final : public FormFactorSource {
   std::vector<double> piece_sizes_;  // longest edges
   // A gathered shooter's outline: the edges of its pieces that no other piece shares (wound as
   // their pieces are), the points that must be above a receiver's plane for the outline to give
-  // the pieces' sum (the outline's own if the pieces lie in one plane, else every corner), and
-  // that plane (`flat`).
+  // the pieces' sum (the outline's own if the pieces lie in one plane, else every corner), and,
+  // if they do, the height above that plane a point needs to be in front of every piece.
   std::vector<std::array<glm::dvec3, 2>> outline_;
   std::vector<glm::dvec3> outline_checks_;
-  bool flat_ = false;
+  std::optional<double> flat_height_;
   std::vector<glm::dvec3> targets_;
   std::vector<glm::dvec3> probe_targets_;  // a few of the shooter's points, for a first look
   std::vector<double> factors_;            // scratch, per element
