@@ -89,7 +89,7 @@ radiosity_test(test_hemicube LABEL gl
   SOURCES renderer/hemicube/test_hemicube.cpp LIBS radiosity_hemicube radiosity_gltf)
 radiosity_test(test_solve_gl LABEL gl
   SOURCES renderer/hemicube/test_solve_gl.cpp
-  LIBS radiosity_hemicube radiosity_solve radiosity_gltf)
+  LIBS radiosity_hemicube radiosity_light_buffers radiosity_solve radiosity_gltf)
 radiosity_test(test_glass LABEL gl
   SOURCES renderer/hemicube/test_glass.cpp LIBS radiosity_light_buffers)
 radiosity_test(test_furnace LABEL gl

@@ -142,8 +142,12 @@ void NearFieldCorrection::find_near(std::uint32_t shooter, std::size_t k, FormFa
   // What the source saw of a sealed element went through a crack at its contact with the
   // surface pressed against it; the light stops at that surface.
   std::size_t kept = 0;
+  near.sealed = 0.0;
   for (std::size_t j = 0; j < row.receivers.size(); ++j) {
-    if (coincident_.sealed[row.receivers[j]]) continue;
+    if (coincident_.sealed[row.receivers[j]]) {
+      near.sealed += row.factors[j];
+      continue;
+    }
     row.receivers[kept] = row.receivers[j];
     if (!row.tint.empty()) row.tint[kept] = row.tint[j];
     row.factors[kept++] = row.factors[j];
@@ -152,18 +156,16 @@ void NearFieldCorrection::find_near(std::uint32_t shooter, std::size_t k, FormFa
   row.factors.resize(kept);
   if (!row.tint.empty()) row.tint.resize(kept);
 
-  // The source's row sum is what it measured of light leaving the shooter that lands anywhere;
-  // near receivers get their exact share of it and the far ones share the rest as measured.
-  // Receivers are sides, shooters a patch's front or back (element_mesh.h); nearness is the
-  // elements' and the patch's. A pair already known gets its factor here; the others wait for
-  // the threads.
+  // Near receivers get their exact factors, and the rest of the hemisphere what is left of it
+  // (scale_far). Receivers are sides, shooters a patch's front or back (element_mesh.h);
+  // nearness is the elements' and the patch's. A pair already known gets its factor here; the
+  // others wait for the threads.
   const std::uint32_t patch = mesh_.shooter_patch(shooter);
   const glm::dvec3 centre = mesh_.patch_centroid[patch];
-  near.total = near.measured = 0.0;
+  near.measured = 0.0;
   near.positions.clear();
   for (std::size_t j = 0; j < row.receivers.size(); ++j) {
     const std::uint32_t receiver = mesh_.side_element(row.receivers[j]);
-    near.total += row.factors[j];
     const double reach = reach_ * (patch_longest_edge_[patch] + longest_edge_[receiver]);
     const glm::dvec3 offset = mesh_.centroid[receiver] - centre;
     if (glm::dot(offset, offset) < reach * reach) {
@@ -231,11 +233,21 @@ void NearFieldCorrection::keep_found() {
 }
 
 void NearFieldCorrection::scale_far(FormFactorRow& row, const RowNear& near) const {
+  // The source measured from the shooter's centre, the near factors are the whole patch's: where
+  // the patch sees less of what is near than its centre does, it sees more of everything else,
+  // the open sky included. So what the near receivers gave up or took goes to the far ones, the
+  // backs and the sky alike, in proportion to what the source measured of each. In a closed
+  // scene (no sky) that is the far receivers alone; in an open one it is mostly the sky: a
+  // patch beside a dense model sees most of its hemisphere near, and the few far receivers
+  // must not take the whole difference (they came out hundreds of times too bright).
+  if (near.positions.empty()) return;
   double near_exact = 0.0;
   for (const std::size_t j : near.positions) near_exact += row.factors[j];
-  const double far_measured = near.total - near.measured;
-  if (near.positions.empty() || far_measured <= 0.0) return;
-  const double far_scale = std::max(0.0, near.total - near_exact) / far_measured;
+  const double rest_measured = 1.0 - near.sealed - near.measured;
+  if (rest_measured <= 0.0) return;
+  const double far_scale = std::max(0.0, 1.0 - near.sealed - near_exact) / rest_measured;
+  row.blocked *= far_scale;
+  row.open *= far_scale;
   std::size_t next_near = 0;
   for (std::size_t j = 0; j < row.receivers.size(); ++j) {
     if (next_near < near.positions.size() && near.positions[next_near] == j) {

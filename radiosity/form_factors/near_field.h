@@ -97,7 +97,7 @@ class NearFieldCorrection final : public FormFactorSource {
 
   // A row of the batch between the steps of its correction.
   struct RowNear {
-    double total = 0.0;                  // the source's row sum
+    double sealed = 0.0;                 // the source's factors of sealed receivers, dropped
     double measured = 0.0;               // its part on the near receivers
     std::vector<std::size_t> positions;  // theirs in the row, ascending
   };
@@ -122,7 +122,8 @@ class NearFieldCorrection final : public FormFactorSource {
   void find_near(std::uint32_t shooter, std::size_t k, FormFactorRow& row, RowNear& near);
   // Adds the pairs in found_ to known_, and counts them.
   void keep_found();
-  // Scales the far receivers so that the row keeps the source's sum.
+  // Scales the rest of the shooter's hemisphere (the far receivers, the backs, the open sky) so
+  // that with the near receivers' exact factors it still sums to the whole.
   void scale_far(FormFactorRow& row, const RowNear& near) const;
   double near_factor(const Known& pair, std::uint32_t receiver, double measured) const;
   // Whether the pair's factor wants shadow rays: a small receiver the source saw only in part

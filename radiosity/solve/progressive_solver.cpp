@@ -180,14 +180,17 @@ glm::dvec3 ProgressiveSolver::apply_split(std::uint32_t first, std::uint32_t las
                                           glm::dvec3 overshot, double shooter_area,
                                           const FormFactorRow& row, Receive&& receive) {
   // Element e shoots S_e = dB_e + the overshoot. A receiver j the row splits gets
-  // A_P F_Pj sum_e w_je S_e (w_je = A_e F_ej / (A_P F_Pj)). Each element's row keeps the patch's
-  // sum R: what element e gives the near receivers, N_e = sum_j F_ej, it takes from the far ones,
-  // which then get F_Pj times sum_e A_e S_e (R - N_e) / (R - N_P) of power.
+  // A_P F_Pj sum_e w_je S_e (w_je = A_e F_ej / (A_P F_Pj)). The rest of element e's hemisphere,
+  // 1 - N_e (N_e = sum_j F_ej over those receivers), is the far receivers, the backs and the
+  // open sky in the patch's proportions: the far ones get F_Pj times
+  // sum_e A_e S_e (1 - N_e) / (1 - N_P) of power. In a closed scene that keeps each element's row
+  // at the patch's sum; in an open one, where most of what a patch beside a model sees is near,
+  // an element seeing less of it than the patch does gives the difference mostly to the sky, not
+  // to the few far receivers (which came out many times too bright).
   const std::uint32_t width = last - first;
   element_shots_.resize(width);
   element_near_.assign(width, 0.0);
   for (std::uint32_t e = 0; e < width; ++e) element_shots_[e] = unshot_[first + e] + overshot;
-  const double row_sum = row.sum();
   double near_sum = 0.0;
   glm::dvec3 landed{0.0};
   for (std::size_t k = 0; k < row.split_positions.size(); ++k) {
@@ -204,12 +207,12 @@ glm::dvec3 ProgressiveSolver::apply_split(std::uint32_t first, std::uint32_t las
     landed += arriving;
   }
   glm::dvec3 far_power{0.0};
-  const double far_sum = row_sum - near_sum;
+  const double rest = 1.0 - near_sum;
   for (std::uint32_t e = 0; e < width; ++e) {
     const double area = mesh_.area[mesh_.side_element(first + e)];
     // element_near_ holds A_P F_Pj w_je / A_P summed, so N_e = that x A_P / A_e.
     const double element_near = element_near_[e] * shooter_area / area;
-    const double far_share = far_sum > 0.0 ? std::max(0.0, row_sum - element_near) / far_sum : 1.0;
+    const double far_share = rest > 0.0 ? std::max(0.0, 1.0 - element_near) / rest : 1.0;
     far_power += area * element_shots_[e] * far_share;
   }
   std::size_t next = 0;  // into split_positions

@@ -1,6 +1,8 @@
 #pragma once
-// Small scenes built in code for tests: quads and boxes with named materials.
+// Small scenes built in code for tests: quads, boxes and a lumpy ball with named materials.
 
+#include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -103,6 +105,29 @@ inline void add_solid_box(Scene& scene, glm::dvec3 low, glm::dvec3 high, std::ui
   add_block_outside(scene, low, high, material);
   add_quad(scene, {low.x, low.y, low.z}, {low.x, high.y, low.z}, {high.x, high.y, low.z},
            {high.x, low.y, low.z}, material);  // bottom, -z
+}
+
+// A lumpy ball about `centre`, radius 1 give or take 0.12, of rings x 2 rings quads (fans at the
+// poles, which lie on the z axis): a closed solid facing out, curved and dented as a sculpt is.
+inline void add_lumpy_ball(Scene& scene, int rings, glm::dvec3 centre, std::uint32_t material) {
+  auto point = [&](int ring, int segment) {
+    const double theta = std::numbers::pi * ring / rings;
+    const double phi = std::numbers::pi * segment / rings;
+    const double r = 1.0 + 0.12 * std::sin(5.0 * theta) * std::cos(4.0 * phi);
+    return centre + r * glm::dvec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                                   std::cos(theta));
+  };
+  const glm::dvec3 top = centre + glm::dvec3(0, 0, 1), bottom = centre - glm::dvec3(0, 0, 1);
+  for (int ring = 0; ring < rings; ++ring) {
+    for (int segment = 0; segment < 2 * rings; ++segment) {
+      const glm::dvec3 a = ring == 0 ? top : point(ring, segment);
+      const glm::dvec3 b = ring == 0 ? top : point(ring, segment + 1);
+      const glm::dvec3 c = ring + 1 == rings ? bottom : point(ring + 1, segment);
+      const glm::dvec3 d = ring + 1 == rings ? bottom : point(ring + 1, segment + 1);
+      if (ring > 0) add_triangle(scene, a, c, b, material);
+      if (ring + 1 < rings) add_triangle(scene, b, c, d, material);
+    }
+  }
 }
 
 }  // namespace rad::test

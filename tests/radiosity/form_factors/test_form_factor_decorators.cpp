@@ -250,43 +250,75 @@ rad::ElementMesh floor_and_wall(const rad::MeshingOptions& options) {
   return rad::mesh_scene(scene, options);
 }
 
-TEST(NearFieldCorrection, ReplacesNearFactorsAndKeepsTheRowSum) {
+TEST(NearFieldCorrection, ReplacesNearFactorsAndScalesTheRestOfTheHemisphere) {
   // Two squares meeting at an edge, finely meshed; a point-sampled source that gives every
-  // receiver the same share, as a crude stand-in for a hemicube.
+  // receiver the same share, as a crude stand-in for a hemicube. Near receivers get their exact
+  // factor, and the rest of the shooter's hemisphere (the far receivers and the open sky) what
+  // is left of it, each part scaled alike: a row that covered the whole hemisphere still does,
+  // and one that saw the sky gives the sky its part of the difference.
   rad::MeshingOptions options;
   options.max_edge = 0.3;
   const rad::ElementMesh mesh = floor_and_wall(options);
-
-  NotCoplanar uniform(mesh, 0.2 / 8.0);
-
-  rad::NearFieldCorrection corrected(mesh, uniform, 1.5);
-  rad::FormFactorRow row, raw;
   // A floor element touching the shared edge.
   std::uint32_t shooter = 0;
   for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
     if (mesh.normal[e].z > 0.5 && mesh.centroid[e].y < mesh.centroid[shooter].y) shooter = e;
   }
-  corrected.compute_row(shooter, row);
-  uniform.compute_row(shooter, raw);
-  EXPECT_NEAR(row.sum(), raw.sum(), 1e-12) << "the measured total is kept";
-  EXPECT_GT(corrected.exact_pairs_computed(), 0u);
-  // Near receivers now carry their exact factor.
+  rad::FormFactorRow raw;
+  NotCoplanar(mesh, 1.0).compute_row(shooter, raw);
+  const auto receivers = static_cast<double>(raw.receivers.size());
+  ASSERT_GT(receivers, 0.0);
   auto triangle = [&](std::uint32_t e) {
     return rad::Triangle{mesh.corner(e, 0), mesh.corner(e, 1), mesh.corner(e, 2)};
   };
-  int near = 0;
-  for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-    const std::uint32_t j = row.receivers[k];
-    const double exact = rad::triangle_form_factor(triangle(shooter), mesh.normal[shooter],
-                                                   triangle(j), mesh.normal[j]);
-    if (row.factors[k] == exact) ++near;
+  for (const double covered : {1.0, 0.4}) {
+    SCOPED_TRACE(covered == 1.0 ? "the whole hemisphere" : "open to the sky");
+    NotCoplanar uniform(mesh, covered / receivers);
+    rad::NearFieldCorrection corrected(mesh, uniform, 1.5);
+    rad::FormFactorRow row;
+    corrected.compute_row(shooter, row);
+    uniform.compute_row(shooter, raw);
+    ASSERT_EQ(row.receivers, raw.receivers);
+    EXPECT_GT(corrected.exact_pairs_computed(), 0u);
+    // Near receivers (centroids within the reach of 1.5 x the two longest edges) now carry
+    // their exact factor, or its part seen; the far ones a common multiple of theirs.
+    auto longest = [&](std::uint32_t e) {
+      return std::max({glm::length(mesh.corner(e, 1) - mesh.corner(e, 0)),
+                       glm::length(mesh.corner(e, 2) - mesh.corner(e, 1)),
+                       glm::length(mesh.corner(e, 0) - mesh.corner(e, 2))});
+    };
+    int exact_ones = 0, far = 0;
+    double near_measured = 0.0, near_exact = 0.0, far_scale = -1.0;
+    for (std::size_t k = 0; k < row.receivers.size(); ++k) {
+      const std::uint32_t j = row.receivers[k];
+      const double reach = 1.5 * (longest(shooter) + longest(j));
+      if (glm::length(mesh.centroid[j] - mesh.centroid[shooter]) < reach) {
+        const double exact = rad::triangle_form_factor(triangle(shooter), mesh.normal[shooter],
+                                                       triangle(j), mesh.normal[j]);
+        if (row.factors[k] == exact) ++exact_ones;
+        near_measured += raw.factors[k];
+        near_exact += row.factors[k];
+        continue;
+      }
+      ++far;
+      if (far_scale < 0.0) far_scale = row.factors[k] / raw.factors[k];
+      EXPECT_NEAR(row.factors[k] / raw.factors[k], far_scale, 1e-12) << "receiver " << j;
+    }
+    EXPECT_GT(exact_ones, 0);
+    EXPECT_GT(far, 0);
+    EXPECT_NEAR(far_scale, (1.0 - near_exact) / (1.0 - near_measured), 1e-12);
+    EXPECT_GT(std::abs(far_scale - 1.0), 1e-3) << "the near factors changed the rest";
+    if (covered == 1.0) {
+      EXPECT_NEAR(row.sum(), 1.0, 1e-12) << "a row over the whole hemisphere keeps its sum";
+    } else {
+      EXPECT_NEAR(row.open_sky().x, far_scale * raw.open_sky().x, 1e-12)
+          << "the open sky scales with the far receivers";
+    }
+    // Asking again reuses the exact values already found.
+    const std::uint64_t pairs = corrected.exact_pairs_computed();
+    corrected.compute_row(shooter, row);
+    EXPECT_EQ(corrected.exact_pairs_computed(), pairs);
   }
-  EXPECT_GT(near, 0);
-  EXPECT_LT(near, static_cast<int>(row.receivers.size()));
-  // Asking again reuses the exact values already found.
-  const std::uint64_t pairs = corrected.exact_pairs_computed();
-  corrected.compute_row(shooter, row);
-  EXPECT_EQ(corrected.exact_pairs_computed(), pairs);
 }
 
 TEST(NearFieldCorrection, SplitsANearReceiversFactorAmongTheShootersElements) {

@@ -147,27 +147,10 @@ TEST(PatchGathering, ACurveIsGatheredWithinTheAngle) {
   expect_well_formed_patches(octagon);
 }
 
-// A lumpy ball, a closed solid facing out, of rings x 2 rings quads (fans at the poles).
+// A lumpy ball about the origin (scene_builder.h).
 Scene lumpy_ball(int rings) {
   Scene scene;
-  const auto material = test::add_material(scene, "ball", dvec3(0.5));
-  auto point = [&](int ring, int segment) {
-    const double theta = std::numbers::pi * ring / rings;
-    const double phi = std::numbers::pi * segment / rings;
-    const double r = 1.0 + 0.12 * std::sin(5.0 * theta) * std::cos(4.0 * phi);
-    return r *
-           dvec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
-  };
-  for (int ring = 0; ring < rings; ++ring) {
-    for (int segment = 0; segment < 2 * rings; ++segment) {
-      const dvec3 a = ring == 0 ? dvec3(0, 0, 1) : point(ring, segment);
-      const dvec3 b = ring == 0 ? dvec3(0, 0, 1) : point(ring, segment + 1);
-      const dvec3 c = ring + 1 == rings ? dvec3(0, 0, -1) : point(ring + 1, segment);
-      const dvec3 d = ring + 1 == rings ? dvec3(0, 0, -1) : point(ring + 1, segment + 1);
-      if (ring > 0) test::add_triangle(scene, a, c, b, material);
-      if (ring + 1 < rings) test::add_triangle(scene, b, c, d, material);
-    }
-  }
+  test::add_lumpy_ball(scene, rings, dvec3(0.0), test::add_material(scene, "ball", dvec3(0.5)));
   return scene;
 }
 

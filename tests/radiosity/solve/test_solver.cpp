@@ -281,37 +281,46 @@ TEST(Solver, APatchWhoseRowsSplitEveryFactorConvergesToTheElementSolution) {
 TEST(Solver, ASplitRowGivesNearReceiversEachElementsLightAndTheRestToTheFarOnes) {
   // A patch of two unit elements, the first with unshot radiosity 2, the second none; one
   // receiver beside the first (its factor 0.3, nine tenths of it from the first element) and one
-  // far away (0.5). The near one gets A_P F (0.9 x 2 + 0.1 x 0) = 1.08 of power, not the mean's
-  // 0.6. Each element's row keeps the patch's sum 0.8: the first gives the near receiver
-  // N_0 = 0.3 x 0.9 x 2 / 1 = 0.54 and the far ones 0.26, so the far receiver gets
-  // 0.5 x (2 x 0.26 / 0.5) = 0.52 of power, and the two together 0.8 x 2.
+  // far away. The near one gets A_P F (0.9 x 2 + 0.1 x 0) = 1.08 of power, not the mean's 0.6.
+  // The first element gives the near receiver N_0 = 0.3 x 0.9 x 2 / 1 = 0.54 of its hemisphere;
+  // the rest, 0.46, goes to the far receiver and the open sky in the patch's proportions, far / (1
+  // - 0.3). In a closed scene (far 0.7, no sky) that is all 0.46 of it, so the element's row keeps
+  // the patch's sum; in an open one (far 0.5, sky 0.2) the sky takes its part of what the near
+  // receiver did not.
   const rad::ElementMesh single =
       make_elements({1.0, 1.0, 1.0, 2.0}, std::vector<dvec3>(4, dvec3(0.5)),
                     {dvec3(2.0), dvec3(0.0), dvec3(0.0), dvec3(0.0)});
   const rad::ElementMesh mesh = group_first_two(single);
   class OneRow final : public rad::test::CountingSource {
    public:
-    OneRow() : CountingSource("one row") {}
+    explicit OneRow(double far) : CountingSource("one row"), far_(far) {}
 
    private:
     void fill_row(std::uint32_t shooter, double, rad::FormFactorRow& row) override {
       if (shooter != 0) return;
       row.receivers = {2, 3};
-      row.factors = {0.3, 0.5};
+      row.factors = {0.3, far_};
       row.split_width = 2;
       row.split_positions = {0};
       row.split_weights = {0.9, 0.1};
     }
-  } source;
-  rad::ProgressiveSolver solver(mesh, source, false);
-  ASSERT_EQ(solver.shoot(1), 1u);
-  EXPECT_EQ(solver.last_shooter(), 0u);
-  EXPECT_NEAR(solver.radiosity()[2].x, 0.5 * 1.08 / 1.0, 1e-12);
-  EXPECT_NEAR(solver.radiosity()[3].x, 0.5 * 0.52 / 2.0, 1e-12);
-  EXPECT_EQ(solver.unshot()[0], dvec3(0.0));
-  EXPECT_EQ(solver.unshot()[1], dvec3(0.0));
-  EXPECT_NEAR(solver.ledger().received.x, 1.6, 1e-12);
-  EXPECT_NEAR(solver.ledger().escaped.x, 0.4, 1e-12);
+    double far_;
+  };
+  for (const double far : {0.7, 0.5}) {
+    SCOPED_TRACE(far == 0.7 ? "closed" : "open");
+    OneRow source(far);
+    rad::ProgressiveSolver solver(mesh, source, false);
+    ASSERT_EQ(solver.shoot(1), 1u);
+    EXPECT_EQ(solver.last_shooter(), 0u);
+    const double far_power = 2.0 * 0.46 * far / 0.7;
+    EXPECT_NEAR(solver.radiosity()[2].x, 0.5 * 1.08 / 1.0, 1e-12);
+    EXPECT_NEAR(solver.radiosity()[3].x, 0.5 * far_power / 2.0, 1e-12);
+    EXPECT_EQ(solver.unshot()[0], dvec3(0.0));
+    EXPECT_EQ(solver.unshot()[1], dvec3(0.0));
+    EXPECT_NEAR(solver.ledger().received.x, 1.08 + far_power, 1e-12);
+    // Closed, all of the patch's power lands (2 - 1.08 - 0.92 = 0); open, 0.26 of it escapes.
+    EXPECT_NEAR(solver.ledger().escaped.x, 2.0 - 1.08 - far_power, 1e-12);
+  }
 }
 
 TEST(Solver, OvershootingNeedsFewerShotsInAFurnace) {

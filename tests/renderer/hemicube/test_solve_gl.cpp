@@ -15,6 +15,8 @@
 #include "radiosity/scene/scene.h"
 #include "radiosity/solve/progressive_solver.h"
 #include "renderer/hemicube/hemicube.h"
+#include "renderer/hemicube/hemicube_form_factors.h"
+#include "renderer/lights/light_buffers.h"
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/gl_solve.h"
 #include "tests/support/gl_test_context.h"
@@ -266,6 +268,47 @@ TEST(SolveGl, AdaptiveResolutionStaysCloseToTheFixedAnswer) {
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(ledger.shot[c], ledger.received[c] + ledger.escaped[c], 1e-9 * ledger.shot[c]);
   }
+}
+
+TEST(SolveGl, UnderASkyNoElementOutshinesItsReflectanceTimesTheSky) {
+  // A lumpy ball of 25,280 small triangles on a plate, under a uniform sky S = 1, meshed and shot
+  // as the bake does (patches twice the elements, the small triangles gathered; N = 128, random
+  // rotation, the near field). Every element's irradiance is a mean over its hemisphere of the
+  // sky and of other elements' radiosity, so B <= rho max(S, max B) and hence B <= rho S: 0.7
+  // on the ball, exactly, whatever the mesh. The near field gives a plate patch beside the ball
+  // the exact factors of the ball's near elements; what that takes from or adds to the patch's
+  // hemisphere went to its few far receivers alone, not to the sky, and made them up to 10x
+  // too bright (14x with N = 64), as patches of a few elements did again in the solver's split.
+  rad::test::shared_gl_context();
+  rad::Scene scene;
+  const auto plate = rad::test::add_material(scene, "plate", dvec3(0.4));
+  const auto clay = rad::test::add_material(scene, "clay", dvec3(0.7));
+  rad::test::add_quad(scene, {-4, -4, 0}, {4, -4, 0}, {4, 4, 0}, {-4, 4, 0}, plate);
+  rad::test::add_lumpy_ball(scene, 80, dvec3(0.0, 0.0, 1.2), clay);
+  rad::MeshingOptions meshing;
+  meshing.patch_edge_ratio = 2.0;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  ASSERT_LT(mesh.patch_count(), mesh.element_count() / 4);
+  rad::gl::HemicubeOptions options;
+  options.resolution = 128;
+  options.random_rotation = true;
+  rad::gl::HemicubeFormFactors rows(mesh, options);
+  rad::ProgressiveSolver solver(mesh, rows, true,
+                                rad::gl::direct_irradiance(mesh, {}, dvec3(1.0), rows));
+  rad::SolverOptions stop;
+  stop.stop_unshot = 1e-2;
+  ASSERT_EQ(solver.run(stop), rad::StopReason::Converged);
+  double worst = 0.0;
+  std::uint32_t brightest = 0;
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    const double over = solver.radiosity()[e].x / mesh.reflectance[e].x;
+    if (over > worst) worst = over, brightest = e;
+  }
+  RecordProperty("worst_over_rho_s", std::to_string(worst));
+  // The hemicube's aliasing on elements a few pixels wide leaves some over the bound.
+  EXPECT_LT(worst, 1.1) << "element " << brightest << " at " << mesh.centroid[brightest].x << ", "
+                        << mesh.centroid[brightest].y << ", " << mesh.centroid[brightest].z;
+  EXPECT_GT(worst, 0.5) << "the ball's top sees nearly the whole sky";
 }
 
 }  // namespace
