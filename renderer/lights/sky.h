@@ -24,10 +24,12 @@
 // gives an unoccluded element exactly S whatever K (V_k is exactly 1 there), and the quadrature's
 // error only where something blocks part of the sky.
 //
-// On a mesh of few patches the hemicube rows of the patches themselves give the sky instead
-// (radiosity/solve/lights.h's add_sky_irradiance): the solve then reuses those rows, so where
-// every patch shoots anyway that sky costs nearly nothing (BENCHMARKS.md has the threshold's
-// measurements).
+// On a single-level mesh of few patches the hemicube rows of the patches themselves give the sky
+// instead (radiosity/solve/lights.h's add_sky_irradiance): the solve then reuses those rows, so
+// where every patch shoots anyway that sky costs nearly nothing (BENCHMARKS.md has the
+// threshold's measurements). A row is its patch's centre's view, so where a patch holds several
+// elements they would all get that one point's sky: blotches a patch wide on a curved surface,
+// and a patch's elements in a shadow's edge all lit alike. Those meshes take the passes.
 //
 // The context must be current; the caller owns any lock around its use.
 
@@ -66,7 +68,8 @@ struct SkyOptions {
   // Points per element: 1 (its centroid) or 3 (a degree-2 rule's, for the element's mean).
   int samples = 3;
   std::uint64_t seed = 1;  // turns the directions' pattern (the same seed, the same sky)
-  // Up to this many patches the sky comes from the patches' hemicube rows (sky_from_rows)...
+  // Up to this many patches, each one element, the sky comes from the patches' hemicube rows
+  // (sky_from_rows)...
   std::size_t row_patches = 2048;
   // ...while they draw at most this many triangles in all (patches x elements): a hemicube costs
   // what its triangles cost, and every row comes before the first shot, so on a dense scene the
@@ -80,9 +83,10 @@ struct SkyOptions {
   GlSection gl_section;
 };
 
-// Whether the sky on `mesh` comes from its patches' rows rather than from parallel passes.
+// Whether the sky on `mesh` comes from its patches' rows rather than from parallel passes: only
+// where each patch is one element, whose row is then that element's own view.
 inline bool sky_from_rows(const ElementMesh& mesh, const SkyOptions& options = {}) {
-  return mesh.shooter_count() <= options.row_patches &&
+  return mesh.single_level() && mesh.shooter_count() <= options.row_patches &&
          mesh.shooter_count() * mesh.element_count() <= options.row_triangles;
 }
 

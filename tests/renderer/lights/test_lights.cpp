@@ -363,6 +363,49 @@ TEST(Sky, TheFloorUnderABlockSeesNoSkyThroughTheBlocksInside) {
   }
 }
 
+TEST(Sky, EachElementOfAPatchGetsItsOwnSky) {
+  // The same floor and block in patches of several elements, as the bake meshes by default. A
+  // patch's hemicube row is its centre's view, so from the rows every element of a patch got
+  // that point's sky: a patch across the block's foot lit all of its elements alike, in the
+  // open or under the block, and on a curved surface patches showed as blotches. Such a mesh
+  // takes the passes, each element sampling the sky itself, whatever the row limits say: against
+  // rays along the same directions from the same points every floor element is within 0.05
+  // (0.01 on average), and the elements of a patch differ where the block stands on part of it.
+  rad::Scene scene = floor_scene(8.0);
+  const auto block = rad::test::add_material(scene, "block", dvec3(0.7));
+  rad::test::add_block_outside(scene, dvec3(-1.0, -0.8, 0.0), dvec3(0.6, 1.0, 0.8), block);
+  rad::MeshingOptions meshing;
+  meshing.max_edge = 0.3;
+  meshing.patch_edge_ratio = 2.0;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  ASSERT_LT(mesh.patch_count(), mesh.element_count() / 2);
+  EXPECT_FALSE(rad::gl::sky_from_rows(mesh, sky_options(SkyMethod::Rows)));
+  EXPECT_TRUE(rad::gl::sky_from_rows(mesh_of(scene, 0.3), sky_options(SkyMethod::Rows)));
+  const std::vector<dvec3> irradiance = irradiance_of(mesh, {}, dvec3(1.0), SkyMethod::Rows);
+  std::vector<std::uint32_t> floor;
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.element_material[e] == 0) floor.push_back(e);
+  }
+  const std::vector<double> rays =
+      rad::test::ray_sky_fractions(mesh, floor, rad::gl::SkyOptions{}.directions);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < floor.size(); ++k) {
+    const double off = std::abs(irradiance[floor[k]].x - rays[k]);
+    EXPECT_LT(off, 0.05) << "floor element " << floor[k];
+    sum += off;
+  }
+  EXPECT_LT(sum / floor.size(), 0.01);
+  double widest = 0.0;  // the largest difference between two elements of one floor patch
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    const std::uint32_t first = mesh.patch_first_element[p], last = mesh.patch_first_element[p + 1];
+    if (mesh.element_material[first] != 0) continue;
+    for (std::uint32_t e = first; e < last; ++e) {
+      widest = std::max(widest, std::abs(irradiance[e].x - irradiance[first].x));
+    }
+  }
+  EXPECT_GT(widest, 0.5) << "a patch half under the block";
+}
+
 // Solves the open box under `sky` by `method` and checks the floor's mean radiosity against
 // rho S F, within `tolerance`. Returns the hemicubes the solve rendered beyond the sky's.
 std::uint64_t check_open_box(SkyMethod method, int directions, double tolerance) {
