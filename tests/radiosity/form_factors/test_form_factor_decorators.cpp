@@ -14,6 +14,7 @@
 #include "radiosity/mesh/element_mesh.h"
 #include "tests/support/analytic_form_factors.h"
 #include "tests/support/counting_source.h"
+#include "tests/support/mesh_checks.h"
 #include "tests/support/scene_builder.h"
 
 namespace {
@@ -282,16 +283,12 @@ TEST(NearFieldCorrection, ReplacesNearFactorsAndScalesTheRestOfTheHemisphere) {
     EXPECT_GT(corrected.exact_pairs_computed(), 0u);
     // Near receivers (centroids within the reach of 1.5 x the two longest edges) now carry
     // their exact factor, or its part seen; the far ones a common multiple of theirs.
-    auto longest = [&](std::uint32_t e) {
-      return std::max({glm::length(mesh.corner(e, 1) - mesh.corner(e, 0)),
-                       glm::length(mesh.corner(e, 2) - mesh.corner(e, 1)),
-                       glm::length(mesh.corner(e, 0) - mesh.corner(e, 2))});
-    };
     int exact_ones = 0, far = 0;
     double near_measured = 0.0, near_exact = 0.0, far_scale = -1.0;
     for (std::size_t k = 0; k < row.receivers.size(); ++k) {
       const std::uint32_t j = row.receivers[k];
-      const double reach = 1.5 * (longest(shooter) + longest(j));
+      const double reach = 1.5 * (rad::test::longest_element_edge_of(mesh, shooter) +
+                                  rad::test::longest_element_edge_of(mesh, j));
       if (glm::length(mesh.centroid[j] - mesh.centroid[shooter]) < reach) {
         const double exact = rad::triangle_form_factor(triangle(shooter), mesh.normal[shooter],
                                                        triangle(j), mesh.normal[j]);

@@ -277,8 +277,9 @@ TEST(SolveGl, UnderASkyNoElementOutshinesItsReflectanceTimesTheSky) {
   // sky and of other elements' radiosity, so B <= rho max(S, max B) and hence B <= rho S: 0.7
   // on the ball, exactly, whatever the mesh. The near field gives a plate patch beside the ball
   // the exact factors of the ball's near elements; what that takes from or adds to the patch's
-  // hemisphere went to its few far receivers alone, not to the sky, and made them up to 10x
-  // too bright (14x with N = 64), as patches of a few elements did again in the solver's split.
+  // hemisphere went to its few far receivers alone, not to the sky, as patches of a few
+  // elements did again in the solver's split: the worst element was at 5.6 rho S (2.7 with the
+  // near field mended alone, 4.3 with the split alone); now 1.02.
   rad::test::shared_gl_context();
   rad::Scene scene;
   const auto plate = rad::test::add_material(scene, "plate", dvec3(0.4));
