@@ -75,6 +75,8 @@ radiosity_test(test_light_rays LABEL unit
 radiosity_test(test_view LABEL unit SOURCES radiosity/scene/test_view.cpp LIBS radiosity_scene)
 radiosity_test(test_exposure LABEL unit
   SOURCES radiosity/output/test_exposure.cpp LIBS radiosity_output)
+radiosity_test(test_vertex_colors LABEL unit
+  SOURCES radiosity/output/test_vertex_colors.cpp LIBS radiosity_output)
 
 # renderer/
 radiosity_test(test_shader_log LABEL gl SOURCES renderer/gl/test_shader_log.cpp LIBS radiosity_gl)

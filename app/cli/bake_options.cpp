@@ -110,6 +110,8 @@ Meshing and form factors:
   --gather-patches on|off neighbouring scene triangles smaller than a patch (dense meshes)
                           shoot together as one patch, within one material and 25 degrees of
                           normal (default on)
+  --group-elements on|off  and those smaller than an element into element groups, each of
+                          which receives as one element (default on; needs --gather-patches)
   --hemicube N            hemicube resolution, 16..1024 (default 128)
   --rotate-hemicube on|off  turn the hemicube by a random angle each shot (default on: the
                           aliasing then averages out, 2.5x less error at N = 128)

@@ -134,6 +134,7 @@ MeshingOptions meshing_options(const SolverSettings& settings) {
   MeshingOptions meshing;
   meshing.max_edge = settings.max_edge;
   meshing.gather_patches = settings.gather_patches;
+  meshing.group_elements = settings.group_elements;
   if (settings.patch_max_edge < 0.0) {
     meshing.patch_edge_ratio = 2.0;
   } else {
@@ -155,6 +156,8 @@ bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverS
     settings.patch_max_edge = parse_double_in(flag, arguments.value(), 0.0, 1e300);
   } else if (flag == "--gather-patches") {
     settings.gather_patches = parse_switch(flag, arguments.value());
+  } else if (flag == "--group-elements") {
+    settings.group_elements = parse_switch(flag, arguments.value());
   } else if (flag == "--hemicube") {
     settings.hemicube = parse_int_in(flag, arguments.value(), 16, 1024);
   } else if (flag == "--rotate-hemicube") {

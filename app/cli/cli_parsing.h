@@ -44,6 +44,8 @@ struct SolverSettings {
   double patch_max_edge = -1.0;
   // Gather scene triangles smaller than a patch into patches (radiosity/mesh/patch_gathering.h).
   bool gather_patches = true;
+  // And those smaller than an element into element groups (ElementMesh::group_first_element).
+  bool group_elements = true;
   int hemicube = 128;
   // Turn each hemicube by a random angle about the normal, so that its aliasing does not line
   // up from shot to shot (on by default from the accuracy bench in BENCHMARKS.md).
@@ -57,7 +59,7 @@ struct SolverSettings {
   std::uint64_t max_shots = 0;  // 0: no limit
 };
 
-// If `flag` is one of --max-edge, --patch-max-edge, --gather-patches, --hemicube,
+// If `flag` is one of --max-edge, --patch-max-edge, --gather-patches, --group-elements, --hemicube,
 // --rotate-hemicube, --receiver-side, --overshoot, --stop-unshot or --max-shots, reads its value
 // into `settings` and returns true.
 bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverSettings& settings);

@@ -281,7 +281,8 @@ int bake(const rad::app::BakeOptions& options) {
 
   if (!options.quiet) {
     const std::string patches =
-        mesh.single_level() ? "" : " in " + std::to_string(mesh.patch_count()) + " patches";
+        (mesh.grouped() ? " (" + std::to_string(mesh.group_count()) + " groups)" : "") +
+        (mesh.single_level() ? "" : " in " + std::to_string(mesh.patch_count()) + " patches");
     const std::string adaptive = options.adaptive ? " (adaptive: " + mesh_sizes + " elements)" : "";
     // Every row counts, the sky's included, and so does every second, the wall clock's.
     const double row_seconds = phases.light + phases.solve;

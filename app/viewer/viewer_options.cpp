@@ -36,6 +36,8 @@ Solver (also in the window):
                       max edge; 0: every element is its own patch)
   --gather-patches on|off  small neighbouring scene triangles shoot together as one patch
                       (default on)
+  --group-elements on|off  and those smaller than an element receive as one element
+                      (default on)
   --hemicube N        hemicube resolution, 16..1024 (default 128)
   --rotate-hemicube on|off  a random turn of the hemicube each shot (default on)
   --receiver-side direct|all  form factors at the receivers for the direct light, or every

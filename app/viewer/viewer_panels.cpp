@@ -63,6 +63,7 @@ void Viewer::draw_stats_panel() {
     ImGui::SameLine();
     ImGui::Text("  %zu elements in %zu patches, %zu vertices", s.mesh->element_count(),
                 s.mesh->patch_count(), s.mesh->vertex_count());
+    if (s.mesh->grouped()) ImGui::Text("%zu element groups", s.mesh->group_count());
   }
   ImGui::Text("shots %llu   new hemicubes %llu (%.0f/s), %llu in all",
               static_cast<unsigned long long>(s.shots),
@@ -128,6 +129,7 @@ void Viewer::draw_solver_panel() {
     changed = true;
   }
   changed |= ImGui::Checkbox("gather small triangles into patches", &settings_.gather_patches);
+  changed |= ImGui::Checkbox("and into elements", &settings_.group_elements);
   int exponent = static_cast<int>(std::lround(std::log2(settings_.hemicube)));
   if (ImGui::SliderInt("hemicube", &exponent, 4, 10, "")) {
     settings_.hemicube = 1 << exponent;

@@ -43,7 +43,8 @@ void BuildProgress::begin(const char* phase, double fraction) const {
 
 bool needs_new_mesh(const SolverSettings& built, const SolverSettings& wanted) {
   return built.max_edge != wanted.max_edge || built.patch_max_edge != wanted.patch_max_edge ||
-         built.gather_patches != wanted.gather_patches;
+         built.gather_patches != wanted.gather_patches ||
+         built.group_elements != wanted.group_elements;
 }
 
 bool needs_new_form_factors(const SolverSettings& built, const SolverSettings& wanted) {

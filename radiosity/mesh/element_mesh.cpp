@@ -263,6 +263,25 @@ void use_elements_as_patches(ElementMesh& mesh) {
   mesh.patch_max_edge = mesh.max_edge;
 }
 
+void share_within_groups(const ElementMesh& mesh, std::span<glm::dvec3> per_side) {
+  if (!mesh.grouped()) return;
+  for (int back = 0; back <= int(mesh.two_sided()); ++back) {
+    for (std::uint32_t g = 0; g < mesh.group_count(); ++g) {
+      const std::uint32_t first = mesh.group_first_element[g];
+      const std::uint32_t last = mesh.group_first_element[g + 1];
+      if (last - first < 2 || (back && mesh.side_of(first, true) == ElementMesh::kNoBack)) continue;
+      glm::dvec3 sum(0.0);
+      double area = 0.0;
+      for (std::uint32_t e = first; e < last; ++e) {
+        sum += mesh.area[e] * per_side[mesh.side_of(e, back != 0)];
+        area += mesh.area[e];
+      }
+      const glm::dvec3 mean = area > 0.0 ? sum / area : glm::dvec3(0.0);
+      for (std::uint32_t e = first; e < last; ++e) per_side[mesh.side_of(e, back != 0)] = mean;
+    }
+  }
+}
+
 void assign_sides(ElementMesh& mesh, std::span<const Material> materials) {
   auto two_sided = [&](std::uint32_t element) {
     const std::uint32_t m = mesh.element_material[element];
@@ -348,7 +367,7 @@ ElementMesh mesh_scene(const Scene& scene, const MeshingOptions& options) {
   }
   mesh.patch_first_element.push_back(static_cast<std::uint32_t>(mesh.area.size()));
   appender.finish();
-  if (options.gather_patches) gather_patches(mesh);
+  if (options.gather_patches) gather_patches(mesh, options.group_elements);
   assign_sides(mesh, scene.materials);
   move_centres_out_of_solids(mesh);
   assign_closed_solids(mesh);

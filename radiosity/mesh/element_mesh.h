@@ -26,6 +26,9 @@ struct MeshingOptions {
   // Two-level meshes: gather neighbouring scene triangles smaller than a patch into one patch
   // (patch_gathering.h), so that a dense mesh does not cost one hemicube per triangle.
   bool gather_patches = true;
+  // And those smaller than an element into element groups that receive as one element
+  // (ElementMesh::group_first_element), so that a receiver is never far below a hemicube pixel.
+  bool group_elements = true;
   // The memory the elements may take, in bytes, against element_count_limit(); 0 for three
   // quarters of this machine's physical memory.
   std::uint64_t memory_bytes = 0;
@@ -94,6 +97,17 @@ struct ElementMesh {
   std::vector<std::uint32_t> element_solid;
   static constexpr std::uint32_t kNoSolid = 0xffffffffu;
 
+  // Element groups: where a gathered patch's scene triangles are smaller than an element, its
+  // neighbouring ones form groups within the element bound (patch_gathering.h), and a group
+  // receives as one element: the light a shot or the sky gives any of its sides is shared among
+  // them by area (share_within_groups), so a group has one irradiance, as one larger element
+  // would, while each triangle keeps its reflectance and the exact light of punctual lights.
+  // Group g is the contiguous run of elements [group_first_element[g], group_first_element[g +
+  // 1]), inside one patch; a group's elements are one material, so all have a back or none.
+  // Both are empty when no group has two elements, and in a refined mesh (adaptive_refinement.h).
+  std::vector<std::uint32_t> group_first_element;  // group_count() + 1 entries
+  std::vector<std::uint32_t> element_group;
+
   double max_edge = 0.0;               // the bound the mesh was built with
   double patch_max_edge = 0.0;         // and that of its patches (max_edge when single-level)
   double crease_angle_degrees = 60.0;  // the welding's, which refinement welds with again
@@ -111,6 +125,8 @@ struct ElementMesh {
   bool in_solid(std::size_t element) const {
     return !element_solid.empty() && element_solid[element] != kNoSolid;
   }
+  bool grouped() const { return !element_group.empty(); }
+  std::size_t group_count() const { return group_first_element.size() - 1; }  // when grouped()
   bool gathered(std::size_t patch) const {
     return !patch_gathered.empty() && patch_gathered[patch] != 0;
   }
@@ -185,6 +201,11 @@ void use_elements_as_patches(ElementMesh& mesh);
 // side tables above); clears them when none is. mesh_scene and refinement call it; a mesh built
 // by hand with element_material set may too.
 void assign_sides(ElementMesh& mesh, std::span<const Material> materials);
+
+// Replaces each element group's values (per side, element_mesh.h's numbering) by their
+// area-weighted mean, on each side: the light a group receives as one element. Nothing on a mesh
+// without groups.
+void share_within_groups(const ElementMesh& mesh, std::span<glm::dvec3> per_side);
 
 // Moves the centre of each patch (not gathered, one-sided) that lies inside a solid standing on it
 // to the point of its elements nearest it in the open (their centres and Gauss points), so that

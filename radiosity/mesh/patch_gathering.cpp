@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "radiosity/mesh/box.h"
@@ -45,66 +46,138 @@ std::vector<Box> patch_boxes(const ElementMesh& mesh) {
   return boxes;
 }
 
-// Groups of patches, each the patches in the order they joined, the first its seed: a seed takes
-// in, breadth first, every whole-triangle patch that shares a vertex with the group (welded
-// vertices join one material across soft edges only), faces within the angle of the seed's
-// normal, and keeps the group's box within the bound.
+// Groups of units (patches, or elements), each the units in the order they joined, the first its
+// seed.
 struct Groups {
-  std::vector<std::uint32_t> members;  // patch ids, group after group
+  std::vector<std::uint32_t> members;  // unit ids, group after group
   std::vector<std::uint32_t> first;    // group g is members[first[g] .. first[g + 1])
   std::size_t count() const { return first.size() - 1; }
 };
 
-// Calls visit(element) for every element that shares a welded vertex with one of `patch`'s.
-template <typename Visit>
-void for_each_neighbour(const ElementMesh& mesh, std::uint32_t patch, Visit&& visit) {
-  for (std::uint32_t e = mesh.patch_first_element[patch]; e < mesh.patch_first_element[patch + 1];
-       ++e) {
-    for (std::uint32_t v : mesh.element_vertices[e]) {
-      for (std::uint32_t k = mesh.vertex_element_offset[v]; k < mesh.vertex_element_offset[v + 1];
-           ++k) {
-        visit(mesh.vertex_elements[k]);
-      }
-    }
-  }
-}
-
-Groups grow_groups(const ElementMesh& mesh) {
-  const std::vector<bool> gatherable = gatherable_patches(mesh);
-  const std::vector<Box> boxes = patch_boxes(mesh);
-  const double smallest_cosine = std::cos(glm::radians(kGatherAngleDegrees));
-  std::vector<bool> taken(mesh.patch_count(), false);
-  Groups groups;
-  for (std::uint32_t seed = 0; seed < mesh.patch_count(); ++seed) {
+// Grows one group from each seed not yet taken, in order: a seed that can gather takes in,
+// breadth first, every unit next to the group (for_each_neighbour(unit, visit) visits them) that
+// can gather, that joins(seed, unit) accepts, and that keeps the group's box within `bound`
+// across; a seed that cannot gather is a group of its own. Leaves first's closing entry to the
+// caller, who may grow more groups into the same list.
+template <typename CanGather, typename Joins, typename ForEachNeighbour>
+void grow_groups(std::span<const std::uint32_t> seeds, std::span<const Box> boxes, double bound,
+                 std::vector<bool>& taken, Groups& groups, CanGather&& can_gather, Joins&& joins,
+                 ForEachNeighbour&& for_each_neighbour) {
+  for (const std::uint32_t seed : seeds) {
     if (taken[seed]) continue;
     groups.first.push_back(static_cast<std::uint32_t>(groups.members.size()));
     groups.members.push_back(seed);
     taken[seed] = true;
-    if (!gatherable[seed]) continue;
+    if (!can_gather(seed)) continue;
     Box box = boxes[seed];
-    const glm::dvec3 normal = mesh.patch_normal[seed];
-    const std::uint32_t material = mesh.element_material[mesh.patch_first_element[seed]];
-    auto take_in = [&](std::uint32_t neighbour) {
-      const std::uint32_t candidate = mesh.element_patch[neighbour];
-      if (taken[candidate] || !gatherable[candidate] ||
-          mesh.element_material[neighbour] != material ||
-          glm::dot(mesh.patch_normal[candidate], normal) < smallest_cosine) {
-        return;
-      }
+    auto take_in = [&](std::uint32_t candidate) {
+      if (taken[candidate] || !can_gather(candidate) || !joins(seed, candidate)) return;
       Box grown = box;
       grown.grow(boxes[candidate]);
-      if (grown.diagonal() > mesh.patch_max_edge) return;
+      if (grown.diagonal() > bound) return;
       box = grown;
       taken[candidate] = true;
       groups.members.push_back(candidate);
     };
     // Breadth first: the members list is the queue.
     for (std::size_t next = groups.first.back(); next < groups.members.size(); ++next) {
-      for_each_neighbour(mesh, groups.members[next], take_in);
+      for_each_neighbour(groups.members[next], take_in);
     }
   }
+}
+
+// Calls visit(element) for every element that shares a welded vertex with `element` (welded
+// vertices join one material across soft edges only).
+template <typename Visit>
+void for_each_element_neighbour(const ElementMesh& mesh, std::uint32_t element, Visit&& visit) {
+  for (std::uint32_t v : mesh.element_vertices[element]) {
+    for (std::uint32_t k = mesh.vertex_element_offset[v]; k < mesh.vertex_element_offset[v + 1];
+         ++k) {
+      visit(mesh.vertex_elements[k]);
+    }
+  }
+}
+
+// The patches' groups: whole-triangle patches that share a vertex, in one material, within the
+// angle of the seed's normal and the patch bound across.
+Groups grow_patch_groups(const ElementMesh& mesh) {
+  const std::vector<bool> gatherable = gatherable_patches(mesh);
+  const std::vector<Box> boxes = patch_boxes(mesh);
+  const double smallest_cosine = std::cos(glm::radians(kGatherAngleDegrees));
+  std::vector<std::uint32_t> seeds(mesh.patch_count());
+  for (std::uint32_t p = 0; p < seeds.size(); ++p) seeds[p] = p;
+  std::vector<bool> taken(mesh.patch_count(), false);
+  Groups groups;
+  auto material = [&](std::uint32_t patch) {
+    return mesh.element_material[mesh.patch_first_element[patch]];
+  };
+  grow_groups(
+      seeds, boxes, mesh.patch_max_edge, taken, groups,
+      [&](std::uint32_t patch) { return bool(gatherable[patch]); },
+      [&](std::uint32_t seed, std::uint32_t patch) {
+        return material(patch) == material(seed) &&
+               glm::dot(mesh.patch_normal[patch], mesh.patch_normal[seed]) >= smallest_cosine;
+      },
+      [&](std::uint32_t patch, auto&& visit) {
+        for (std::uint32_t e = mesh.patch_first_element[patch];
+             e < mesh.patch_first_element[patch + 1]; ++e) {
+          for_each_element_neighbour(mesh, e,
+                                     [&](std::uint32_t n) { visit(mesh.element_patch[n]); });
+        }
+      });
   groups.first.push_back(static_cast<std::uint32_t>(groups.members.size()));
   return groups;
+}
+
+// The elements worth grouping: each a whole scene triangle (its only element) that neither emits
+// nor lets light through.
+std::vector<bool> groupable_elements(const ElementMesh& mesh) {
+  std::uint32_t last_triangle = 0;
+  for (std::uint32_t t : mesh.element_source_triangle) last_triangle = std::max(last_triangle, t);
+  std::vector<std::uint32_t> elements_of_triangle(std::size_t(last_triangle) + 1, 0);
+  for (std::uint32_t t : mesh.element_source_triangle) ++elements_of_triangle[t];
+  std::vector<bool> groupable(mesh.element_count());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    groupable[e] = elements_of_triangle[mesh.element_source_triangle[e]] == 1 &&
+                   mesh.emission[e] == glm::dvec3(0.0) && !mesh.transmissive(e);
+  }
+  return groupable;
+}
+
+// The elements of each gathered patch in groups within the element bound across, within the
+// angle of their seed's normal; `order` holds the elements patch after patch (patch_first's runs)
+// and is reordered group after group within each patch. Returns the groups' first positions in
+// `order`, and the closing one.
+std::vector<std::uint32_t> group_patch_elements(const ElementMesh& mesh,
+                                                std::span<const std::uint32_t> patch_first,
+                                                std::vector<std::uint32_t>& order) {
+  const std::vector<bool> groupable = groupable_elements(mesh);
+  std::vector<Box> boxes(mesh.element_count());
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    for (std::uint32_t v : mesh.element_vertices[e]) boxes[e].grow(mesh.vertex_position[v]);
+  }
+  std::vector<std::uint32_t> new_patch(mesh.element_count());
+  for (std::uint32_t p = 0; p + 1 < patch_first.size(); ++p) {
+    for (std::uint32_t k = patch_first[p]; k < patch_first[p + 1]; ++k) new_patch[order[k]] = p;
+  }
+  const double smallest_cosine = std::cos(glm::radians(kGroupAngleDegrees));
+  std::vector<bool> taken(mesh.element_count(), false);
+  Groups groups;
+  for (std::uint32_t p = 0; p + 1 < patch_first.size(); ++p) {
+    const auto run = std::span(order).subspan(patch_first[p], patch_first[p + 1] - patch_first[p]);
+    grow_groups(
+        run, boxes, mesh.max_edge, taken, groups,
+        [&](std::uint32_t e) { return run.size() > 1 && bool(groupable[e]); },
+        [&](std::uint32_t seed, std::uint32_t e) {
+          return new_patch[e] == p &&
+                 glm::dot(mesh.normal[e], mesh.normal[seed]) >= smallest_cosine;
+        },
+        [&](std::uint32_t e, auto&& visit) { for_each_element_neighbour(mesh, e, visit); });
+  }
+  groups.first.push_back(static_cast<std::uint32_t>(groups.members.size()));
+  // Each patch's run holds exactly its groups, so the members are the new order.
+  order = std::move(groups.members);
+  return std::move(groups.first);
 }
 
 template <typename T>
@@ -118,11 +191,11 @@ void permute(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
 
 }  // namespace
 
-void gather_patches(ElementMesh& mesh) {
+void gather_patches(ElementMesh& mesh, bool group_elements) {
   // Every element its own patch was asked for (a patch bound not above the element bound), even
   // where the mesh came out with one element per patch only because its triangles are small.
   if (!(mesh.patch_max_edge > mesh.max_edge)) return;
-  const Groups groups = grow_groups(mesh);
+  const Groups groups = grow_patch_groups(mesh);
   if (groups.count() == mesh.patch_count()) return;  // nothing to gather
 
   // The elements in their new order: group after group, each member patch's run in turn.
@@ -183,6 +256,9 @@ void gather_patches(ElementMesh& mesh) {
     patches.patch_gathered.push_back(1);
   }
 
+  std::vector<std::uint32_t> group_first;
+  if (group_elements) group_first = group_patch_elements(mesh, patches.patch_first_element, order);
+
   permute(mesh.area, order);
   permute(mesh.normal, order);
   permute(mesh.centroid, order);
@@ -203,6 +279,15 @@ void gather_patches(ElementMesh& mesh) {
     for (std::uint32_t e = mesh.patch_first_element[p]; e < mesh.patch_first_element[p + 1]; ++e) {
       mesh.element_patch[e] = p;
     }
+  }
+  mesh.group_first_element.clear();
+  mesh.element_group.clear();
+  if (!group_first.empty() && group_first.size() < mesh.element_count() + 1) {
+    mesh.element_group.resize(mesh.element_count());
+    for (std::uint32_t g = 0; g + 1 < group_first.size(); ++g) {
+      for (std::uint32_t e = group_first[g]; e < group_first[g + 1]; ++e) mesh.element_group[e] = g;
+    }
+    mesh.group_first_element = std::move(group_first);
   }
   build_vertex_adjacency(mesh);
 }

@@ -53,6 +53,18 @@ ProgressiveSolver::ProgressiveSolver(const ElementMesh& mesh, FormFactorSource& 
   if (!direct_irradiance_.empty() && direct_irradiance_.size() != mesh.side_count()) {
     throw std::invalid_argument("ProgressiveSolver: one direct irradiance per side expected");
   }
+  if (mesh.grouped()) {
+    group_area_.assign(mesh.group_count(), 0.0);
+    for (std::uint32_t g = 0; g < mesh.group_count(); ++g) {
+      for (std::uint32_t e = mesh.group_first_element[g]; e < mesh.group_first_element[g + 1];
+           ++e) {
+        group_area_[g] += mesh.area[e];
+      }
+    }
+    const std::size_t slots = (mesh.two_sided() ? 2 : 1) * mesh.group_count();
+    group_arriving_.assign(slots, glm::dvec3(0.0));
+    group_touched_.assign(slots, 0);
+  }
   glm::dvec3 weighted_reflectance{0.0};
   for (std::size_t s = 0; s < mesh.side_count(); ++s) {
     const std::uint32_t e = mesh.side_element(s);
@@ -270,7 +282,7 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
   const bool split = row.split_width == last - first && last - first > 1 && row.tint.empty() &&
                      !row.split_positions.empty();
   double row_sum = 0.0;
-  auto receive = [&](std::uint32_t receiver, const glm::dvec3& arriving_power) {
+  auto land = [&](std::uint32_t receiver, const glm::dvec3& arriving_power) {
     const std::uint32_t element = mesh_.side_element(receiver);
     const glm::dvec3 reflected_power = mesh_.reflectance[element] * arriving_power;
     const glm::dvec3 added = reflected_power / mesh_.area[element];
@@ -284,6 +296,22 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     }
     ledger_.received += arriving_power;
     ledger_.reflected += reflected_power;
+  };
+  // An element group (element_mesh.h) receives as one element: what arrives at any of its
+  // sides is pooled, and shared among them by area once the row is through.
+  auto receive = [&](std::uint32_t receiver, const glm::dvec3& arriving_power) {
+    if (!mesh_.grouped()) return land(receiver, arriving_power);
+    const std::uint32_t group = mesh_.element_group[mesh_.side_element(receiver)];
+    if (mesh_.group_first_element[group + 1] - mesh_.group_first_element[group] == 1) {
+      return land(receiver, arriving_power);
+    }
+    const std::uint32_t slot =
+        mesh_.is_back(receiver) ? static_cast<std::uint32_t>(mesh_.group_count()) + group : group;
+    if (!group_touched_[slot]) {
+      group_touched_[slot] = 1;
+      touched_groups_.push_back(slot);
+    }
+    group_arriving_[slot] += arriving_power;
   };
   // Light that stops at a surface (not going on through it), for a row through glass.
   glm::dvec3 landed_power{0.0};
@@ -309,6 +337,18 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
       landed_power += arriving_power - passed;
     }
   }
+  for (const std::uint32_t slot : touched_groups_) {
+    const auto groups = static_cast<std::uint32_t>(mesh_.group_count());
+    const std::uint32_t group = slot < groups ? slot : slot - groups;
+    const glm::dvec3 per_area = group_arriving_[slot] / group_area_[group];
+    for (std::uint32_t e = mesh_.group_first_element[group];
+         e < mesh_.group_first_element[group + 1]; ++e) {
+      land(mesh_.side_of(e, slot >= groups), mesh_.area[e] * per_area);
+    }
+    group_arriving_[slot] = glm::dvec3(0.0);
+    group_touched_[slot] = 0;
+  }
+  touched_groups_.clear();
   // The queue once per patch reached, not once per receiver: a row of a dense scene reaches
   // a hundred thousand elements in a few hundred patches.
   for (std::uint32_t patch : touched_patches_) {

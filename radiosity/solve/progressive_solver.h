@@ -127,6 +127,13 @@ class ProgressiveSolver {
   // Scratch of apply(): the patches a row reached, each once (patch_touched_ is 1 for those).
   std::vector<std::uint32_t> touched_patches_;
   std::vector<std::uint8_t> patch_touched_;
+  // Element groups' areas, and scratch of apply(): per group side (fronts, then backs), what
+  // the row brought it, and the slots it brought any (group_touched_ is 1 for those). Empty when
+  // the mesh has no groups.
+  std::vector<double> group_area_;
+  std::vector<glm::dvec3> group_arriving_;
+  std::vector<std::uint32_t> touched_groups_;
+  std::vector<std::uint8_t> group_touched_;
   // Per patch, the area-weighted mean of its elements' reflectance, as reset() found it (a
   // material edit changes the mesh's reflectance and then resets).
   std::vector<glm::dvec3> patch_reflectance_;

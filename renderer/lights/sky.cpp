@@ -365,6 +365,10 @@ std::vector<glm::dvec3> SkyPasses::fractions() {
       fraction[c] = seen_[s][c] == weight_[s] ? 1.0 : seen_[s][c] / weight_[s];
     fractions[s] = fraction * coincident_->own_share[s];
   }
+  // A group receives as one element (element_mesh.h), the sky too: with each triangle's own sky
+  // beside its group's light from the surfaces, a triangle seeing more sky than its group would
+  // see more than its whole hemisphere.
+  share_within_groups(mesh_, fractions);
   return fractions;
 }
 

@@ -124,6 +124,88 @@ TEST(PatchGathering, ADenseBoxGetsPatchesOfAboutThePatchSize) {
   }
 }
 
+// What every element group must be (element_mesh.h): contiguous runs covering the elements in
+// order, each inside one patch, within the element bound across and the group angle of its first
+// element, of whole scene triangles that neither emit nor pass light unless alone.
+void expect_well_formed_groups(const ElementMesh& mesh) {
+  ASSERT_TRUE(mesh.grouped());
+  ASSERT_EQ(mesh.element_group.size(), mesh.element_count());
+  ASSERT_EQ(mesh.group_first_element.front(), 0u);
+  ASSERT_EQ(mesh.group_first_element.back(), mesh.element_count());
+  const double smallest_cosine = std::cos(glm::radians(kGroupAngleDegrees)) - 1e-12;
+  for (std::uint32_t g = 0; g < mesh.group_count(); ++g) {
+    const std::uint32_t first = mesh.group_first_element[g], last = mesh.group_first_element[g + 1];
+    ASSERT_LT(first, last) << "group " << g;
+    dvec3 low(mesh.corner(first, 0)), high(low);
+    for (std::uint32_t e = first; e < last; ++e) {
+      ASSERT_EQ(mesh.element_group[e], g);
+      ASSERT_EQ(mesh.element_patch[e], mesh.element_patch[first]) << "group " << g;
+      ASSERT_GE(glm::dot(mesh.normal[e], mesh.normal[first]), smallest_cosine) << "group " << g;
+      for (int k = 0; k < 3; ++k) {
+        low = glm::min(low, mesh.corner(e, k));
+        high = glm::max(high, mesh.corner(e, k));
+      }
+      if (last - first > 1) {
+        EXPECT_EQ(mesh.emission[e], dvec3(0.0)) << "group " << g;
+        EXPECT_FALSE(mesh.transmissive(e)) << "group " << g;
+      }
+    }
+    if (last - first > 1) {
+      EXPECT_LE(glm::length(high - low), mesh.max_edge * (1 + 1e-12)) << "group " << g;
+    }
+  }
+}
+
+TEST(PatchGathering, TrianglesSmallerThanAnElementFormGroupsOfAboutTheElementSize) {
+  // Faces of 30 x 30 quads (triangles of 1/30) and elements of 0.1: a group's box is at most
+  // 0.1 across, so at most 0.005 of area (a square 0.071 wide), 200 a face or more; of whole
+  // cells, 2 x 2 cells (8 triangles) at most. So the receivers follow the area, not the file.
+  Scene scene = dense_box();
+  // One face emits: its triangles stay elements of their own.
+  const auto lamp = test::add_material(scene, "lamp", dvec3(0.5), dvec3(1.0));
+  for (std::size_t t = 0; t < 1800; ++t) scene.triangle_material[t] = lamp;
+  const ElementMesh grouped = mesh_scene(scene, two_level(0.1));
+  MeshingOptions options = two_level(0.1);
+  options.group_elements = false;
+  const ElementMesh separate = mesh_scene(scene, options);
+  EXPECT_FALSE(separate.grouped());
+  expect_well_formed_groups(grouped);
+  expect_well_formed_patches(grouped);
+  ASSERT_EQ(grouped.element_count(), separate.element_count());
+  EXPECT_EQ(sorted_centroids(grouped), sorted_centroids(separate));
+  EXPECT_EQ(grouped.patch_count(), separate.patch_count()) << "the patches as they were";
+  EXPECT_EQ(grouped.patch_centroid, separate.patch_centroid);
+  std::size_t lamp_groups = 0, wall_groups = 0;
+  for (std::uint32_t g = 0; g < grouped.group_count(); ++g) {
+    const bool lamp_group = grouped.emission[grouped.group_first_element[g]] != dvec3(0.0);
+    ++(lamp_group ? lamp_groups : wall_groups);
+  }
+  EXPECT_EQ(lamp_groups, 1800u);
+  EXPECT_GE(wall_groups, 5u * 200u);
+  EXPECT_LE(wall_groups, 5u * 1800u / 3u);
+}
+
+TEST(PatchGathering, ATwoSidedGroupHasABackOnEveryElement) {
+  // A double-sided floor of 30 x 30 quads: its groups' backs receive as one element too, so
+  // each group's elements have backs, a contiguous run of them, as its fronts are.
+  Scene scene;
+  const auto sheet = test::add_material(scene, "sheet", dvec3(0.5));
+  scene.materials[sheet].double_sided = true;
+  test::add_grid_quad(scene, dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(1, 1, 0), dvec3(0, 1, 0), sheet,
+                      30);
+  const ElementMesh mesh = mesh_scene(scene, two_level(0.1));
+  expect_well_formed_groups(mesh);
+  ASSERT_TRUE(mesh.two_sided());
+  EXPECT_LT(mesh.group_count(), mesh.element_count() / 3);
+  for (std::uint32_t g = 0; g < mesh.group_count(); ++g) {
+    const std::uint32_t first = mesh.group_first_element[g];
+    for (std::uint32_t e = first; e < mesh.group_first_element[g + 1]; ++e) {
+      ASSERT_NE(mesh.side_of(e, true), ElementMesh::kNoBack) << "element " << e;
+      EXPECT_EQ(mesh.side_of(e, true), mesh.side_of(first, true) + (e - first));
+    }
+  }
+}
+
 TEST(PatchGathering, NoPatchCrossesACreaseOrAMaterial) {
   // Walls meet at 90 degrees: no patch may take faces of two walls; a chequered floor of two
   // materials keeps them apart too.

@@ -323,6 +323,49 @@ TEST(Solver, ASplitRowGivesNearReceiversEachElementsLightAndTheRestToTheFarOnes)
   }
 }
 
+TEST(Solver, AnElementGroupReceivesAsOneElement) {
+  // Elements 2, 3 and 4 as one element group (element_mesh.h): every shot's light on any of
+  // them is shared among them by area, so they gather their group's mean row. The exact
+  // solution is the direct solve of that system: B_t = E_t + rho_t sum_i F_gi B_i for t in g,
+  // F_gi = sum_t A_t F_ti / A_g; each keeps its own reflectance and emission.
+  RandomScene scene = random_scene(9, 33, 0.8, false);
+  rad::ElementMesh& mesh = scene.mesh;
+  mesh.group_first_element = {0, 1, 2, 5, 6, 7, 8, 9};
+  mesh.element_group = {0, 1, 2, 2, 2, 3, 4, 5, 6};
+  std::vector<std::vector<double>> gathered = scene.f;
+  double group_area = 0.0;
+  for (std::uint32_t t = 2; t < 5; ++t) group_area += mesh.area[t];
+  for (std::size_t i = 0; i < gathered.size(); ++i) {
+    double mean = 0.0;
+    for (std::uint32_t t = 2; t < 5; ++t) mean += mesh.area[t] * scene.f[t][i] / group_area;
+    for (std::uint32_t t = 2; t < 5; ++t) gathered[t][i] = mean;
+  }
+  rad::ElementMesh ungrouped = mesh;
+  ungrouped.group_first_element.clear();
+  ungrouped.element_group.clear();
+  const std::vector<dvec3> exact = direct_solve(ungrouped, gathered);
+  const std::vector<dvec3> elements_own = direct_solve(ungrouped, scene.f);
+  MatrixFormFactors form_factors(scene.f);
+  rad::ProgressiveSolver solver(mesh, form_factors, true);
+  rad::SolverOptions options;
+  options.stop_unshot = 1e-14;
+  ASSERT_EQ(solver.run(options), rad::StopReason::Converged);
+  EXPECT_LT(max_relative_error(solver.radiosity(), exact), 1e-9);
+  EXPECT_GT(max_relative_error(elements_own, exact), 1e-2) << "the group changes the answer";
+  // One irradiance over the group.
+  for (std::uint32_t t = 3; t < 5; ++t) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR((solver.radiosity()[t][c] - mesh.emission[t][c]) / mesh.reflectance[t][c],
+                  (solver.radiosity()[2][c] - mesh.emission[2][c]) / mesh.reflectance[2][c],
+                  1e-9 * solver.radiosity()[2][c] / mesh.reflectance[2][c]);
+    }
+  }
+  const rad::EnergyLedger& ledger = solver.ledger();
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(ledger.shot[c], ledger.received[c] + ledger.escaped[c], 1e-9 * ledger.shot[c]);
+  }
+}
+
 TEST(Solver, OvershootingNeedsFewerShotsInAFurnace) {
   RandomScene scene = random_scene(25, 5, 0.0, true);
   for (std::size_t e = 0; e < scene.mesh.element_count(); ++e) {
