@@ -96,8 +96,10 @@ void add_group_slopes(const SideValues& side, std::vector<glm::dvec3>& out) {
         if (ramp < 0.0) limit = std::min(limit, (G.low[c] - G.mean[c]) / ramp);
       }
       for (std::uint32_t e = first; e < last; ++e) {
+        // Never below zero where the value was not (a dark triangle beside a bright group).
         double& value = out[side.index(e)][c];
-        value = std::max(0.0, value + limit * glm::dot(slope, mesh.centroid[e] - G.centre));
+        value = std::max(std::min(value, 0.0),
+                         value + limit * glm::dot(slope, mesh.centroid[e] - G.centre));
       }
     }
   }

@@ -113,11 +113,27 @@ TEST(BakeCli, SummaryTimesEveryPhaseAndCountsTheSkysHemicubes) {
 TEST(BakeCli, HelpDocumentsEveryFlagAndExitsZero) {
   const auto result = run_command(kBake + " --help");
   EXPECT_EQ(result.exit_code, 0);
-  for (const char* flag : {"--out-png", "--width", "--height", "--gl", "--max-edge", "--quiet",
-                           "--adaptive", "--element-budget", "--min-edge", "--adaptive-threshold",
-                           "--adaptive-passes", "--receiver-side"}) {
+  for (const char* flag :
+       {"--out-png", "--width", "--height", "--gl", "--max-edge", "--quiet", "--adaptive",
+        "--element-budget", "--min-edge", "--adaptive-threshold", "--adaptive-passes",
+        "--receiver-side", "--gather-patches", "--group-elements"}) {
     EXPECT_NE(result.out.find(flag), std::string::npos) << flag;
   }
+}
+
+TEST(BakeCli, GroupElementsSwitchesTheGroupsOnAndOff) {
+  // Elements larger than the Cornell box's triangles: each triangle is a whole element, and a
+  // wall's two (one material, one plane, within the element size) receive as one element.
+  const std::string coarse = kBake + " " + (kAssets / "cornell_box.gltf").string() +
+                             " --max-edge 2000 --patch-max-edge 4000 --width 32 --out-png " +
+                             scratch_png("groups").string();
+  const auto grouped = run_command(coarse);
+  ASSERT_EQ(grouped.exit_code, 0) << grouped.err;
+  EXPECT_NE(grouped.err.find("38 elements (17 groups) in 17 patches"), std::string::npos)
+      << grouped.err;
+  const auto separate = run_command(coarse + " --group-elements off");
+  ASSERT_EQ(separate.exit_code, 0) << separate.err;
+  EXPECT_NE(separate.err.find("38 elements in 17 patches"), std::string::npos) << separate.err;
 }
 
 TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
@@ -132,6 +148,7 @@ TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
         cornell + " --out-png x.png --adaptive-passes 0",
         cornell + " --out-png x.png --adaptive on --form-factors reference",
         cornell + " --out-png x.png --receiver-side every",
+        cornell + " --out-png x.png --group-elements yes",
         cornell + " --out-png x.png --receiver-side all --form-factors reference",
         // On a missing scene, so that a value wrongly accepted ends in exit 1, not in a bake:
         // --stop-unshot 0 alone would never end.

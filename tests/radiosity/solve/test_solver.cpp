@@ -14,6 +14,7 @@
 #include "radiosity/solve/progressive_solver.h"
 #include "radiosity/solve/shooter_queue.h"
 #include "tests/support/counting_source.h"
+#include "tests/support/scene_builder.h"
 
 namespace {
 
@@ -363,6 +364,55 @@ TEST(Solver, AnElementGroupReceivesAsOneElement) {
   const rad::EnergyLedger& ledger = solver.ledger();
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(ledger.shot[c], ledger.received[c] + ledger.escaped[c], 1e-9 * ledger.shot[c]);
+  }
+}
+
+TEST(Solver, TheBacksOfAGroupReceiveAsOneElementToo) {
+  // A double-sided floor of small triangles, grouped (mesh_scene): a row that reaches the back
+  // of one element lights the backs of its whole group alike, and no front.
+  rad::Scene scene;
+  const auto sheet = rad::test::add_material(scene, "sheet", dvec3(0.5));
+  scene.materials[sheet].double_sided = true;
+  rad::test::add_grid_quad(scene, dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(1, 1, 0), dvec3(0, 1, 0),
+                           sheet, 30);
+  rad::MeshingOptions meshing;
+  meshing.max_edge = 0.1;
+  meshing.patch_edge_ratio = 2.0;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  ASSERT_TRUE(mesh.grouped());
+  ASSERT_TRUE(mesh.two_sided());
+  std::uint32_t group = 0;
+  while (mesh.group_first_element[group + 1] - mesh.group_first_element[group] < 3) ++group;
+  const std::uint32_t first = mesh.group_first_element[group];
+  const std::uint32_t last = mesh.group_first_element[group + 1];
+  class ToOneBack final : public rad::test::CountingSource {
+   public:
+    explicit ToOneBack(std::uint32_t side) : CountingSource("one back"), side_(side) {}
+
+   private:
+    void fill_row(std::uint32_t, double, rad::FormFactorRow& row) override {
+      row.receivers = {side_};
+      row.factors = {0.25};
+    }
+    std::uint32_t side_;
+  };
+  ToOneBack source(mesh.side_of(first + 1, true));
+  // The light: the front of an element of another patch.
+  const std::uint32_t lit =
+      mesh.patch_first_element[(mesh.element_patch[first] + 1) % mesh.patch_count()];
+  std::vector<dvec3> direct(mesh.side_count(), dvec3(0.0));
+  direct[lit] = dvec3(1.0);
+  rad::ProgressiveSolver solver(mesh, source, false, direct);
+  ASSERT_EQ(solver.shoot(1), 1u);
+  // The lit patch shoots its mean unshot radiosity over its area: 0.5 x the lit element's area;
+  // a quarter of it arrives, pooled over the group's backs, which reflect half of it.
+  double group_area = 0.0;
+  for (std::uint32_t e = first; e < last; ++e) group_area += mesh.area[e];
+  for (std::uint32_t e = first; e < last; ++e) {
+    EXPECT_NEAR(solver.radiosity()[mesh.side_of(e, true)].x,
+                0.5 * 0.25 * 0.5 * mesh.area[lit] / group_area, 1e-12)
+        << "element " << e;
+    EXPECT_EQ(solver.radiosity()[e], dvec3(0.0)) << "element " << e;
   }
 }
 
