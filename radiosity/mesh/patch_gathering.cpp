@@ -15,17 +15,27 @@ namespace rad {
 
 namespace {
 
+// Per scene triangle (up to the last one the elements come from), how many of `count` units
+// (patches, or elements) come from it; source(unit) is a unit's scene triangle.
+template <typename Source>
+std::vector<std::uint32_t> units_per_triangle(const ElementMesh& mesh, std::size_t count,
+                                              Source&& source) {
+  std::uint32_t last_triangle = 0;
+  for (std::uint32_t t : mesh.element_source_triangle) last_triangle = std::max(last_triangle, t);
+  std::vector<std::uint32_t> units(std::size_t(last_triangle) + 1, 0);
+  for (std::size_t u = 0; u < count; ++u) ++units[source(u)];
+  return units;
+}
+
 // The patches worth gathering: a whole scene triangle each (its only patch) that emits nothing.
 // Emitters stay as they are: their first shots are the direct light, where the place a
 // hemicube stands shows most.
 std::vector<bool> gatherable_patches(const ElementMesh& mesh) {
-  std::uint32_t last_triangle = 0;
-  for (std::uint32_t t : mesh.element_source_triangle) last_triangle = std::max(last_triangle, t);
-  std::vector<std::uint32_t> patches_of_triangle(std::size_t(last_triangle) + 1, 0);
   auto source = [&](std::size_t patch) {
     return mesh.element_source_triangle[mesh.patch_first_element[patch]];
   };
-  for (std::size_t p = 0; p < mesh.patch_count(); ++p) ++patches_of_triangle[source(p)];
+  const std::vector<std::uint32_t> patches_of_triangle =
+      units_per_triangle(mesh, mesh.patch_count(), source);
   std::vector<bool> gatherable(mesh.patch_count());
   for (std::size_t p = 0; p < mesh.patch_count(); ++p) {
     gatherable[p] = patches_of_triangle[source(p)] == 1;
@@ -132,10 +142,8 @@ Groups grow_patch_groups(const ElementMesh& mesh) {
 // The elements worth grouping: each a whole scene triangle (its only element) that neither emits
 // nor lets light through.
 std::vector<bool> groupable_elements(const ElementMesh& mesh) {
-  std::uint32_t last_triangle = 0;
-  for (std::uint32_t t : mesh.element_source_triangle) last_triangle = std::max(last_triangle, t);
-  std::vector<std::uint32_t> elements_of_triangle(std::size_t(last_triangle) + 1, 0);
-  for (std::uint32_t t : mesh.element_source_triangle) ++elements_of_triangle[t];
+  const std::vector<std::uint32_t> elements_of_triangle = units_per_triangle(
+      mesh, mesh.element_count(), [&](std::size_t e) { return mesh.element_source_triangle[e]; });
   std::vector<bool> groupable(mesh.element_count());
   for (std::size_t e = 0; e < mesh.element_count(); ++e) {
     groupable[e] = elements_of_triangle[mesh.element_source_triangle[e]] == 1 &&
