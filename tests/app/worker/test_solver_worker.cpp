@@ -335,6 +335,39 @@ TEST(SolverWorker, EveryShotAtTheReceiversResolvesTheSameMesh) {
   EXPECT_LT(worst(*exact), 5e-3);
 }
 
+TEST(SolverWorker, TheElementGroupsSwitchOffAndOnAndTheLastChoiceHolds) {
+  // Elements larger than the Cornell box's triangles: each wall's triangles receive as one
+  // element group (17 of them). The panel's checkbox switched off, on and off again in a row,
+  // faster than the solves: the mesh ends without groups, then with them again.
+  rad::app::SolverSettings settings;
+  settings.max_edge = 2000.0;
+  settings.patch_max_edge = 4000.0;
+  settings.hemicube = 16;
+  rad::app::SolverWorker worker(worker_context(), settings);
+  worker.open(RADIOSITY_ASSETS_DIR "/cornell_box.gltf");
+  const auto grouped = wait_for(worker, rad::app::WorkerState::Converged);
+  ASSERT_EQ(grouped->state, rad::app::WorkerState::Converged) << grouped->message;
+  ASSERT_TRUE(grouped->mesh->grouped());
+  EXPECT_EQ(grouped->mesh->group_count(), 17u);
+  for (const bool on : {false, true, false}) {
+    settings.group_elements = on;
+    worker.apply(settings);
+  }
+  const auto separate = wait_until(worker, [&](const rad::app::SolverSnapshot& s) {
+    return s.state == rad::app::WorkerState::Converged && !s.settings.group_elements;
+  });
+  ASSERT_EQ(separate->state, rad::app::WorkerState::Converged) << separate->message;
+  EXPECT_FALSE(separate->mesh->grouped());
+  EXPECT_EQ(separate->mesh->element_count(), grouped->mesh->element_count());
+  settings.group_elements = true;
+  worker.apply(settings);
+  const auto again = wait_until(worker, [&](const rad::app::SolverSnapshot& s) {
+    return s.state == rad::app::WorkerState::Converged && s.settings.group_elements;
+  });
+  ASSERT_EQ(again->state, rad::app::WorkerState::Converged) << again->message;
+  EXPECT_TRUE(again->mesh->grouped());
+}
+
 // Issue 13: after an edit, a re-mesh rebuilt from the file's materials while the panel still
 // showed the edited values (mean red radiosity 1.224, 0.895 after the edit, 1.127 after the
 // re-mesh). The worker now applies its edits to every mesh it builds.
