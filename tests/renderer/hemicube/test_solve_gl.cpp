@@ -312,4 +312,56 @@ TEST(SolveGl, UnderASkyNoElementOutshinesItsReflectanceTimesTheSky) {
   EXPECT_GT(worst, 0.5) << "the ball's top sees nearly the whole sky";
 }
 
+// How far past the bound B <= rho S the elements of a lumpy ball of small triangles on a plate
+// of `plate_cells` x `plate_cells` quads come under a uniform sky S = 1, baked as the bake does
+// (N = 64).
+struct OverTheSky {
+  double worst = 0.0;  // of B / (rho S)
+  int over = 0;        // elements above 1.02
+};
+OverTheSky over_the_sky(bool group_elements, int plate_cells) {
+  rad::Scene scene;
+  const auto plate = rad::test::add_material(scene, "plate", dvec3(0.4));
+  const auto clay = rad::test::add_material(scene, "clay", dvec3(0.7));
+  rad::test::add_grid_quad(scene, {-4, -4, 0}, {4, -4, 0}, {4, 4, 0}, {-4, 4, 0}, plate,
+                           plate_cells);
+  rad::test::add_lumpy_ball(scene, 40, dvec3(0.0, 0.0, 1.2), clay);
+  rad::MeshingOptions meshing;
+  meshing.patch_edge_ratio = 2.0;
+  meshing.group_elements = group_elements;
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  EXPECT_EQ(mesh.grouped(), group_elements);
+  rad::gl::HemicubeOptions options;
+  options.resolution = 64;
+  options.random_rotation = true;
+  rad::gl::HemicubeFormFactors rows(mesh, options);
+  rad::ProgressiveSolver solver(mesh, rows, true,
+                                rad::gl::direct_irradiance(mesh, {}, dvec3(1.0), rows));
+  rad::SolverOptions stop;
+  stop.stop_unshot = 1e-2;
+  EXPECT_EQ(solver.run(stop), rad::StopReason::Converged);
+  OverTheSky result;
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    const double over = solver.radiosity()[e].x / mesh.reflectance[e].x;
+    result.worst = std::max(result.worst, over);
+    result.over += over > 1.02;
+  }
+  return result;
+}
+
+TEST(SolveGl, ElementGroupsKeepReceiversFarBelowAPixelWithinTheBound) {
+  // 28,800 plate triangles of 1/15 and a ball of 6,240, elements of about 0.7 (the default): each
+  // triangle alone is a receiver of a few hemicube pixels from most shooters, and its pixel
+  // count scatters it past the bound. Grouped, the receivers are about the element size.
+  // Measured: alone, worst 1.052 and 487 elements over 1.02; grouped, 1.015 and none.
+  rad::test::shared_gl_context();
+  const OverTheSky separate = over_the_sky(false, 120);
+  const OverTheSky grouped = over_the_sky(true, 120);
+  RecordProperty("worst_separate", std::to_string(separate.worst));
+  RecordProperty("worst_grouped", std::to_string(grouped.worst));
+  EXPECT_GT(separate.over, 100);
+  EXPECT_LE(grouped.over, 5);
+  EXPECT_LT(grouped.worst, 1.03);
+}
+
 }  // namespace
