@@ -270,69 +270,32 @@ TEST(SolveGl, AdaptiveResolutionStaysCloseToTheFixedAnswer) {
   }
 }
 
-TEST(SolveGl, UnderASkyNoElementOutshinesItsReflectanceTimesTheSky) {
-  // A lumpy ball of 25,280 small triangles on a plate, under a uniform sky S = 1, meshed and shot
-  // as the bake does (patches twice the elements, the small triangles gathered; N = 128, random
-  // rotation, the near field). Every element's irradiance is a mean over its hemisphere of the
-  // sky and of other elements' radiosity, so B <= rho max(S, max B) and hence B <= rho S: 0.7
-  // on the ball, exactly, whatever the mesh. The near field gives a plate patch beside the ball
-  // the exact factors of the ball's near elements; what that takes from or adds to the patch's
-  // hemisphere went to its few far receivers alone, not to the sky, as patches of a few
-  // elements did again in the solver's split: the worst element was at 5.6 rho S (2.7 with the
-  // near field mended alone, 4.3 with the split alone); now 1.02.
-  rad::test::shared_gl_context();
-  rad::Scene scene;
-  const auto plate = rad::test::add_material(scene, "plate", dvec3(0.4));
-  const auto clay = rad::test::add_material(scene, "clay", dvec3(0.7));
-  rad::test::add_quad(scene, {-4, -4, 0}, {4, -4, 0}, {4, 4, 0}, {-4, 4, 0}, plate);
-  rad::test::add_lumpy_ball(scene, 80, dvec3(0.0, 0.0, 1.2), clay);
-  rad::MeshingOptions meshing;
-  meshing.patch_edge_ratio = 2.0;
-  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
-  ASSERT_LT(mesh.patch_count(), mesh.element_count() / 4);
-  rad::gl::HemicubeOptions options;
-  options.resolution = 128;
-  options.random_rotation = true;
-  rad::gl::HemicubeFormFactors rows(mesh, options);
-  rad::ProgressiveSolver solver(mesh, rows, true,
-                                rad::gl::direct_irradiance(mesh, {}, dvec3(1.0), rows));
-  rad::SolverOptions stop;
-  stop.stop_unshot = 1e-2;
-  ASSERT_EQ(solver.run(stop), rad::StopReason::Converged);
-  double worst = 0.0;
-  std::uint32_t brightest = 0;
-  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
-    const double over = solver.radiosity()[e].x / mesh.reflectance[e].x;
-    if (over > worst) worst = over, brightest = e;
-  }
-  RecordProperty("worst_over_rho_s", std::to_string(worst));
-  // The hemicube's aliasing on elements a few pixels wide leaves some over the bound.
-  EXPECT_LT(worst, 1.1) << "element " << brightest << " at " << mesh.centroid[brightest].x << ", "
-                        << mesh.centroid[brightest].y << ", " << mesh.centroid[brightest].z;
-  EXPECT_GT(worst, 0.5) << "the ball's top sees nearly the whole sky";
-}
-
-// How far past the bound B <= rho S the elements of a lumpy ball of small triangles on a plate
-// of `plate_cells` x `plate_cells` quads come under a uniform sky S = 1, baked as the bake does
-// (N = 64).
+// A lumpy ball of small triangles (`ball_rings`, scene_builder.h) on a plate of `plate_cells` x
+// `plate_cells` quads, under a uniform sky S = 1, meshed and shot as the bake does (patches twice
+// the elements, the small triangles gathered; random rotation, the near field), at hemicube
+// resolution N. Every element's irradiance is a mean over its hemisphere of the sky and of
+// other elements' radiosity, so B <= rho max(S, max B) and hence B <= rho S: 0.7 on the ball,
+// exactly, whatever the mesh. Returns how far past that the elements come.
 struct OverTheSky {
-  double worst = 0.0;  // of B / (rho S)
-  int over = 0;        // elements above 1.02
+  double worst = 0.0;         // of B / (rho S)
+  glm::dvec3 brightest{0.0};  // the worst element's centre
+  int over = 0;               // elements above 1.02
+  std::size_t elements = 0, patches = 0;
 };
-OverTheSky over_the_sky(bool group_elements, int plate_cells) {
+OverTheSky over_the_sky(int plate_cells, int ball_rings, int resolution, bool group_elements) {
   rad::Scene scene;
   const auto plate = rad::test::add_material(scene, "plate", dvec3(0.4));
   const auto clay = rad::test::add_material(scene, "clay", dvec3(0.7));
   rad::test::add_grid_quad(scene, {-4, -4, 0}, {4, -4, 0}, {4, 4, 0}, {-4, 4, 0}, plate,
                            plate_cells);
-  rad::test::add_lumpy_ball(scene, 40, dvec3(0.0, 0.0, 1.2), clay);
+  rad::test::add_lumpy_ball(scene, ball_rings, dvec3(0.0, 0.0, 1.2), clay);
   rad::MeshingOptions meshing;
   meshing.patch_edge_ratio = 2.0;
   meshing.group_elements = group_elements;
   const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
   EXPECT_EQ(mesh.grouped(), group_elements);
   rad::gl::HemicubeOptions options;
-  options.resolution = 64;
+  options.resolution = resolution;
   options.random_rotation = true;
   rad::gl::HemicubeFormFactors rows(mesh, options);
   rad::ProgressiveSolver solver(mesh, rows, true,
@@ -341,12 +304,31 @@ OverTheSky over_the_sky(bool group_elements, int plate_cells) {
   stop.stop_unshot = 1e-2;
   EXPECT_EQ(solver.run(stop), rad::StopReason::Converged);
   OverTheSky result;
+  result.elements = mesh.element_count();
+  result.patches = mesh.patch_count();
   for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
     const double over = solver.radiosity()[e].x / mesh.reflectance[e].x;
-    result.worst = std::max(result.worst, over);
+    if (over > result.worst) result.worst = over, result.brightest = mesh.centroid[e];
     result.over += over > 1.02;
   }
   return result;
+}
+
+TEST(SolveGl, UnderASkyNoElementOutshinesItsReflectanceTimesTheSky) {
+  // A ball of 25,280 triangles on a plate of two, N = 128. The near field gives a plate patch
+  // beside the ball the exact factors of the ball's near elements; what that takes from or adds
+  // to the patch's hemisphere went to its few far receivers alone, not to the sky, as patches of
+  // a few elements did again in the solver's split: the worst element was at 5.6 rho S (2.7 with
+  // the near field mended alone, 4.3 with the split alone); then 1.02, and 1.005 with the
+  // element groups.
+  rad::test::shared_gl_context();
+  const OverTheSky sky = over_the_sky(1, 80, 128, true);
+  ASSERT_LT(sky.patches, sky.elements / 4);
+  RecordProperty("worst_over_rho_s", std::to_string(sky.worst));
+  // The hemicube's aliasing on elements a few pixels wide leaves some over the bound.
+  EXPECT_LT(sky.worst, 1.1) << "at " << sky.brightest.x << ", " << sky.brightest.y << ", "
+                            << sky.brightest.z;
+  EXPECT_GT(sky.worst, 0.5) << "the ball's top sees nearly the whole sky";
 }
 
 TEST(SolveGl, ElementGroupsKeepReceiversFarBelowAPixelWithinTheBound) {
@@ -355,8 +337,8 @@ TEST(SolveGl, ElementGroupsKeepReceiversFarBelowAPixelWithinTheBound) {
   // count scatters it past the bound. Grouped, the receivers are about the element size.
   // Measured: alone, worst 1.052 and 487 elements over 1.02; grouped, 1.015 and none.
   rad::test::shared_gl_context();
-  const OverTheSky separate = over_the_sky(false, 120);
-  const OverTheSky grouped = over_the_sky(true, 120);
+  const OverTheSky separate = over_the_sky(120, 40, 64, false);
+  const OverTheSky grouped = over_the_sky(120, 40, 64, true);
   RecordProperty("worst_separate", std::to_string(separate.worst));
   RecordProperty("worst_grouped", std::to_string(grouped.worst));
   EXPECT_GT(separate.over, 100);
