@@ -280,7 +280,7 @@ int bake(const rad::app::BakeOptions& options) {
   phases.output = wall.seconds() - before_output;
 
   if (!options.quiet) {
-    const std::string patches =
+    const std::string parts =
         (mesh.grouped() ? " (" + std::to_string(mesh.group_count()) + " groups)" : "") +
         (mesh.single_level() ? "" : " in " + std::to_string(mesh.patch_count()) + " patches");
     const std::string adaptive = options.adaptive ? " (adaptive: " + mesh_sizes + " elements)" : "";
@@ -290,7 +290,7 @@ int bake(const rad::app::BakeOptions& options) {
                  "radiosity-bake: %s: %zu elements%s%s, %llu shots, %llu %s (%.0f/s), unshot "
                  "fraction %.3g (%s), exposure %.4g (%s); %.2f s in all: load %.2f, mesh %.2f, "
                  "lights and sky %.2f, solve %.2f, output %.2f\n",
-                 options.scene.filename().c_str(), mesh.element_count(), patches.c_str(),
+                 options.scene.filename().c_str(), mesh.element_count(), parts.c_str(),
                  adaptive.c_str(), static_cast<unsigned long long>(solution.total_shots),
                  static_cast<unsigned long long>(solution.total_rows),
                  options.form_factors == rad::app::FormFactorMethod::Reference ? "reference rows"

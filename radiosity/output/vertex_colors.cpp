@@ -122,15 +122,14 @@ std::vector<glm::vec3> element_to_vertex_colors(const ElementMesh& mesh,
   const std::size_t vertices = mesh.vertex_count();
   std::vector<glm::vec3> colors(backs ? 2 * vertices : vertices);
   for (int back = 0; back <= int(backs); ++back) {
+    const SideValues side{mesh, values, back != 0};
     for (std::size_t v = 0; v < vertices; ++v) {
       glm::dvec3 weighted_sum{0.0};
       double total_area = 0.0;
       for (std::uint32_t k = mesh.vertex_element_offset[v]; k < mesh.vertex_element_offset[v + 1];
            ++k) {
         const std::uint32_t element = mesh.vertex_elements[k];
-        const std::uint32_t back_side = back ? mesh.side_of(element, true) : ElementMesh::kNoBack;
-        const std::uint32_t side = back_side != ElementMesh::kNoBack ? back_side : element;
-        weighted_sum += mesh.area[element] * values[side];
+        weighted_sum += mesh.area[element] * values[side.index(element)];
         total_area += mesh.area[element];
       }
       colors[back * vertices + v] =

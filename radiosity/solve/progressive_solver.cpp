@@ -282,22 +282,20 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
   const bool split = row.split_width == last - first && last - first > 1 && row.tint.empty() &&
                      !row.split_positions.empty();
   double row_sum = 0.0;
-  auto touch = [&](std::uint32_t patch, const glm::dvec3& reflected_power) {
-    patch_unshot_power_[patch] += reflected_power;
-    if (!patch_touched_[patch]) {
-      patch_touched_[patch] = 1;
-      touched_patches_.push_back(patch);
-    }
-    ledger_.reflected += reflected_power;
-  };
   auto land = [&](std::uint32_t receiver, const glm::dvec3& arriving_power) {
     const std::uint32_t element = mesh_.side_element(receiver);
     const glm::dvec3 reflected_power = mesh_.reflectance[element] * arriving_power;
     const glm::dvec3 added = reflected_power / mesh_.area[element];
     radiosity_[receiver] += added;
     unshot_[receiver] += added;
-    touch(mesh_.side_shooter(receiver), reflected_power);
+    const std::uint32_t patch = mesh_.side_shooter(receiver);
+    patch_unshot_power_[patch] += reflected_power;
+    if (!patch_touched_[patch]) {
+      patch_touched_[patch] = 1;
+      touched_patches_.push_back(patch);
+    }
     ledger_.received += arriving_power;
+    ledger_.reflected += reflected_power;
   };
   // An element group (element_mesh.h) receives as one element: what arrives at any of its
   // sides is pooled, and shared among them by area once the row is through.
@@ -339,32 +337,16 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
       landed_power += arriving_power - passed;
     }
   }
-  // Each side of a group gets the group's irradiance. A group lies in one patch (mesh_scene
-  // makes them so), whose shooter is touched once; one across patches, as a mesh made by hand
-  // may have, touches each in turn.
+  // Each side of a group gets the group's irradiance.
   for (const std::uint32_t slot : touched_groups_) {
     const auto groups = static_cast<std::uint32_t>(mesh_.group_count());
     const bool back = slot >= groups;
     const std::uint32_t group = back ? slot - groups : slot;
-    const std::uint32_t first = mesh_.group_first_element[group];
-    const std::uint32_t last = mesh_.group_first_element[group + 1];
     const glm::dvec3 irradiance = group_arriving_[slot] / group_area_[group];
-    std::uint32_t shooter = mesh_.side_shooter(mesh_.side_of(first, back));
-    glm::dvec3 reflected_power{0.0};
-    for (std::uint32_t e = first; e < last; ++e) {
-      const std::uint32_t side = mesh_.side_of(e, back);
-      if (const std::uint32_t own = mesh_.side_shooter(side); own != shooter) {
-        touch(shooter, reflected_power);
-        shooter = own;
-        reflected_power = glm::dvec3(0.0);
-      }
-      const glm::dvec3 added = mesh_.reflectance[e] * irradiance;
-      radiosity_[side] += added;
-      unshot_[side] += added;
-      reflected_power += mesh_.area[e] * added;
+    for (std::uint32_t e = mesh_.group_first_element[group];
+         e < mesh_.group_first_element[group + 1]; ++e) {
+      land(mesh_.side_of(e, back), mesh_.area[e] * irradiance);
     }
-    touch(shooter, reflected_power);
-    ledger_.received += group_arriving_[slot];
     group_arriving_[slot] = glm::dvec3(0.0);
     group_touched_[slot] = 0;
   }
