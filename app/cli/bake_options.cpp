@@ -106,12 +106,14 @@ Meshing and form factors:
   --patch-max-edge L      longest patch edge: patches (pieces of the scene's triangles this
                           large) shoot, their finer elements receive, so the hemicubes follow
                           the patches and the picture the elements (default: twice the max
-                          edge; 0: every element is its own patch)
+                          edge; 0: every element is its own patch, an element group
+                          included)
   --gather-patches on|off neighbouring scene triangles smaller than a patch (dense meshes)
                           shoot together as one patch, within one material and 25 degrees of
                           normal (default on)
   --group-elements on|off  and those smaller than an element into element groups, each of
-                          which receives as one element (default on; needs --gather-patches)
+                          which receives as one element (default on; needs --gather-patches;
+                          off with --form-factors reference)
   --hemicube N            hemicube resolution, 16..1024 (default 128)
   --rotate-hemicube on|off  turn the hemicube by a random angle each shot (default on: the
                           aliasing then averages out, 2.5x less error at N = 128)
@@ -282,6 +284,8 @@ BakeOptions parse_bake_options(int argc, const char* const* argv) {
       throw UsageError("--form-factors reference shoots from elements; drop --patch-max-edge");
     }
     options.solver.patch_max_edge = 0.0;
+    // And from single triangles: a single-level mesh would gather small ones into patches.
+    options.solver.group_elements = false;
   }
   check_outputs(options);
   if (options.exposure && options.exposure_compensation != 0.0f) {

@@ -33,7 +33,8 @@ Solver (also in the window):
                       4 GiB)
   --max-edge L        longest element edge in scene units (default 1/16 of the scene's size)
   --patch-max-edge L  longest patch edge: patches shoot, elements receive (default: twice the
-                      max edge; 0: every element is its own patch)
+                      max edge; 0: every element is its own patch, an element group
+                      included)
   --gather-patches on|off  small neighbouring scene triangles shoot together as one patch
                       (default on)
   --group-elements on|off  and those smaller than an element receive as one element

@@ -28,6 +28,7 @@ struct MeshingOptions {
   bool gather_patches = true;
   // And those smaller than an element into element groups that receive as one element
   // (ElementMesh::group_first_element), so that a receiver is never far below a hemicube pixel.
+  // A single-level mesh gathers them too, each patch one group (patch_gathering.h).
   bool group_elements = true;
   // The memory the elements may take, in bytes, against element_count_limit(); 0 for three
   // quarters of this machine's physical memory.
@@ -98,7 +99,8 @@ struct ElementMesh {
   static constexpr std::uint32_t kNoSolid = 0xffffffffu;
 
   // Element groups: where a gathered patch's scene triangles are smaller than an element, its
-  // neighbouring ones form groups within the element bound (patch_gathering.h), and a group
+  // neighbouring ones form groups within the element bound (patch_gathering.h; in a single-level
+  // mesh each gathered patch is one group, so single_level() is then false), and a group
   // receives as one element: the light a shot or the sky gives any of its sides is shared among
   // them by area (share_within_groups), so a group has one irradiance, as one larger element
   // would, while each triangle keeps its reflectance and the exact light of punctual lights.

@@ -109,11 +109,19 @@ void for_each_element_neighbour(const ElementMesh& mesh, std::uint32_t element, 
 }
 
 // The patches' groups: whole-triangle patches that share a vertex, in one material, within the
-// angle of the seed's normal and the patch bound across.
-Groups grow_patch_groups(const ElementMesh& mesh) {
-  const std::vector<bool> gatherable = gatherable_patches(mesh);
+// angle of the seed's normal and the patch bound across. Of a single-level mesh (each patch one
+// element), within the element bound and the element groups' angle, and not through glass: each
+// gathered patch is then one element group.
+Groups grow_patch_groups(const ElementMesh& mesh, bool single_level) {
+  std::vector<bool> gatherable = gatherable_patches(mesh);
+  if (single_level) {
+    for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+      if (mesh.transmissive(mesh.patch_first_element[p])) gatherable[p] = false;
+    }
+  }
   const std::vector<Box> boxes = patch_boxes(mesh);
-  const double smallest_cosine = std::cos(glm::radians(kGatherAngleDegrees));
+  const double smallest_cosine =
+      std::cos(glm::radians(single_level ? kGroupAngleDegrees : kGatherAngleDegrees));
   std::vector<std::uint32_t> seeds(mesh.patch_count());
   for (std::uint32_t p = 0; p < seeds.size(); ++p) seeds[p] = p;
   std::vector<bool> taken(mesh.patch_count(), false);
@@ -122,7 +130,7 @@ Groups grow_patch_groups(const ElementMesh& mesh) {
     return mesh.element_material[mesh.patch_first_element[patch]];
   };
   grow_groups(
-      seeds, boxes, mesh.patch_max_edge, taken, groups,
+      seeds, boxes, single_level ? mesh.max_edge : mesh.patch_max_edge, taken, groups,
       [&](std::uint32_t patch) { return bool(gatherable[patch]); },
       [&](std::uint32_t seed, std::uint32_t patch) {
         return material(patch) == material(seed) &&
@@ -200,10 +208,12 @@ void permute(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
 }  // namespace
 
 void gather_patches(ElementMesh& mesh, bool group_elements) {
-  // Every element its own patch was asked for (a patch bound not above the element bound), even
-  // where the mesh came out with one element per patch only because its triangles are small.
-  if (!(mesh.patch_max_edge > mesh.max_edge)) return;
-  const Groups groups = grow_patch_groups(mesh);
+  // Every element its own patch was asked for (a patch bound not above the element bound). Where
+  // triangles are smaller than an element, that patch and that element are a group of them, or
+  // with the groups off, one triangle.
+  const bool single_level = !(mesh.patch_max_edge > mesh.max_edge);
+  if (single_level && !group_elements) return;
+  const Groups groups = grow_patch_groups(mesh, single_level);
   if (groups.count() == mesh.patch_count()) return;  // nothing to gather
 
   // The elements in their new order: group after group, each member patch's run in turn.
@@ -265,7 +275,11 @@ void gather_patches(ElementMesh& mesh, bool group_elements) {
   }
 
   std::vector<std::uint32_t> group_first;
-  if (group_elements) group_first = group_patch_elements(mesh, patches.patch_first_element, order);
+  if (single_level) {
+    group_first = patches.patch_first_element;
+  } else if (group_elements) {
+    group_first = group_patch_elements(mesh, patches.patch_first_element, order);
+  }
 
   permute(mesh.area, order);
   permute(mesh.normal, order);

@@ -35,6 +35,12 @@ inline constexpr double kGroupAngleDegrees = 10.0;
 // marks it. With `group_elements`, the elements of each gathered patch that are whole scene
 // triangles (emitting and transmissive ones excepted) are grouped within mesh.max_edge across
 // and the same angle, each group a contiguous run of the patch's elements.
+//
+// A single-level mesh (mesh.patch_max_edge not above mesh.max_edge: each patch one element) keeps
+// that without `group_elements`. With it, its whole triangles (neither emitting nor transmissive)
+// gather within mesh.max_edge and the groups' angle instead, and each gathered patch is one
+// element group: the patch that shoots is the element that receives, as single-level asks, and
+// the element count follows the surface's area, not the file's triangles.
 void gather_patches(ElementMesh& mesh, bool group_elements = true);
 
 }  // namespace rad

@@ -45,7 +45,9 @@ int main(int argc, char** argv) {
     }
   }
   const rad::Scene scene = rad::load_gltf(argv[1]);
-  const rad::ElementMesh mesh = rad::mesh_scene(scene);
+  rad::MeshingOptions meshing;
+  meshing.group_elements = false;  // each element's own light against its closed form
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
   glm::dvec3 low(INFINITY), high(-INFINITY);
   for (const dvec3& p : mesh.vertex_position) {
     low = glm::min(low, p);

@@ -44,10 +44,16 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-rad::ElementMesh mesh_of(const rad::Scene& scene, double max_edge) {
+// One element per triangle piece, ungrouped: each element's own sky, as the rays see it.
+rad::MeshingOptions ungrouped(double max_edge = 0.0) {
   rad::MeshingOptions meshing;
   meshing.max_edge = max_edge;
-  return rad::mesh_scene(scene, meshing);
+  meshing.group_elements = false;
+  return meshing;
+}
+
+rad::ElementMesh mesh_of(const rad::Scene& scene, double max_edge) {
+  return rad::mesh_scene(scene, ungrouped(max_edge));
 }
 
 // An 8 x 8 floor with a 3 x 3 grid of blocks of different heights: partial sky everywhere
@@ -161,7 +167,7 @@ Spread spread(const std::vector<double>& a, const std::vector<double>& b) {
 // points) on 2,000 elements drawn at random.
 int bench_scene(const std::string& file, const std::vector<double>& clusters, int directions) {
   const rad::Scene scene = rad::load_gltf(file);
-  const rad::ElementMesh mesh = rad::mesh_scene(scene);
+  const rad::ElementMesh mesh = rad::mesh_scene(scene, ungrouped());
   const auto context = rad::gl::create_headless_context(rad::gl::HeadlessBackend::OSMesa);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::printf("%s: %zu triangles, %zu elements, K = %d\n", file.c_str(), scene.triangle_count(),

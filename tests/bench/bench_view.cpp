@@ -22,6 +22,7 @@ struct Room {
                               144);
     rad::MeshingOptions options;
     options.max_edge = 0.1;  // the grid's cells are smaller: one element each
+    options.group_elements = false;
     mesh = rad::mesh_scene(scene, options);
     colors.resize(mesh.vertex_count());
     for (std::size_t v = 0; v < colors.size(); ++v) colors[v] = glm::vec3(0.01f * (v % 97));

@@ -14,9 +14,11 @@ namespace {
 
 using glm::dvec3;
 
+// Single-level, a patch per triangle piece even where triangles are smaller than an element.
 rad::ElementMesh mesh_of(const rad::Scene& scene, double max_edge = 0.4) {
   rad::MeshingOptions options;
   options.max_edge = max_edge;
+  options.group_elements = false;
   return rad::mesh_scene(scene, options);
 }
 

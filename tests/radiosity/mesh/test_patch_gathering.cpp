@@ -268,11 +268,55 @@ TEST(PatchGathering, LargeTrianglesAreLeftExactlyAsTheyWere) {
   EXPECT_EQ(gathered.patch_corners, separate.patch_corners);
 }
 
-TEST(PatchGathering, ASingleLevelMeshKeepsAPatchPerElement) {
+TEST(PatchGathering, ASingleLevelMeshOfSmallTrianglesHasAPatchPerElementGroup) {
+  // Single-level, faces of 30 x 30 quads and elements of 0.1: each patch is one element, and
+  // where triangles are smaller than an element that element is a group of them, so the patches
+  // (one hemicube each) follow the area as the groups do, not the 10,800 triangles. One face
+  // emits: its triangles stay patches of their own.
+  Scene scene = dense_box();
+  const auto lamp = test::add_material(scene, "lamp", dvec3(0.5), dvec3(1.0));
+  for (std::size_t t = 0; t < 1800; ++t) scene.triangle_material[t] = lamp;
   MeshingOptions options = two_level(0.1);
   options.patch_edge_ratio = 0.0;
-  const ElementMesh mesh = mesh_scene(dense_box(10), options);
-  EXPECT_TRUE(mesh.single_level());
+  const ElementMesh mesh = mesh_scene(scene, options);
+  options.group_elements = false;
+  const ElementMesh separate = mesh_scene(scene, options);
+  EXPECT_TRUE(separate.single_level()) << "a patch per triangle without the groups";
+  EXPECT_FALSE(separate.grouped());
+  ASSERT_EQ(separate.patch_count(), scene.triangle_count());
+
+  EXPECT_EQ(mesh.patch_max_edge, mesh.max_edge);
+  expect_well_formed_groups(mesh);
+  expect_well_formed_patches(mesh);
+  EXPECT_EQ(mesh.group_first_element, mesh.patch_first_element) << "each patch one group";
+  ASSERT_EQ(mesh.element_count(), separate.element_count());
+  EXPECT_EQ(sorted_centroids(mesh), sorted_centroids(separate));
+  EXPECT_EQ(test::count_cracks(mesh), 0u);
+  std::size_t lamp_patches = 0, wall_patches = 0;
+  for (std::uint32_t p = 0; p < mesh.patch_count(); ++p) {
+    const std::uint32_t first = mesh.patch_first_element[p];
+    if (mesh.emission[first] != dvec3(0.0)) {
+      ++lamp_patches;
+      EXPECT_EQ(mesh.patch_first_element[p + 1] - first, 1u);
+      EXPECT_FALSE(mesh.gathered(p));
+    } else {
+      ++wall_patches;
+    }
+  }
+  EXPECT_EQ(lamp_patches, 1800u);
+  // As the groups of the two-level mesh: 200 a face or more, 3 triangles a group or more.
+  EXPECT_GE(wall_patches, 5u * 200u);
+  EXPECT_LE(wall_patches, 5u * 1800u / 3u);
+  // On a curve of 5.6-degree facets, each a grid of small quads, a patch turns within the
+  // groups' 10 degrees, not the patches' 25: from its first facet to the next one, where the
+  // bound alone would let it reach the third.
+  options.max_edge = 0.3;
+  options.group_elements = true;
+  const Scene drum = cylinder(64, 16);
+  const ElementMesh curved = mesh_scene(drum, options);
+  expect_well_formed_groups(curved);
+  EXPECT_EQ(curved.group_first_element, curved.patch_first_element);
+  EXPECT_LT(curved.patch_count(), drum.triangle_count() / 20);
 }
 
 }  // namespace

@@ -35,9 +35,12 @@ using glm::dvec3;
 constexpr double kPi = std::numbers::pi;
 const std::filesystem::path kTestData = RADIOSITY_TEST_DATA_DIR;
 
+// Single-level, one element per triangle piece: the light each element gets on its own (the
+// groups' pooling of it is SolveGl's and the solver's to test).
 rad::ElementMesh mesh_of(const rad::Scene& scene, double max_edge) {
   rad::MeshingOptions meshing;
   meshing.max_edge = max_edge;
+  meshing.group_elements = false;
   return rad::mesh_scene(scene, meshing);
 }
 
