@@ -236,7 +236,12 @@ int bake(const rad::app::BakeOptions& options) {
   const int passes = options.adaptive ? 1 + options.refinement.passes : 1;
   rad::AdaptiveOptions refinement = options.refinement;
   if (refinement.element_budget == 0) refinement.element_budget = 4 * mesh.element_count();
-  std::string mesh_sizes = std::to_string(mesh.element_count());
+  // Each pass's element count, and its groups where refinement changes only those.
+  auto mesh_size = [](const rad::ElementMesh& m) {
+    return std::to_string(m.element_count()) + " elements" +
+           (m.grouped() ? " (" + std::to_string(m.group_count()) + " groups)" : "");
+  };
+  std::string mesh_sizes = mesh_size(mesh);
   Solution solution;
   for (int pass = 0;; ++pass) {
     solution =
@@ -247,10 +252,10 @@ int bake(const rad::app::BakeOptions& options) {
         rad::elements_to_split(mesh, solution.radiosity, refinement);
     rad::RefinedMesh refined = rad::refine(scene, mesh, marked, refinement.element_budget);
     phases.mesh += refining.seconds();
-    if (refined.mesh.element_count() == mesh.element_count()) break;  // nothing left to split
+    if (refined.split_requested == 0) break;  // nothing left to split, or no room
     mesh = std::move(refined.mesh);
     rad::clamp_reflectance(mesh, scene.materials);  // warned about once, above
-    mesh_sizes += " -> " + std::to_string(mesh.element_count());
+    mesh_sizes += " -> " + mesh_size(mesh);
   }
 
   phases.light = solution.light_seconds;
@@ -283,7 +288,7 @@ int bake(const rad::app::BakeOptions& options) {
     const std::string parts =
         (mesh.grouped() ? " (" + std::to_string(mesh.group_count()) + " groups)" : "") +
         (mesh.single_level() ? "" : " in " + std::to_string(mesh.patch_count()) + " patches");
-    const std::string adaptive = options.adaptive ? " (adaptive: " + mesh_sizes + " elements)" : "";
+    const std::string adaptive = options.adaptive ? " (adaptive: " + mesh_sizes + ")" : "";
     // Every row counts, the sky's included, and so does every second, the wall clock's.
     const double row_seconds = phases.light + phases.solve;
     std::fprintf(stderr,

@@ -212,6 +212,35 @@ double largest_channel(const glm::dvec3& v) {
   return std::max({v.x, v.y, v.z});
 }
 
+// The input's element groups in the refined mesh, but those dissolved and those a member of
+// which a neighbour's split cut (conformity): each of their elements is then alone. A group's
+// members are a contiguous run of one patch, and refine() lays out every input element's pieces
+// in order, so a group left whole is again a contiguous run.
+void keep_whole_groups(const ElementMesh& mesh, RefinedMesh& refined,
+                       std::vector<char>& dissolved) {
+  std::vector<std::uint32_t> pieces(mesh.element_count(), 0);
+  for (const std::uint32_t parent : refined.parent) ++pieces[parent];
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    if (pieces[e] != 1) dissolved[mesh.element_group[e]] = 1;
+  }
+  ElementMesh& out = refined.mesh;
+  std::vector<std::uint32_t> first;
+  for (std::uint32_t e = 0; e < out.element_count(); ++e) {
+    const std::uint32_t parent = refined.parent[e];
+    const std::uint32_t g = mesh.element_group[parent];
+    if (dissolved[g] || parent == mesh.group_first_element[g]) {
+      first.push_back(e);
+    }
+  }
+  if (first.size() == out.element_count()) return;  // no group of two is left
+  first.push_back(static_cast<std::uint32_t>(out.element_count()));
+  out.element_group.resize(out.element_count());
+  for (std::uint32_t g = 0; g + 1 < first.size(); ++g) {
+    for (std::uint32_t e = first[g]; e < first[g + 1]; ++e) out.element_group[e] = g;
+  }
+  out.group_first_element = std::move(first);
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> elements_to_split(const ElementMesh& mesh,
@@ -286,8 +315,19 @@ RefinedMesh refine(const Scene& scene, const ElementMesh& mesh,
   }
   Refiner refiner(mesh);
   RefinedMesh refined;
+  // An element group asked to be finer has its triangles, each smaller than an element already,
+  // become elements of their own: the group is dissolved, not its triangles split.
+  std::vector<char> dissolved(mesh.grouped() ? mesh.group_count() : 0, 0);
+  auto group_size = [&](std::uint32_t g) {
+    return mesh.group_first_element[g + 1] - mesh.group_first_element[g];
+  };
   for (std::uint32_t element : to_split) {
-    if (refiner.split(element, element_budget)) ++refined.split_requested;
+    if (mesh.grouped() && group_size(mesh.element_group[element]) > 1) {
+      dissolved[mesh.element_group[element]] = 1;
+      ++refined.split_requested;
+    } else if (refiner.split(element, element_budget)) {
+      ++refined.split_requested;
+    }
   }
 
   ElementMesh& out = refined.mesh;
@@ -313,6 +353,7 @@ RefinedMesh refine(const Scene& scene, const ElementMesh& mesh,
   }
   out.patch_first_element.push_back(static_cast<std::uint32_t>(out.area.size()));
   appender.finish();
+  if (mesh.grouped()) keep_whole_groups(mesh, refined, dissolved);
   assign_sides(out, scene.materials);
   assign_closed_solids(out);
   return refined;

@@ -57,7 +57,10 @@ struct RefinedMesh {
 // in order, with whatever else conformity needs, while the element count stays within
 // `element_budget`: a split whose propagation would pass it is skipped, and later ones still
 // tried. The new mesh has everything mesh_scene makes (exact areas, material values from the
-// same texture means, welded vertices, adjacency), each patch's elements contiguous.
+// same texture means, welded vertices, adjacency), each patch's elements contiguous. A listed
+// element of an element group (ElementMesh::group_first_element) is not split: its group is
+// dissolved, each of its triangles (smaller than an element already) then an element of its own.
+// The other groups stay, unless a split's propagation cut one of their triangles.
 RefinedMesh refine(const Scene& scene, const ElementMesh& mesh,
                    std::span<const std::uint32_t> to_split, std::size_t element_budget = SIZE_MAX);
 

@@ -106,7 +106,8 @@ struct ElementMesh {
   // would, while each triangle keeps its reflectance and the exact light of punctual lights.
   // Group g is the contiguous run of elements [group_first_element[g], group_first_element[g +
   // 1]), inside one patch; a group's elements are one material, so all have a back or none.
-  // Both are empty when no group has two elements, and in a refined mesh (adaptive_refinement.h).
+  // Both are empty when no group has two elements. Refinement (adaptive_refinement.h) keeps the
+  // groups it leaves whole, and makes each triangle of a group it refines an element of its own.
   std::vector<std::uint32_t> group_first_element;  // group_count() + 1 entries
   std::vector<std::uint32_t> element_group;
 

@@ -134,6 +134,19 @@ TEST(BakeCli, GroupElementsSwitchesTheGroupsOnAndOff) {
   const auto separate = run_command(coarse + " --group-elements off");
   ASSERT_EQ(separate.exit_code, 0) << separate.err;
   EXPECT_NE(separate.err.find("38 elements in 17 patches"), std::string::npos) << separate.err;
+  // Single-level, each patch is one element: a group of them, or a single triangle.
+  const auto single = run_command(coarse + " --patch-max-edge 0");
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  EXPECT_NE(single.err.find("38 elements (17 groups) in 17 patches, 38 shots, 17 hemicubes"),
+            std::string::npos)
+      << single.err;
+  const auto single_separate = run_command(coarse + " --patch-max-edge 0 --group-elements off");
+  ASSERT_EQ(single_separate.exit_code, 0) << single_separate.err;
+  EXPECT_NE(single_separate.err.find("38 elements, "), std::string::npos) << single_separate.err;
+  // The exact reference shoots from single triangles, whatever the groups' default.
+  const auto reference = run_command(coarse + " --patch-max-edge 0 --form-factors reference");
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  EXPECT_NE(reference.err.find("38 elements, "), std::string::npos) << reference.err;
 }
 
 TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
@@ -369,6 +382,20 @@ TEST(BakeCli, BakesAFileRequiringAnExtensionNoObjectUses) {
   fs::remove(png);
 }
 
+// Elements of 600 mm: the ceiling's small triangles around the light are whole elements in
+// groups. Refinement keeps the groups it leaves whole, dissolves those it refines, and every
+// pass's mesh is counted with its groups.
+TEST(BakeCli, AdaptiveKeepsTheElementGroupsItLeavesWhole) {
+  const auto result = run_command(kBake + " " + (kAssets / "cornell_box.gltf").string() +
+                                  " --max-edge 600 --adaptive on --width 32 --out-png " +
+                                  scratch_png("adaptive-groups").string());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("(adaptive: 46 elements (34 groups) -> 69 elements (59 groups) -> "),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("groups) in 17 patches (adaptive"), std::string::npos) << result.err;
+}
+
 // The refinement passes run, stay within the element budget, and the outputs describe the
 // refined mesh.
 TEST(BakeCli, AdaptiveRefinesWithinTheBudget) {
@@ -378,7 +405,7 @@ TEST(BakeCli, AdaptiveRefinesWithinTheBudget) {
                                   " --max-edge 150 --hemicube 32 --stop-unshot 0.01 --adaptive on "
                                   "--element-budget 600");
   EXPECT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.err.find("(adaptive: 484 -> "), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("(adaptive: 484 elements -> "), std::string::npos) << result.err;
   // The first mesh's patches (twice the max edge, the default; the blocks' small faces gathered
   // into one patch each, 130 without) shoot in every pass.
   EXPECT_NE(result.err.find("in 124 patches"), std::string::npos) << result.err;

@@ -26,10 +26,13 @@ using glm::dvec3;
 using test::add_quad;
 using test::count_cracks;
 
-ElementMesh mesh_with(const Scene& scene, double max_edge, double patch_max_edge = 0.0) {
+// Without element groups unless asked: most tests here split single triangles.
+ElementMesh mesh_with(const Scene& scene, double max_edge, double patch_max_edge = 0.0,
+                      bool group_elements = false) {
   MeshingOptions options;
   options.max_edge = max_edge;
   options.patch_max_edge = patch_max_edge;
+  options.group_elements = group_elements;
   return mesh_scene(scene, options);
 }
 
@@ -267,6 +270,80 @@ TEST(AdaptiveRefinement, PatchesStayWhileTheirElementsRefine) {
   EXPECT_EQ(refined.mesh.patch_corners, mesh.patch_corners);
   EXPECT_EQ(refined.mesh.max_edge, mesh.max_edge);
   EXPECT_EQ(refined.mesh.patch_max_edge, mesh.patch_max_edge);
+}
+
+// What refinement must make of element groups: a group none of whose triangles was listed or
+// cut is again one group of the same triangles; every other group's triangles are alone.
+void expect_groups_kept(const ElementMesh& mesh, const RefinedMesh& refined,
+                        std::span<const std::uint32_t> listed) {
+  const ElementMesh& out = refined.mesh;
+  std::vector<std::uint32_t> pieces(mesh.element_count(), 0);
+  for (std::uint32_t parent : refined.parent) ++pieces[parent];
+  std::vector<char> whole(mesh.group_count(), 1);
+  for (std::uint32_t e = 0; e < mesh.element_count(); ++e) {
+    if (pieces[e] != 1) whole[mesh.element_group[e]] = 0;
+  }
+  for (std::uint32_t e : listed) whole[mesh.element_group[e]] = 0;
+  auto alone = [&](std::uint32_t e) {
+    return !out.grouped() || out.group_first_element[out.element_group[e] + 1] -
+                                     out.group_first_element[out.element_group[e]] ==
+                                 1;
+  };
+  for (std::uint32_t e = 0; e < out.element_count(); ++e) {
+    const std::uint32_t g = mesh.element_group[refined.parent[e]];
+    const std::uint32_t size = mesh.group_first_element[g + 1] - mesh.group_first_element[g];
+    if (size < 2 || !whole[g]) {
+      EXPECT_TRUE(alone(e)) << "element " << e;
+      continue;
+    }
+    ASSERT_TRUE(out.grouped());
+    const std::uint32_t h = out.element_group[e];
+    ASSERT_EQ(out.group_first_element[h + 1] - out.group_first_element[h], size) << "element " << e;
+    // The same triangles, in the same order: the run starts at the group's first one.
+    const std::uint32_t offset = e - out.group_first_element[h];
+    EXPECT_EQ(refined.parent[e], mesh.group_first_element[g] + offset);
+  }
+}
+
+TEST(AdaptiveRefinement, AGroupAskedToBeFinerBecomesItsTrianglesAndTheOthersStay) {
+  // A floor of 30 x 30 quads under elements of 0.1: groups of a few triangles each, but for one
+  // triangle of another material, alone.
+  Scene scene;
+  const auto floor = test::add_material(scene, "floor", dvec3(0.5));
+  test::add_grid_quad(scene, {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, floor, 30);
+  scene.triangle_material[2 * (15 * 30 + 15)] = test::add_material(scene, "patch", dvec3(0.3));
+  const ElementMesh mesh = mesh_with(scene, 0.1, 0.2, true);
+  ASSERT_TRUE(mesh.grouped());
+  std::uint32_t big = 0, single = mesh.element_count();
+  for (std::uint32_t g = 0; g < mesh.group_count(); ++g) {
+    const std::uint32_t size = mesh.group_first_element[g + 1] - mesh.group_first_element[g];
+    if (size > mesh.group_first_element[big + 1] - mesh.group_first_element[big]) big = g;
+    if (size == 1 && single == mesh.element_count()) single = mesh.group_first_element[g];
+  }
+  // One triangle of the largest group listed: the group becomes its triangles, unsplit.
+  const std::vector<std::uint32_t> one{mesh.group_first_element[big] + 1};
+  const RefinedMesh refined = refine(scene, mesh, one);
+  EXPECT_EQ(refined.split_requested, 1u);
+  EXPECT_EQ(refined.mesh.element_count(), mesh.element_count()) << "no triangle split";
+  EXPECT_EQ(refined.mesh.group_count(), mesh.group_count() - 1 + mesh.group_first_element[big + 1] -
+                                            mesh.group_first_element[big]);
+  expect_groups_kept(mesh, refined, one);
+  expect_valid_patches(mesh, refined.mesh);
+  EXPECT_EQ(count_cracks(refined.mesh), 0u);
+  // A triangle alone, split: its split runs on across its longest edge into a neighbour, whose
+  // group is then cut and its triangles alone; the rest stay groups. And again from there.
+  ASSERT_LT(single, mesh.element_count()) << "the floor has a triangle alone";
+  const std::vector<std::uint32_t> lone{single};
+  const RefinedMesh cut = refine(scene, mesh, lone);
+  EXPECT_GT(cut.mesh.element_count(), mesh.element_count());
+  expect_groups_kept(mesh, cut, lone);
+  expect_valid_patches(mesh, cut.mesh);
+  EXPECT_EQ(count_cracks(cut.mesh), 0u);
+  ASSERT_TRUE(cut.mesh.grouped());
+  const std::vector<std::uint32_t> many = random_elements(cut.mesh, 100, 7);
+  const RefinedMesh again = refine(scene, cut.mesh, many);
+  expect_groups_kept(cut.mesh, again, many);
+  EXPECT_EQ(count_cracks(again.mesh), 0u);
 }
 
 // A block on a floor under a light high up and off to one side: the shadow the block casts
