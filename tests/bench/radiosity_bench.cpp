@@ -46,6 +46,9 @@ hemicube resolution and overshooting setting, each with and without the ambient 
                          (default off)
   --receiver-side LIST   form factors taken at the receivers (receiver_side.h): on, off or on,off
                          (default on, as the bake has them)
+  --group-elements LIST  element groups of triangles smaller than an element (patch_gathering.h):
+                         on, off or on,off (default on, as the bake has them). In both modes; the
+                         reference is of single triangles either way
   --adaptive-below H,Q   with it, N/2 for shots whose importance (unshot power / emitted) is
                          below H, N/4 below Q (default: the hemicube's defaults)
   --stop-unshot F        run each setting until this unshot fraction (default 1e-4)
@@ -54,7 +57,7 @@ hemicube resolution and overshooting setting, each with and without the ambient 
   --out-csv FILE         one row per checkpoint: scene,elements,patches,hemicube,overshoot,rotate,
                          adaptive,shots,hemicubes,seconds,unshot_fraction,l2,l2_ambient,
                          reflected_l2,reflected_l2_ambient,max_rel,max_rel_ambient,receiver_side,
-                         reflected_p99,reflected_max
+                         reflected_p99,reflected_max,groups
 
 Discretisation mode: the scene meshed at each size, solved at each resolution to --stop-unshot,
 against a finer mesh solved with a fine hemicube.
@@ -65,10 +68,12 @@ against a finer mesh solved with a fine hemicube.
   --adaptive on|off      (first value) per-shot resolution in the discretisation runs
   --hemicube, --rotate   as above; the curves are checkpointed against the fine solution
   --fine-max-edge L      the reference mesh (required with --discretisation)
+  --fine-scene FILE      mesh the reference from this file instead: the same geometry in fewer
+                         triangles (a dense export's original), its elements found by place
   --fine-hemicube N      its hemicube resolution (default 512)
   --fine-stop F          its unshot fraction (default 1e-5)
   --out-csv FILE         scene,max_edge,patch_max_edge,elements,patches,hemicube,rotate,shots,
-                         hemicubes,seconds,unshot_fraction,l2,max_rel
+                         hemicubes,seconds,unshot_fraction,l2,reflected_l2,max_rel,groups
 )";
 
 struct Options {
@@ -79,6 +84,7 @@ struct Options {
   std::vector<bool> rotate{false};
   std::vector<bool> adaptive{false};
   std::vector<bool> receiver_side{true};
+  std::vector<bool> group_elements{true};
   double half_below = rad::gl::HemicubeOptions{}.half_resolution_below;
   double quarter_below = rad::gl::HemicubeOptions{}.quarter_resolution_below;
   double stop_unshot = 1e-4;
@@ -88,6 +94,7 @@ struct Options {
   std::vector<double> discretisation;
   std::vector<double> patch_edges{0.0};
   double fine_max_edge = 0.0;
+  fs::path fine_scene;
   int fine_hemicube = 512;
   double fine_stop = 1e-5;
 };
@@ -125,6 +132,8 @@ Options parse_options(int argc, char** argv) {
       options.adaptive = parse_list<bool>(flag, arguments.value(), app::parse_switch);
     } else if (flag == "--receiver-side") {
       options.receiver_side = parse_list<bool>(flag, arguments.value(), app::parse_switch);
+    } else if (flag == "--group-elements") {
+      options.group_elements = parse_list<bool>(flag, arguments.value(), app::parse_switch);
     } else if (flag == "--adaptive-below") {
       const auto below = parse_list<double>(flag, arguments.value(), app::parse_positive);
       if (below.size() != 2) throw rad::app::UsageError("--adaptive-below expects H,Q");
@@ -146,6 +155,8 @@ Options parse_options(int argc, char** argv) {
       });
     } else if (flag == "--fine-max-edge") {
       options.fine_max_edge = app::parse_positive(flag, arguments.value());
+    } else if (flag == "--fine-scene") {
+      options.fine_scene = arguments.value();
     } else if (flag == "--fine-hemicube") {
       options.fine_hemicube = app::parse_int_in(flag, arguments.value(), 16, 1024);
     } else if (flag == "--fine-stop") {
@@ -194,12 +205,14 @@ struct Prepared {
   rad::ElementMesh mesh;
 };
 
-Prepared prepare(const fs::path& path, double max_edge, double patch_max_edge = 0.0) {
+Prepared prepare(const fs::path& path, double max_edge, double patch_max_edge = 0.0,
+                 bool group_elements = false) {
   Prepared prepared;
   prepared.scene = rad::load_gltf(path);
   rad::MeshingOptions meshing;
   meshing.max_edge = max_edge;
   meshing.patch_max_edge = patch_max_edge;
+  meshing.group_elements = group_elements;
   prepared.mesh = rad::mesh_scene(prepared.scene, meshing);
   rad::clamp_reflectance(prepared.mesh, prepared.scene.materials);
   return prepared;
@@ -322,37 +335,39 @@ void same_mesh(const Options& options) {
       "unshot_fraction,l2,l2_ambient,reflected_l2,reflected_l2_ambient,max_rel,max_rel_ambient,"
       "receiver_side,reflected_p99,reflected_max\n";
   std::printf(
-      "| patches | N | overshoot | rotate | adaptive N | receiver side | time to 1%% | to 0.1%% | "
-      "with ambient: to 1%% | to 0.1%% | final L2 | final L2 of reflected | final max | "
+      "| patches | groups | N | overshoot | rotate | adaptive N | receiver side | time to 1%% | "
+      "to 0.1%% | with ambient: to 1%% | to 0.1%% | final L2 | final L2 of reflected | final max | "
       "reflected: p99 | reflected: max | shots | hemicubes | seconds |\n"
-      "| --- | ---: | --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
-      "---: | ---: | ---: | ---: | ---: |\n");
-  // Two-level meshes hold exactly the reference mesh's elements (element_mesh.h), so one
-  // reference serves them all.
-  std::vector<Prepared> two_level;
+      "| --- | ---: | ---: | --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | "
+      "---: | ---: | ---: | ---: | ---: | ---: |\n");
+  // Two-level and grouped meshes hold exactly the reference mesh's elements, reordered
+  // (element_mesh.h, patch_gathering.h), so one reference serves them all.
+  struct Solved {
+    Prepared prepared;
+    std::vector<std::uint32_t> in_reference;  // element -> the reference's element
+  };
+  std::vector<Solved> meshes;
   for (const double patch_edge : options.patch_edges) {
-    if (patch_edge > mesh.max_edge)
-      two_level.push_back(prepare(options.scene, mesh.max_edge, patch_edge));
+    if (patch_edge != 0.0 && patch_edge <= mesh.max_edge) continue;
+    for (const bool group : options.group_elements) {
+      Solved solved{prepare(options.scene, mesh.max_edge, patch_edge, group), {}};
+      solved.in_reference = rad::bench::match_elements(solved.prepared.mesh, mesh);
+      meshes.push_back(std::move(solved));
+    }
   }
   struct Setting {
-    const rad::ElementMesh* mesh;
+    const Solved* solved;
     int resolution;
     bool overshoot, rotate, adaptive, receiver_side;
   };
   std::vector<Setting> settings;
-  std::vector<const rad::ElementMesh*> meshes;
-  if (std::find(options.patch_edges.begin(), options.patch_edges.end(), 0.0) !=
-      options.patch_edges.end()) {
-    meshes.push_back(&mesh);
-  }
-  for (const Prepared& p : two_level) meshes.push_back(&p.mesh);
-  for (const rad::ElementMesh* solved : meshes) {
+  for (const Solved& solved : meshes) {
     for (const int resolution : options.resolutions) {
       for (const bool overshoot : options.overshoot) {
         for (const bool rotate : options.rotate) {
           for (const bool adaptive : options.adaptive) {
             for (const bool receiver_side : options.receiver_side) {
-              settings.push_back({solved, resolution, overshoot, rotate, adaptive, receiver_side});
+              settings.push_back({&solved, resolution, overshoot, rotate, adaptive, receiver_side});
             }
           }
         }
@@ -361,37 +376,40 @@ void same_mesh(const Options& options) {
   }
   auto on_off = [](bool on) { return on ? "on" : "off"; };
   for (const Setting& setting : settings) {
+    const rad::ElementMesh& solved = setting.solved->prepared.mesh;
+    const std::string groups = solved.grouped() ? std::to_string(solved.group_count()) : "-";
     TimedSolve solve(
-        *setting.mesh,
-        hemicube_options(options, setting.resolution, setting.rotate, setting.adaptive),
+        solved, hemicube_options(options, setting.resolution, setting.rotate, setting.adaptive),
         setting.overshoot, setting.receiver_side);
     std::vector<std::pair<double, double>> plain, ambient;
     rad::bench::SolutionError last;
     solve.run(options.stop_unshot, options.time_limit,
               [&](const rad::ProgressiveSolver& solver, double seconds) {
-                const auto error = rad::bench::solution_error(mesh, solver.radiosity(), reference);
-                const auto with_ambient =
-                    rad::bench::solution_error(mesh, solver.radiosity_with_ambient(), reference);
+                const auto& order = setting.solved->in_reference;
+                const auto error = rad::bench::solution_error(
+                    mesh, rad::bench::reordered(solver.radiosity(), order), reference);
+                const auto with_ambient = rad::bench::solution_error(
+                    mesh, rad::bench::reordered(solver.radiosity_with_ambient(), order), reference);
                 plain.emplace_back(seconds, error.relative_l2);
                 ambient.emplace_back(seconds, with_ambient.relative_l2);
                 last = error;
                 char row[512];
                 std::snprintf(row, sizeof row,
                               "%s,%zu,%zu,%d,%s,%s,%s,%" PRIu64 ",%" PRIu64
-                              ",%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%.6g,%.6g\n",
-                              scene_name.c_str(), mesh.element_count(), setting.mesh->patch_count(),
+                              ",%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%.6g,%.6g,%s\n",
+                              scene_name.c_str(), mesh.element_count(), solved.patch_count(),
                               setting.resolution, on_off(setting.overshoot), on_off(setting.rotate),
                               on_off(setting.adaptive), solver.shots(), solve.hemicubes(), seconds,
                               solver.unshot_fraction(), error.relative_l2, with_ambient.relative_l2,
                               error.reflected_l2, with_ambient.reflected_l2, error.max_relative,
                               with_ambient.max_relative, on_off(setting.receiver_side),
-                              error.reflected_p99, error.reflected_max);
+                              error.reflected_p99, error.reflected_max, groups.c_str());
                 csv += row;
               });
     std::printf(
-        "| %zu | %d | %s | %s | %s | %s | %s | %s | %s | %s | %.2e | %.2e | %.2e | %.3g | "
+        "| %zu | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %.2e | %.2e | %.2e | %.3g | "
         "%.3g | %" PRIu64 " | %" PRIu64 " | %.2f |\n",
-        setting.mesh->patch_count(), setting.resolution, on_off(setting.overshoot),
+        solved.patch_count(), groups.c_str(), setting.resolution, on_off(setting.overshoot),
         on_off(setting.rotate), on_off(setting.adaptive), on_off(setting.receiver_side),
         seconds_to(plain, 1e-2).c_str(), seconds_to(plain, 1e-3).c_str(),
         seconds_to(ambient, 1e-2).c_str(), seconds_to(ambient, 1e-3).c_str(), last.relative_l2,
@@ -405,7 +423,8 @@ void same_mesh(const Options& options) {
 // The fine mesh's solution, cached as raw doubles after a key.
 std::vector<glm::dvec3> fine_solution(const Options& options, const rad::ElementMesh& fine) {
   Hash hash;
-  hash.add(mesh_key(options.scene, fine, "fine-v1"));
+  hash.add(
+      mesh_key(options.fine_scene.empty() ? options.scene : options.fine_scene, fine, "fine-v1"));
   hash.add(options.fine_hemicube);
   hash.add(options.fine_stop);
   hash.add(true);  // rotated hemicubes
@@ -439,7 +458,9 @@ std::vector<glm::dvec3> fine_solution(const Options& options, const rad::Element
 }
 
 void discretisation(const Options& options) {
-  const Prepared fine = prepare(options.scene, options.fine_max_edge);
+  const bool same_file = options.fine_scene.empty();
+  const Prepared fine =
+      prepare(same_file ? options.scene : options.fine_scene, options.fine_max_edge);
   const std::string scene_name = options.scene.stem().string();
   std::fprintf(stderr, "%s: fine mesh %zu elements, N = %d, to unshot %g\n", scene_name.c_str(),
                fine.mesh.element_count(), options.fine_hemicube, options.fine_stop);
@@ -447,49 +468,56 @@ void discretisation(const Options& options) {
 
   std::string csv =
       "scene,max_edge,patch_max_edge,elements,patches,hemicube,rotate,shots,hemicubes,seconds,"
-      "unshot_fraction,l2,reflected_l2,max_rel\n";
+      "unshot_fraction,l2,reflected_l2,max_rel,groups\n";
   std::printf(
-      "| max edge | patch edge | elements | patches | N | rotate | time to 2%% | to 1%% | "
+      "| max edge | patch edge | elements | patches | groups | N | rotate | time to 2%% | to 1%% | "
       "converged | shots | hemicubes | L2 vs fine | of reflected | max vs fine |\n"
-      "| ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: "
-      "|\n");
+      "| ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | "
+      "---: | ---: |\n");
   for (const double max_edge : options.discretisation) {
     for (const double patch_edge : options.patch_edges) {
       if (patch_edge != 0.0 && patch_edge <= max_edge) continue;
-      const Prepared coarse = prepare(options.scene, max_edge, patch_edge);
-      const auto located = rad::bench::locate_in_coarse_mesh(coarse.mesh, fine.mesh);
-      for (const int resolution : options.resolutions) {
-        for (const bool rotate : options.rotate) {
-          TimedSolve solve(coarse.mesh,
-                           hemicube_options(options, resolution, rotate, options.adaptive.front()),
-                           true);
-          std::vector<std::pair<double, double>> curve;
-          rad::bench::SolutionError error;
-          solve.run(options.stop_unshot, options.time_limit,
-                    [&](const rad::ProgressiveSolver& solver, double seconds) {
-                      error = rad::bench::discretisation_error(solver.radiosity(), fine.mesh,
-                                                               reference, located);
-                      curve.emplace_back(seconds, error.relative_l2);
-                      char row[512];
-                      std::snprintf(row, sizeof row,
-                                    "%s,%g,%g,%zu,%zu,%d,%s,%" PRIu64 ",%" PRIu64
-                                    ",%.6f,%.6g,%.6g,%.6g,%.6g\n",
-                                    scene_name.c_str(), max_edge, coarse.mesh.patch_max_edge,
-                                    coarse.mesh.element_count(), coarse.mesh.patch_count(),
-                                    resolution, rotate ? "on" : "off", solver.shots(),
-                                    solve.hemicubes(), seconds, solver.unshot_fraction(),
-                                    error.relative_l2, error.reflected_l2, error.max_relative);
-                      csv += row;
-                    });
-          const rad::ProgressiveSolver& solver = solve.solver();
-          std::printf("| %g | %g | %zu | %zu | %d | %s | %s | %s | %.2f s | %" PRIu64 " | %" PRIu64
-                      " | %.2e | %.2e | %.2e |\n",
-                      max_edge, coarse.mesh.patch_max_edge, coarse.mesh.element_count(),
-                      coarse.mesh.patch_count(), resolution, rotate ? "on" : "off",
-                      seconds_to(curve, 2e-2).c_str(), seconds_to(curve, 1e-2).c_str(),
-                      solve.seconds(), solver.shots(), solve.hemicubes(), error.relative_l2,
-                      error.reflected_l2, error.max_relative);
-          std::fflush(stdout);
+      for (const bool group : options.group_elements) {
+        const Prepared coarse = prepare(options.scene, max_edge, patch_edge, group);
+        const std::string groups =
+            coarse.mesh.grouped() ? std::to_string(coarse.mesh.group_count()) : "-";
+        const auto located = same_file ? rad::bench::locate_in_coarse_mesh(coarse.mesh, fine.mesh)
+                                       : rad::bench::locate_by_place(coarse.mesh, fine.mesh);
+        for (const int resolution : options.resolutions) {
+          for (const bool rotate : options.rotate) {
+            TimedSolve solve(
+                coarse.mesh,
+                hemicube_options(options, resolution, rotate, options.adaptive.front()), true);
+            std::vector<std::pair<double, double>> curve;
+            rad::bench::SolutionError error;
+            solve.run(options.stop_unshot, options.time_limit,
+                      [&](const rad::ProgressiveSolver& solver, double seconds) {
+                        error = rad::bench::discretisation_error(solver.radiosity(), fine.mesh,
+                                                                 reference, located);
+                        curve.emplace_back(seconds, error.relative_l2);
+                        char row[512];
+                        std::snprintf(row, sizeof row,
+                                      "%s,%g,%g,%zu,%zu,%d,%s,%" PRIu64 ",%" PRIu64
+                                      ",%.6f,%.6g,%.6g,%.6g,%.6g,%s\n",
+                                      scene_name.c_str(), max_edge, coarse.mesh.patch_max_edge,
+                                      coarse.mesh.element_count(), coarse.mesh.patch_count(),
+                                      resolution, rotate ? "on" : "off", solver.shots(),
+                                      solve.hemicubes(), seconds, solver.unshot_fraction(),
+                                      error.relative_l2, error.reflected_l2, error.max_relative,
+                                      groups.c_str());
+                        csv += row;
+                      });
+            const rad::ProgressiveSolver& solver = solve.solver();
+            std::printf("| %g | %g | %zu | %zu | %s | %d | %s | %s | %s | %.2f s | %" PRIu64
+                        " | %" PRIu64 " | %.2e | %.2e | %.2e |\n",
+                        max_edge, coarse.mesh.patch_max_edge, coarse.mesh.element_count(),
+                        coarse.mesh.patch_count(), groups.c_str(), resolution,
+                        rotate ? "on" : "off", seconds_to(curve, 2e-2).c_str(),
+                        seconds_to(curve, 1e-2).c_str(), solve.seconds(), solver.shots(),
+                        solve.hemicubes(), error.relative_l2, error.reflected_l2,
+                        error.max_relative);
+            std::fflush(stdout);
+          }
         }
       }
     }
