@@ -5,11 +5,12 @@
 
 namespace rad {
 
-std::size_t FormFactorCache::dense_rows_budget(std::size_t patches, std::size_t elements) {
-  constexpr std::size_t kMost = std::size_t(1) << 30;
+std::size_t FormFactorCache::dense_rows_budget(std::size_t patches, std::size_t elements,
+                                               std::uint64_t memory_bytes) {
+  const double most = std::max(double(std::uint64_t(1) << 30), double(memory_bytes / 4));
   const double wanted =
       double(patches) * double(elements) * double(sizeof(std::uint32_t) + sizeof(double));
-  return std::max(kDefaultBudget, std::size_t(std::min(wanted, double(kMost))));
+  return std::max(kDefaultBudget, std::size_t(std::min(wanted, most)));
 }
 
 FormFactorCache::FormFactorCache(FormFactorSource& source, std::size_t shooter_count,

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "radiosity/form_factors/form_factors.h"
+#include "radiosity/mesh/element_mesh.h"  // physical_memory_bytes
 
 namespace rad {
 
@@ -27,9 +28,12 @@ class FormFactorCache final : public FormFactorSource {
   static constexpr std::size_t kDefaultBudget = std::size_t(96) << 20;
   // For rows that hold every receiver facing the shooter (the receivers' own factors for every
   // shot, receiver_side.h's weak rows): every patch's row over every element, 12 bytes a
-  // receiver, between the default and 1 GiB. A dense furnace of 12,288 elements in 3,072
-  // patches needs 450 MB; with the default its every shot drew its hemicube again.
-  static std::size_t dense_rows_budget(std::size_t patches, std::size_t elements);
+  // receiver, between the default and a quarter of `memory_bytes` (this machine's physical
+  // memory unless given), but at least 1 GiB. A dense furnace of 12,288 elements in 3,072
+  // patches needs 450 MB, in 12,288 patches 1.8 GB; with less its every shot drew its hemicube
+  // and cast its rays again.
+  static std::size_t dense_rows_budget(std::size_t patches, std::size_t elements,
+                                       std::uint64_t memory_bytes = physical_memory_bytes());
 
   FormFactorTraits traits() const override { return traits_; }
 

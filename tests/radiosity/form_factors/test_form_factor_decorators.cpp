@@ -171,13 +171,23 @@ TEST(FormFactorCache, EvictsTheLeastRecentlyUsedUnderItsBudget) {
   EXPECT_EQ(source.rows_computed(), asked + 1) << "1 was evicted";
 }
 
-TEST(FormFactorCache, RowsOfEveryReceiverGetRoomForEveryPatchUpToAGibibyte) {
-  // The dense furnace of the bake's --receiver-side all: 3,072 rows of 12,288 receivers.
-  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(3072, 12288), std::size_t(3072) * 12288 * 12);
-  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(100, 100),
+TEST(FormFactorCache, RowsOfEveryReceiverGetRoomForEveryPatchUpToAQuarterOfTheMemory) {
+  constexpr std::uint64_t kGiB = std::uint64_t(1) << 30;
+  // The dense furnace of the bake's --receiver-side all: 3,072 rows of 12,288 receivers, and
+  // single-level 12,288 rows (1.8 GB), which a machine of 8 GiB has room for and one of 2 GiB
+  // keeps to 1 GiB of.
+  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(3072, 12288, 2 * kGiB),
+            std::size_t(3072) * 12288 * 12);
+  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(12288, 12288, 8 * kGiB),
+            std::size_t(12288) * 12288 * 12);
+  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(12288, 12288, 2 * kGiB), kGiB);
+  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(100, 100, 8 * kGiB),
             rad::FormFactorCache::kDefaultBudget);
-  // The gas station: 18,370 patches, 110,134 elements.
-  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(18370, 110134), std::size_t(1) << 30);
+  // The gas station: 18,370 patches, 110,134 elements (24 GB wanted), a quarter of 16 GiB.
+  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(18370, 110134, 16 * kGiB), 4 * kGiB);
+  // And by default this machine's memory.
+  EXPECT_EQ(rad::FormFactorCache::dense_rows_budget(18370, 110134),
+            std::max<std::size_t>(kGiB, rad::physical_memory_bytes() / 4));
 }
 
 // A source whose precision grows with importance, in three steps, as the adaptive hemicube's
