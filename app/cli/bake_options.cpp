@@ -124,7 +124,8 @@ Meshing and form factors:
                           furnace within 0.5% on every element at any density; slower)
   --adaptive-resolution on|off
                           render shots that carry little light with a coarser hemicube
-                          (N/2, N/4, not below 32) (default on)
+                          (N/2, N/4, not below 32) (default on; off with --receiver-side
+                          all)
   --single-draw on|off    render each hemicube in one draw through a viewport array instead of
                           one per face (same result; for GPUs, slower on llvmpipe; default off)
   --form-factors hemicube|reference

@@ -52,7 +52,12 @@ class FormFactors {
     rad::gl::HemicubeOptions settings;
     settings.resolution = options.solver.hemicube;
     settings.random_rotation = options.solver.rotate_hemicube;
-    settings.adaptive_resolution = options.adaptive_resolution;
+    // Rows at the receivers take every receiver's factor exactly; the hemicube says only which
+    // receivers the shooter sees, and a coarser one misses more of them, while every row is kept
+    // anyway (the single-level furnace of 12,288 patches at N = 64: 0.53% off with the coarser
+    // hemicubes, 0.15% without, in 372 s against 396 s).
+    settings.adaptive_resolution =
+        options.adaptive_resolution && !options.solver.receivers_every_shot;
     settings.single_draw = options.single_draw;
     rad::ReceiverSideOptions receiver_side;
     receiver_side.weak_rows = options.solver.receivers_every_shot;
