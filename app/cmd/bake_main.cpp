@@ -241,7 +241,8 @@ int bake(const rad::app::BakeOptions& options) {
   const int passes = options.adaptive ? 1 + options.refinement.passes : 1;
   rad::AdaptiveOptions refinement = options.refinement;
   if (refinement.element_budget == 0) refinement.element_budget = 4 * mesh.element_count();
-  // Each pass's element count, and its groups where refinement changes only those.
+  // A mesh's elements and its groups, as the summary counts them, each pass's too (refinement
+  // may change only the groups).
   auto mesh_size = [](const rad::ElementMesh& m) {
     return std::to_string(m.element_count()) + " elements" +
            (m.grouped() ? " (" + std::to_string(m.group_count()) + " groups)" : "");
@@ -290,17 +291,16 @@ int bake(const rad::app::BakeOptions& options) {
   phases.output = wall.seconds() - before_output;
 
   if (!options.quiet) {
-    const std::string parts =
-        (mesh.grouped() ? " (" + std::to_string(mesh.group_count()) + " groups)" : "") +
-        (mesh.single_level() ? "" : " in " + std::to_string(mesh.patch_count()) + " patches");
+    const std::string patches =
+        mesh.single_level() ? "" : " in " + std::to_string(mesh.patch_count()) + " patches";
     const std::string adaptive = options.adaptive ? " (adaptive: " + mesh_sizes + ")" : "";
     // Every row counts, the sky's included, and so does every second, the wall clock's.
     const double row_seconds = phases.light + phases.solve;
     std::fprintf(stderr,
-                 "radiosity-bake: %s: %zu elements%s%s, %llu shots, %llu %s (%.0f/s), unshot "
+                 "radiosity-bake: %s: %s%s%s, %llu shots, %llu %s (%.0f/s), unshot "
                  "fraction %.3g (%s), exposure %.4g (%s); %.2f s in all: load %.2f, mesh %.2f, "
                  "lights and sky %.2f, solve %.2f, output %.2f\n",
-                 options.scene.filename().c_str(), mesh.element_count(), parts.c_str(),
+                 options.scene.filename().c_str(), mesh_size(mesh).c_str(), patches.c_str(),
                  adaptive.c_str(), static_cast<unsigned long long>(solution.total_shots),
                  static_cast<unsigned long long>(solution.total_rows),
                  options.form_factors == rad::app::FormFactorMethod::Reference ? "reference rows"

@@ -232,13 +232,8 @@ void keep_whole_groups(const ElementMesh& mesh, RefinedMesh& refined,
       first.push_back(e);
     }
   }
-  if (first.size() == out.element_count()) return;  // no group of two is left
   first.push_back(static_cast<std::uint32_t>(out.element_count()));
-  out.element_group.resize(out.element_count());
-  for (std::uint32_t g = 0; g + 1 < first.size(); ++g) {
-    for (std::uint32_t e = first[g]; e < first[g + 1]; ++e) out.element_group[e] = g;
-  }
-  out.group_first_element = std::move(first);
+  assign_groups(out, std::move(first));
 }
 
 }  // namespace
@@ -318,11 +313,8 @@ RefinedMesh refine(const Scene& scene, const ElementMesh& mesh,
   // An element group asked to be finer has its triangles, each smaller than an element already,
   // become elements of their own: the group is dissolved, not its triangles split.
   std::vector<char> dissolved(mesh.grouped() ? mesh.group_count() : 0, 0);
-  auto group_size = [&](std::uint32_t g) {
-    return mesh.group_first_element[g + 1] - mesh.group_first_element[g];
-  };
   for (std::uint32_t element : to_split) {
-    if (mesh.grouped() && group_size(mesh.element_group[element]) > 1) {
+    if (mesh.grouped() && mesh.group_size(mesh.element_group[element]) > 1) {
       dissolved[mesh.element_group[element]] = 1;
       ++refined.split_requested;
     } else if (refiner.split(element, element_budget)) {

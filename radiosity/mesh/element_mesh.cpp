@@ -282,6 +282,17 @@ void share_within_groups(const ElementMesh& mesh, std::span<glm::dvec3> per_side
   }
 }
 
+void assign_groups(ElementMesh& mesh, std::vector<std::uint32_t> first) {
+  mesh.group_first_element.clear();
+  mesh.element_group.clear();
+  if (first.empty() || first.size() >= mesh.element_count() + 1) return;  // none, or all alone
+  mesh.element_group.resize(mesh.element_count());
+  for (std::uint32_t g = 0; g + 1 < first.size(); ++g) {
+    for (std::uint32_t e = first[g]; e < first[g + 1]; ++e) mesh.element_group[e] = g;
+  }
+  mesh.group_first_element = std::move(first);
+}
+
 void assign_sides(ElementMesh& mesh, std::span<const Material> materials) {
   auto two_sided = [&](std::uint32_t element) {
     const std::uint32_t m = mesh.element_material[element];

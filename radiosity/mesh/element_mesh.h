@@ -130,6 +130,9 @@ struct ElementMesh {
   }
   bool grouped() const { return !element_group.empty(); }
   std::size_t group_count() const { return group_first_element.size() - 1; }  // when grouped()
+  std::uint32_t group_size(std::size_t group) const {
+    return group_first_element[group + 1] - group_first_element[group];
+  }
   bool gathered(std::size_t patch) const {
     return !patch_gathered.empty() && patch_gathered[patch] != 0;
   }
@@ -209,6 +212,10 @@ void assign_sides(ElementMesh& mesh, std::span<const Material> materials);
 // area-weighted mean, on each side: the light a group receives as one element. Nothing on a mesh
 // without groups.
 void share_within_groups(const ElementMesh& mesh, std::span<glm::dvec3> per_side);
+
+// Sets the mesh's element groups from their first elements (`first`, one per group and the
+// closing element_count(), covering every element in order); none where no group has two.
+void assign_groups(ElementMesh& mesh, std::vector<std::uint32_t> first);
 
 // Moves the centre of each patch (not gathered, one-sided) that lies inside a solid standing on it
 // to the point of its elements nearest it in the open (their centres and Gauss points), so that

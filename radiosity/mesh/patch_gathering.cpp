@@ -302,15 +302,7 @@ void gather_patches(ElementMesh& mesh, bool group_elements) {
       mesh.element_patch[e] = p;
     }
   }
-  mesh.group_first_element.clear();
-  mesh.element_group.clear();
-  if (!group_first.empty() && group_first.size() < mesh.element_count() + 1) {
-    mesh.element_group.resize(mesh.element_count());
-    for (std::uint32_t g = 0; g + 1 < group_first.size(); ++g) {
-      for (std::uint32_t e = group_first[g]; e < group_first[g + 1]; ++e) mesh.element_group[e] = g;
-    }
-    mesh.group_first_element = std::move(group_first);
-  }
+  assign_groups(mesh, std::move(group_first));
   build_vertex_adjacency(mesh);
 }
 

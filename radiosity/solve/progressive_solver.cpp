@@ -302,9 +302,7 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
   auto receive = [&](std::uint32_t receiver, const glm::dvec3& arriving_power) {
     if (!mesh_.grouped()) return land(receiver, arriving_power);
     const std::uint32_t group = mesh_.element_group[mesh_.side_element(receiver)];
-    if (mesh_.group_first_element[group + 1] - mesh_.group_first_element[group] == 1) {
-      return land(receiver, arriving_power);
-    }
+    if (mesh_.group_size(group) == 1) return land(receiver, arriving_power);
     const std::uint32_t slot =
         mesh_.is_back(receiver) ? static_cast<std::uint32_t>(mesh_.group_count()) + group : group;
     if (!group_touched_[slot]) {

@@ -218,6 +218,11 @@ Prepared prepare(const fs::path& path, double max_edge, double patch_max_edge = 
   return prepared;
 }
 
+// The tables' and CSVs' groups column: the group count, or "-" for a mesh without groups.
+std::string group_count_text(const rad::ElementMesh& mesh) {
+  return mesh.grouped() ? std::to_string(mesh.group_count()) : "-";
+}
+
 // The exact reference on `mesh`, from the cache when an earlier run made it.
 std::vector<glm::dvec3> reference_solution(const Options& options, const rad::ElementMesh& mesh) {
   const std::uint64_t key = mesh_key(options.scene, mesh, "reference-v1");
@@ -377,7 +382,7 @@ void same_mesh(const Options& options) {
   auto on_off = [](bool on) { return on ? "on" : "off"; };
   for (const Setting& setting : settings) {
     const rad::ElementMesh& solved = setting.solved->prepared.mesh;
-    const std::string groups = solved.grouped() ? std::to_string(solved.group_count()) : "-";
+    const std::string groups = group_count_text(solved);
     TimedSolve solve(
         solved, hemicube_options(options, setting.resolution, setting.rotate, setting.adaptive),
         setting.overshoot, setting.receiver_side);
@@ -479,8 +484,7 @@ void discretisation(const Options& options) {
       if (patch_edge != 0.0 && patch_edge <= max_edge) continue;
       for (const bool group : options.group_elements) {
         const Prepared coarse = prepare(options.scene, max_edge, patch_edge, group);
-        const std::string groups =
-            coarse.mesh.grouped() ? std::to_string(coarse.mesh.group_count()) : "-";
+        const std::string groups = group_count_text(coarse.mesh);
         const auto located = same_file ? rad::bench::locate_in_coarse_mesh(coarse.mesh, fine.mesh)
                                        : rad::bench::locate_by_place(coarse.mesh, fine.mesh);
         for (const int resolution : options.resolutions) {
