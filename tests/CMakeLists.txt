@@ -67,6 +67,8 @@ radiosity_test(test_hemicube_layout LABEL unit
   SOURCES radiosity/form_factors/test_hemicube_layout.cpp LIBS radiosity_form_factors)
 radiosity_test(test_form_factor_decorators LABEL unit
   SOURCES radiosity/form_factors/test_form_factor_decorators.cpp LIBS radiosity_form_factors)
+radiosity_test(test_grouped_rows LABEL unit
+  SOURCES radiosity/form_factors/test_grouped_rows.cpp LIBS radiosity_form_factors)
 radiosity_test(test_receiver_side LABEL unit
   SOURCES radiosity/form_factors/test_receiver_side.cpp LIBS radiosity_form_factors)
 radiosity_test(test_solver LABEL unit SOURCES radiosity/solve/test_solver.cpp LIBS radiosity_solve)

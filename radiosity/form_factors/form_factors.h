@@ -1,8 +1,9 @@
 #pragma once
 // The solver's one question about geometry: what fraction of the energy leaving a shooter lands
 // on each element? Implementations: the GPU hemicube (renderer/hemicube/hemicube.h) and the exact
-// CPU reference (reference_form_factors.h); decorators: the exact near field (near_field.h) and
-// the row cache (form_factor_cache.h). The solver sees only this interface.
+// CPU reference (reference_form_factors.h); decorators: the exact near field (near_field.h), the
+// factors taken at the receivers (receiver_side.h), the rows pooled per element group
+// (grouped_rows.h) and the row cache (form_factor_cache.h). The solver sees only this interface.
 
 #include <algorithm>
 #include <array>
@@ -16,7 +17,10 @@
 
 namespace rad {
 
-// A sparse row of form factors F(shooter -> receiver): only receivers that see the shooter.
+// A sparse row of form factors F(shooter -> receiver): only receivers that see the shooter. On a
+// mesh with element groups (element_mesh.h), which receive as one element, a receiver stands for
+// its whole group: a row may name a group's sides one by one or once, on its first side, with the
+// group's factor (grouped_rows.h).
 struct FormFactorRow {
   std::vector<std::uint32_t> receivers;
   std::vector<double> factors;  // same length as receivers; each in (0, 1], the sum <= 1

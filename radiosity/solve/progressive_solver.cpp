@@ -64,6 +64,7 @@ ProgressiveSolver::ProgressiveSolver(const ElementMesh& mesh, FormFactorSource& 
     const std::size_t slots = (mesh.two_sided() ? 2 : 1) * mesh.group_count();
     group_arriving_.assign(slots, glm::dvec3(0.0));
     group_touched_.assign(slots, 0);
+    group_unshot_power_.assign(slots, glm::dvec3(0.0));
   }
   glm::dvec3 weighted_reflectance{0.0};
   for (std::size_t s = 0; s < mesh.side_count(); ++s) {
@@ -117,6 +118,7 @@ void ProgressiveSolver::reset() {
     patch_reflectance_[p] = reflected_area / mesh_.patch_area[patch];
   }
   emitted_power_ = channel_sum(ledger_.emitted);
+  sum_group_unshot(0, static_cast<std::uint32_t>(count));
   shots_ = 0;
   elapsed_seconds_ = 0.0;
   last_shooter_.reset();
@@ -141,6 +143,36 @@ void ProgressiveSolver::add_direct_irradiance(std::span<const glm::dvec3> change
     queue_.set(shooter, unshot_power(shooter));
   }
   emitted_power_ = channel_sum(ledger_.emitted);
+  sum_group_unshot(0, static_cast<std::uint32_t>(count));
+}
+
+std::uint32_t ProgressiveSolver::group_slot(std::uint32_t side) const {
+  const std::uint32_t group = mesh_.element_group[mesh_.side_element(side)];
+  return mesh_.is_back(side) ? static_cast<std::uint32_t>(mesh_.group_count()) + group : group;
+}
+
+void ProgressiveSolver::sum_group_unshot(std::uint32_t first, std::uint32_t last) {
+  if (!mesh_.grouped()) return;
+  std::uint32_t summed = kNoSlot;
+  for (std::uint32_t s = first; s < last; ++s) {
+    const std::uint32_t slot = group_slot(s);
+    if (slot == summed) continue;  // a group's sides are one run
+    summed = slot;
+    const std::uint32_t group = mesh_.element_group[mesh_.side_element(s)];
+    glm::dvec3 power{0.0};
+    for (std::uint32_t e = mesh_.group_first_element[group];
+         e < mesh_.group_first_element[group + 1]; ++e) {
+      power += unshot_[mesh_.side_of(e, mesh_.is_back(s))] * mesh_.area[e];
+    }
+    group_unshot_power_[slot] = power;
+  }
+}
+
+glm::dvec3 ProgressiveSolver::receiver_unshot(std::uint32_t side) const {
+  if (!mesh_.grouped()) return unshot_[side];
+  const std::uint32_t group = mesh_.element_group[mesh_.side_element(side)];
+  if (mesh_.group_size(group) == 1) return unshot_[side];
+  return group_unshot_power_[group_slot(side)] / group_area_[group];
 }
 
 double ProgressiveSolver::unshot_power(std::size_t shooter) const {
@@ -252,15 +284,17 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     // channel with unshot light overshoots: one that overshot before (below zero) shoots its
     // debt back exactly, which clears it. Overshooting there too could cancel the debt against
     // the estimate and shoot nothing, again and again, while the debt stays on the queue.
+    // An element group counts as one element: what it has to shoot is its sides' mean, which is
+    // also all a row that names the group once (grouped_rows.h) can tell.
     glm::dvec3 incoming{0.0};
     if (row.tint.empty()) {
       for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-        incoming += row.factors[k] * unshot_[row.receivers[k]];
+        incoming += row.factors[k] * receiver_unshot(row.receivers[k]);
       }
     } else {
       // Light comes back through the same panes it went out through.
       for (std::size_t k = 0; k < row.receivers.size(); ++k) {
-        incoming += row.factor(k) * unshot_[row.receivers[k]];
+        incoming += row.factor(k) * receiver_unshot(row.receivers[k]);
       }
     }
     // The overshoot is at most what the channel shoots anyway: a channel left with a rounding
@@ -288,6 +322,7 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     const glm::dvec3 added = reflected_power / mesh_.area[element];
     radiosity_[receiver] += added;
     unshot_[receiver] += added;
+    if (mesh_.grouped()) group_unshot_power_[group_slot(receiver)] += reflected_power;
     const std::uint32_t patch = mesh_.side_shooter(receiver);
     patch_unshot_power_[patch] += reflected_power;
     if (!patch_touched_[patch]) {
@@ -366,6 +401,7 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     // Every element shot its own dB: what is left is the overshoot, owed.
     for (std::uint32_t s = first; s < last; ++s) unshot_[s] = -overshot;
   }
+  sum_group_unshot(first, last);
   // Summed afresh, so that a patch that shot all it had is exactly zero, not a rounding residue.
   patch_unshot_power_[shooter] = patch_unshot_sum(shooter);
   queue_.set(shooter, unshot_power(shooter));

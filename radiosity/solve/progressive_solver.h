@@ -110,6 +110,13 @@ class ProgressiveSolver {
   double unshot_power(std::size_t shooter) const;
   void apply(std::uint32_t shooter, const FormFactorRow& row);
   glm::dvec3 patch_unshot_sum(std::uint32_t shooter) const;
+  // An element group's slot (group_arriving_'s numbering) of one of its sides.
+  std::uint32_t group_slot(std::uint32_t side) const;
+  // Sums group_unshot_power_ afresh for the groups of the sides [first, last), each whole.
+  void sum_group_unshot(std::uint32_t first, std::uint32_t last);
+  static constexpr std::uint32_t kNoSlot = 0xffffffffu;
+  // The unshot radiosity a receiver stands for: its own, or its element group's mean.
+  glm::dvec3 receiver_unshot(std::uint32_t side) const;
   // Hands the receivers of a row that splits its near receivers' factors among the shooter's
   // sides [first, last) their light, each side shooting its own dB plus `overshot`; returns all
   // that arrived.
@@ -134,6 +141,8 @@ class ProgressiveSolver {
   std::vector<glm::dvec3> group_arriving_;
   std::vector<std::uint32_t> touched_groups_;
   std::vector<std::uint8_t> group_touched_;
+  // Per group slot, its sides' unshot power (dB x area summed), for the overshoot's estimate.
+  std::vector<glm::dvec3> group_unshot_power_;
   // Per patch, the area-weighted mean of its elements' reflectance, as reset() found it (a
   // material edit changes the mesh's reflectance and then resets).
   std::vector<glm::dvec3> patch_reflectance_;

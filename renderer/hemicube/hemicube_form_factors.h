@@ -1,7 +1,8 @@
 #pragma once
 // The form factors the solver uses by default, assembled in one place: the GPU hemicube, its
 // near field made exact (radiosity/form_factors/near_field.h), the factors taken at the
-// receivers (radiosity/form_factors/receiver_side.h) and rows kept for repeated shooters
+// receivers (radiosity/form_factors/receiver_side.h), the rows pooled per element group
+// (radiosity/form_factors/grouped_rows.h) and kept for repeated shooters
 // (radiosity/form_factors/form_factor_cache.h). The GL context must be current while it is used.
 
 #include <cstddef>
@@ -9,6 +10,7 @@
 #include <memory>
 
 #include "radiosity/form_factors/form_factor_cache.h"
+#include "radiosity/form_factors/grouped_rows.h"
 #include "radiosity/form_factors/near_field.h"
 #include "radiosity/form_factors/receiver_side.h"
 #include "radiosity/mesh/element_mesh.h"
@@ -23,7 +25,7 @@ class HemicubeFormFactors final : public FormFactorSource {
   // hemicube is made and dropped, and draws its rows, through `options.gl_section`; the rest of
   // the set-up (its culling hierarchy, the near field's search for coincident faces: seconds on
   // a large scene), its culling and its accumulation, and the near field, the receivers'
-  // factors and the cache run outside it.
+  // factors, the pooling and the cache run outside it.
   HemicubeFormFactors(const ElementMesh& mesh, const HemicubeOptions& options,
                       std::size_t cache_budget_bytes = FormFactorCache::kDefaultBudget,
                       const SetupProgress& progress = {},
@@ -32,7 +34,8 @@ class HemicubeFormFactors final : public FormFactorSource {
         near_field_(mesh, *hemicube_, NearFieldCorrection::kDefaultReach, progress),
         receiver_side_(mesh, near_field_, &near_field_.coincident_faces(), receiver_side,
                        &near_field_.bvh()),
-        cache_(receiver_side_, mesh.shooter_count(), cache_budget_bytes) {}
+        grouped_(mesh, receiver_side_),
+        cache_(grouped_, mesh.shooter_count(), cache_budget_bytes) {}
 
   FormFactorTraits traits() const override { return cache_.traits(); }
 
@@ -41,6 +44,7 @@ class HemicubeFormFactors final : public FormFactorSource {
   const Hemicube& hemicube() const { return *hemicube_; }
   const FormFactorCache& cache() const { return cache_; }
   const ReceiverSideFormFactors& receiver_side() const { return receiver_side_; }
+  const GroupedRows& grouped_rows() const { return grouped_; }
 
  private:
   void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
@@ -63,6 +67,7 @@ class HemicubeFormFactors final : public FormFactorSource {
   OwnedHemicube hemicube_;
   NearFieldCorrection near_field_;
   ReceiverSideFormFactors receiver_side_;
+  GroupedRows grouped_;
   FormFactorCache cache_;
 };
 

@@ -4,7 +4,7 @@
 // the sky's remaining passes were done and when the solve stopped (BENCHMARKS.md, "The first
 // picture in the viewer"). The window's own work (uploading the colours, drawing) is not in it.
 //
-//   bench_first_picture SCENE [--stop-unshot F] [--timeout SECONDS]
+//   bench_first_picture SCENE [--stop-unshot F] [--patch-max-edge E] [--timeout SECONDS]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -23,7 +23,9 @@ double seconds_since(Clock::time_point start) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_first_picture SCENE [--stop-unshot F] [--timeout SECONDS]\n");
+  std::fprintf(stderr,
+               "usage: bench_first_picture SCENE [--stop-unshot F] [--patch-max-edge E] "
+               "[--timeout SECONDS]\n");
   return 2;
 }
 
@@ -38,6 +40,8 @@ int main(int argc, char** argv) {
     if (i + 1 >= argc) return usage();
     if (flag == "--stop-unshot") {
       settings.stop_unshot = std::atof(argv[++i]);
+    } else if (flag == "--patch-max-edge") {
+      settings.patch_max_edge = std::atof(argv[++i]);  // 0: single-level, as the viewer's flag
     } else if (flag == "--timeout") {
       timeout = std::atof(argv[++i]);
     } else {

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/form_factors/grouped_rows.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "radiosity/solve/direct_solver.h"
 #include "radiosity/solve/progressive_solver.h"
@@ -365,6 +366,31 @@ TEST(Solver, AnElementGroupReceivesAsOneElement) {
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(ledger.shot[c], ledger.received[c] + ledger.escaped[c], 1e-9 * ledger.shot[c]);
   }
+}
+
+TEST(Solver, RowsThatNameAGroupOnceShootAsRowsThatNameItsSides) {
+  // Two element groups of elements with reflectances of their own, one emitting. Rows pooled
+  // per group (grouped_rows.h) name each group once with its whole factor; the solver must shoot
+  // them as it shoots the rows that name every side, overshoot and all, shot after shot: the
+  // overshoot's estimate takes a group's mean unshot radiosity either way.
+  RandomScene scene = random_scene(10, 41, 0.9, true);
+  rad::ElementMesh& mesh = scene.mesh;
+  mesh.group_first_element = {0, 1, 4, 5, 6, 9, 10};
+  mesh.element_group = {0, 1, 1, 1, 2, 3, 4, 4, 4, 5};
+  mesh.emission[7] = dvec3(0.5, 0.25, 3.0);
+  MatrixFormFactors sides(scene.f);
+  MatrixFormFactors inner(scene.f);
+  rad::GroupedRows pooled(mesh, inner);
+  rad::ProgressiveSolver by_sides(mesh, sides, true);
+  rad::ProgressiveSolver by_groups(mesh, pooled, true);
+  for (int shot = 0; shot < 40; ++shot) {
+    ASSERT_EQ(by_sides.shoot(1), 1u);
+    ASSERT_EQ(by_groups.shoot(1), 1u);
+    ASSERT_EQ(by_groups.last_shooter(), by_sides.last_shooter()) << "shot " << shot;
+  }
+  EXPECT_GT(pooled.entries_pooled(), 40u);  // the rows did name groups once
+  EXPECT_LT(max_relative_error(by_groups.radiosity(), by_sides.radiosity()), 1e-12);
+  EXPECT_LT(max_relative_error(by_groups.unshot(), by_sides.unshot()), 1e-9);
 }
 
 TEST(Solver, TheBacksOfAGroupReceiveAsOneElementToo) {
