@@ -354,6 +354,7 @@ void SolverWorker::shoot_for(double seconds) {
 }
 
 void SolverWorker::publish() {
+  const auto start = std::chrono::steady_clock::now();
   auto snapshot = std::make_shared<SolverSnapshot>();
   snapshot->generation = ++generation_;
   snapshot->settings = settings_;
@@ -384,14 +385,13 @@ void SolverWorker::publish() {
   if (!phase_.empty()) snapshot->state = WorkerState::Loading;
   if (Solve* solve = this->solve()) {
     const ProgressiveSolver& solver = solve->solver();
-    const ElementMesh& mesh = solve->surfaced();
     snapshot->scene = solve->scene();
     snapshot->mesh = solve->geometry();
-    snapshot->radiosity_with_ambient =
-        element_to_vertex_colors(mesh, solver.radiosity_with_ambient());
-    snapshot->radiosity = element_to_vertex_colors(mesh, solver.radiosity());
-    snapshot->unshot = element_to_vertex_colors(mesh, solver.unshot());
-    snapshot->surface = element_to_vertex_colors(mesh, emission_plus_reflectance(mesh));
+    const VertexColors& to_vertices = solve->vertex_colors();
+    snapshot->radiosity_with_ambient = to_vertices(solver.radiosity_with_ambient());
+    snapshot->radiosity = to_vertices(solver.radiosity());
+    snapshot->unshot = to_vertices(solver.unshot());
+    snapshot->surface = solve->surface_colors();
     float largest = 0.0f;
     for (const glm::vec3& u : snapshot->unshot) {
       largest = std::max({largest, std::abs(u.x), std::abs(u.y), std::abs(u.z)});
@@ -414,6 +414,8 @@ void SolverWorker::publish() {
     snapshot->history = solve->history;
     snapshot->history_seconds = solve->history_seconds;
   }
+  publish_seconds_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::lock_guard lock(mutex_);
   snapshot_ = std::move(snapshot);
 }
@@ -440,8 +442,10 @@ void SolverWorker::loop() {
     if (shooting) {
       try {
         // A few dozen milliseconds of shots, then a snapshot: the picture moves smoothly and
-        // commands are answered quickly.
-        shoot_for(0.04);
+        // commands are answered quickly. A snapshot of a large mesh takes long itself (its
+        // colours per vertex, four times: 0.1 s for 260,000 triangles here): the shots then go
+        // on for four times that, so that snapshots never take more than a fifth of the time.
+        shoot_for(std::clamp(4.0 * publish_seconds_, 0.04, 0.5));
       } catch (const std::exception& error) {
         message_ = error.what();
         auto& lit = std::get<Lit>(state_);

@@ -177,6 +177,7 @@ class SolverWorker {
   std::string phase_;  // non-empty while a build is under way
   double phase_fraction_ = 0.0;
   std::chrono::steady_clock::time_point last_progress_;  // the last progress snapshot
+  double publish_seconds_ = 0.0;                         // how long the last snapshot took to make
   std::uint64_t generation_ = 0;
 
   // Read by builds to cancel themselves; written by the UI thread.

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "radiosity/common/errors.h"
+#include "radiosity/output/vertex_colors.h"
 #include "renderer/hemicube/hemicube_form_factors.h"
 #include "renderer/lights/light_buffers.h"
 #include "renderer/lights/sky.h"
@@ -98,6 +99,17 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
                                                    std::nullopt, *solve->form_factors_);
   solve->relight(sky, progress);
   return solve;
+}
+
+const VertexColors& Solve::vertex_colors() {
+  if (!vertex_colors_) vertex_colors_ = std::make_unique<VertexColors>(*geometry_);
+  return *vertex_colors_;
+}
+
+const std::vector<glm::vec3>& Solve::surface_colors() {
+  if (surface_colors_.empty())
+    surface_colors_ = vertex_colors()(emission_plus_reflectance(surfaced()));
+  return surface_colors_;
 }
 
 Solve::~Solve() {
@@ -215,6 +227,7 @@ void Solve::relight(std::optional<glm::dvec3> sky, const BuildProgress& progress
 void Solve::resurface(const SurfaceEdits& edits) {
   if (!surfaced_) surfaced_ = std::make_unique<ElementMesh>(*geometry_);
   apply_surface_edits(*surfaced_, edits);
+  surface_colors_.clear();
   if (!any_nonzero(surfaced_->emission) && !any_nonzero(irradiance_)) {
     // The last solution stays shown; the worker shoots no more until something lights it.
     throw InputError("nothing emits light now; give a material an emission or turn on the sky");

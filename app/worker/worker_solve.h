@@ -26,6 +26,10 @@
 #include "radiosity/scene/scene.h"
 #include "radiosity/solve/progressive_solver.h"
 
+namespace rad {
+class VertexColors;
+}  // namespace rad
+
 namespace rad::gl {
 class HemicubeFormFactors;
 class SkyPasses;
@@ -99,6 +103,10 @@ class Solve {
   const std::shared_ptr<const ElementMesh>& geometry() const { return geometry_; }
   // The mesh the solver reads: the geometry with the edited surface values.
   const ElementMesh& surfaced() const { return surfaced_ ? *surfaced_ : *geometry_; }
+  // Element values to vertex colours on this geometry, its groups' slopes found once; and the
+  // surface's colours (emission plus reflectance), found again only after an edit.
+  const VertexColors& vertex_colors();
+  const std::vector<glm::vec3>& surface_colors();
   const SolverSettings& settings() const { return settings_; }  // what it was built with
   ProgressiveSolver& solver() { return *solver_; }
   const ProgressiveSolver& solver() const { return *solver_; }
@@ -123,6 +131,8 @@ class Solve {
   std::shared_ptr<const Scene> scene_;
   std::shared_ptr<const ElementMesh> geometry_;  // published: never written once built
   std::unique_ptr<ElementMesh> surfaced_;        // null until the first edit after the build
+  std::unique_ptr<VertexColors> vertex_colors_;  // of geometry_, made at the first picture
+  std::vector<glm::vec3> surface_colors_;        // empty: not yet, or edited since
   SolverSettings settings_;
   std::unique_ptr<gl::HemicubeFormFactors> form_factors_;
   std::unique_ptr<HookedRows> rows_;          // what the solver and the sky ask for rows

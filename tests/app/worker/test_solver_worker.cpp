@@ -384,6 +384,10 @@ TEST(SolverWorker, AMaterialEditSurvivesARemesh) {
   });
   ASSERT_EQ(edited->state, rad::app::WorkerState::Converged) << edited->message;
   const double after_edit = mean_red(*edited);
+  // The surface's colours are made once per surface: the edit makes them again.
+  EXPECT_TRUE(std::any_of(edited->surface.begin(), edited->surface.end(),
+                          [](const glm::vec3& c) { return std::abs(c.x - 0.3f) < 1e-4f; }));
+  for (const glm::vec3& surface : edited->surface) EXPECT_GT(std::abs(surface.x - 0.725f), 1e-4f);
 
   rad::app::SolverSettings finer = coarse();
   finer.max_edge = 100.0;

@@ -105,5 +105,24 @@ TEST(VertexColors, SlopesNeverLeaveTheNeighboursRangeNorTouchAnUngroupedMesh) {
   }
 }
 
+TEST(VertexColors, OneMadeOnceGivesEveryCallWhatAFreshOneGives) {
+  // The viewer's worker keeps one per geometry and calls it several times a second, with the
+  // values of a mesh whose materials were edited: what it keeps must not depend on the values.
+  const ElementMesh mesh = dense_floor(true);
+  ASSERT_TRUE(mesh.grouped());
+  const VertexColors kept(mesh);
+  for (int call = 0; call < 3; ++call) {
+    std::vector<dvec3> values(mesh.element_count());
+    for (std::size_t e = 0; e < values.size(); ++e) {
+      const dvec3 c = mesh.centroid[e];
+      values[e] = dvec3(1.0 + call + c.x * c.y, std::sin(5.0 * c.x + call), c.y * c.y);
+    }
+    EXPECT_EQ(kept(values), element_to_vertex_colors(mesh, values)) << "call " << call;
+    ElementMesh edited = mesh;
+    for (dvec3& rho : edited.reflectance) rho = dvec3(0.25 * call);
+    EXPECT_EQ(kept(values), element_to_vertex_colors(edited, values)) << "call " << call;
+  }
+}
+
 }  // namespace
 }  // namespace rad
