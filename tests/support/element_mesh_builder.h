@@ -1,7 +1,7 @@
 #pragma once
 // An ElementMesh built by hand, triangle by triangle, for tests that need exact geometry and no
 // mesher: one element per triangle, no shared vertices, one material, every element its own
-// patch.
+// patch. And a grouped mesh made by the mesher, for tests of element groups.
 
 #include <cstdint>
 #include <vector>
@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include "radiosity/mesh/element_mesh.h"
+#include "tests/support/scene_builder.h"
 
 namespace rad::test {
 
@@ -94,6 +95,21 @@ RectanglePair perpendicular_rectangles(double edge, double width, double height,
       builder.add_quad(glm::dvec3(0), glm::dvec3(0, edge, 0), glm::dvec3(0, 0, height), cells_wall);
   rectangles.mesh = builder.finish();
   return rectangles;
+}
+
+// A unit floor (z = 0, facing +z) of cells x cells quads in one double-sided grey material,
+// meshed by mesh_scene in elements of 0.1 and patches of 0.2: triangles smaller than an element
+// form element groups, each with its backs.
+inline ElementMesh grouped_double_sided_floor(int cells = 30) {
+  Scene scene;
+  const auto sheet = add_material(scene, "sheet", glm::dvec3(0.5));
+  scene.materials[sheet].double_sided = true;
+  add_grid_quad(scene, glm::dvec3(0, 0, 0), glm::dvec3(1, 0, 0), glm::dvec3(1, 1, 0),
+                glm::dvec3(0, 1, 0), sheet, cells);
+  MeshingOptions meshing;
+  meshing.max_edge = 0.1;
+  meshing.patch_edge_ratio = 2.0;
+  return mesh_scene(scene, meshing);
 }
 
 }  // namespace rad::test

@@ -10,25 +10,12 @@
 #include "radiosity/form_factors/grouped_rows.h"
 #include "radiosity/mesh/element_mesh.h"
 #include "tests/support/counting_source.h"
+#include "tests/support/element_mesh_builder.h"
 #include "tests/support/scene_builder.h"
 
 namespace {
 
 using glm::dvec3;
-
-// A double-sided floor of 30 x 30 quads meshed with elements larger than its triangles, so
-// that they form groups (patch_gathering.h), fronts and backs.
-rad::ElementMesh grouped_sheet() {
-  rad::Scene scene;
-  const auto sheet = rad::test::add_material(scene, "sheet", dvec3(0.5));
-  scene.materials[sheet].double_sided = true;
-  rad::test::add_grid_quad(scene, dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(1, 1, 0), dvec3(0, 1, 0),
-                           sheet, 30);
-  rad::MeshingOptions meshing;
-  meshing.max_edge = 0.1;
-  meshing.patch_edge_ratio = 2.0;
-  return rad::mesh_scene(scene, meshing);
-}
 
 // A row over three quarters of the sides, fronts and backs, with random factors and tints, and a
 // split over the given receivers where it reaches them.
@@ -67,7 +54,7 @@ std::uint32_t slot_of(const rad::ElementMesh& mesh, std::uint32_t side) {
 }
 
 TEST(GroupedRows, AGroupIsOneEntryWithItsSidesFactorsAndTintsAndASplitGroupKeepsItsSides) {
-  const rad::ElementMesh mesh = grouped_sheet();
+  const rad::ElementMesh mesh = rad::test::grouped_double_sided_floor();
   ASSERT_TRUE(mesh.grouped());
   ASSERT_TRUE(mesh.two_sided());
   // A group of six or more elements whose first four fronts' factors split wherever a row

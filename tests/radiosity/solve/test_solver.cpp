@@ -15,6 +15,7 @@
 #include "radiosity/solve/progressive_solver.h"
 #include "radiosity/solve/shooter_queue.h"
 #include "tests/support/counting_source.h"
+#include "tests/support/element_mesh_builder.h"
 #include "tests/support/scene_builder.h"
 
 namespace {
@@ -396,15 +397,7 @@ TEST(Solver, RowsThatNameAGroupOnceShootAsRowsThatNameItsSides) {
 TEST(Solver, TheBacksOfAGroupReceiveAsOneElementToo) {
   // A double-sided floor of small triangles, grouped (mesh_scene): a row that reaches the back
   // of one element lights the backs of its whole group alike, and no front.
-  rad::Scene scene;
-  const auto sheet = rad::test::add_material(scene, "sheet", dvec3(0.5));
-  scene.materials[sheet].double_sided = true;
-  rad::test::add_grid_quad(scene, dvec3(0, 0, 0), dvec3(1, 0, 0), dvec3(1, 1, 0), dvec3(0, 1, 0),
-                           sheet, 30);
-  rad::MeshingOptions meshing;
-  meshing.max_edge = 0.1;
-  meshing.patch_edge_ratio = 2.0;
-  const rad::ElementMesh mesh = rad::mesh_scene(scene, meshing);
+  const rad::ElementMesh mesh = rad::test::grouped_double_sided_floor();
   ASSERT_TRUE(mesh.grouped());
   ASSERT_TRUE(mesh.two_sided());
   std::uint32_t group = 0;
