@@ -200,8 +200,6 @@ BakeOptions parse_bake_options(int argc, const char* const* argv) {
       options.out_elements = value();
     } else if (arg == "--log") {
       options.log = value();
-    } else if (arg == "--adaptive-resolution") {
-      options.adaptive_resolution = parse_switch(arg, value());
     } else if (arg == "--single-draw") {
       options.single_draw = parse_switch(arg, value());
     } else if (arg == "--form-factors") {

@@ -28,8 +28,7 @@ struct BakeOptions {
   std::filesystem::path log;
   // Meshing, form factors and solver.
   SolverSettings solver;
-  bool adaptive_resolution = true;  // --adaptive-resolution
-  bool single_draw = false;         // --single-draw: one draw per hemicube (for GPUs)
+  bool single_draw = false;  // --single-draw: one draw per hemicube (for GPUs)
   FormFactorMethod form_factors = FormFactorMethod::Hemicube;
   double time_limit = 0.0;  // seconds; 0: no limit
   bool ambient = true;

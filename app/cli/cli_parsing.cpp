@@ -168,6 +168,8 @@ bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverS
       throw UsageError("--receiver-side expects direct or all, got '" + std::string(shots) + "'");
     }
     settings.receivers_every_shot = shots == "all";
+  } else if (flag == "--adaptive-resolution") {
+    settings.adaptive_resolution = parse_switch(flag, arguments.value());
   } else if (flag == "--overshoot") {
     settings.overshoot = parse_switch(flag, arguments.value());
   } else if (flag == "--stop-unshot") {

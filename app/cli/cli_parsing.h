@@ -54,19 +54,28 @@ struct SolverSettings {
   // weak rows), not only the direct light's: a closed furnace right on every element at any
   // density and N, for several times the solve.
   bool receivers_every_shot = false;
+  // Shots that carry little light rendered with a coarser hemicube (N/2, N/4, not below 32:
+  // HemicubeOptions::adaptive_resolution), except with receivers_every_shot, whose rows are
+  // taken at the receivers and kept, so that a coarser hemicube would only miss receivers.
+  bool adaptive_resolution = true;
   bool overshoot = true;
   double stop_unshot = 1e-3;
   std::uint64_t max_shots = 0;  // 0: no limit
 };
 
 // If `flag` is one of --max-edge, --patch-max-edge, --gather-patches, --group-elements, --hemicube,
-// --rotate-hemicube, --receiver-side, --overshoot, --stop-unshot or --max-shots, reads its value
-// into `settings` and returns true.
+// --rotate-hemicube, --receiver-side, --adaptive-resolution, --overshoot, --stop-unshot or
+// --max-shots, reads its value into `settings` and returns true.
 bool parse_solver_flag(std::string_view flag, ArgumentReader& arguments, SolverSettings& settings);
 
 // The form factors' row cache for `mesh` under `settings`: larger where every row holds every
 // receiver (FormFactorCache::dense_rows_budget).
 std::size_t row_cache_budget(const SolverSettings& settings, const ElementMesh& mesh);
+
+// Whether the hemicube renders weak shots coarser under `settings` (adaptive_resolution above).
+inline bool coarser_weak_shots(const SolverSettings& settings) {
+  return settings.adaptive_resolution && !settings.receivers_every_shot;
+}
 
 // Which glTF scene and camera to use, as both executables take them.
 struct SceneSelection {

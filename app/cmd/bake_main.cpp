@@ -56,8 +56,7 @@ class FormFactors {
     // receivers the shooter sees, and a coarser one misses more of them, while every row is kept
     // anyway (the single-level furnace of 12,288 patches at N = 64: 0.53% off with the coarser
     // hemicubes, 0.15% without, in 372 s against 396 s).
-    settings.adaptive_resolution =
-        options.adaptive_resolution && !options.solver.receivers_every_shot;
+    settings.adaptive_resolution = rad::app::coarser_weak_shots(options.solver);
     settings.single_draw = options.single_draw;
     rad::ReceiverSideOptions receiver_side;
     receiver_side.weak_rows = options.solver.receivers_every_shot;

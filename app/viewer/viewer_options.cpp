@@ -43,6 +43,8 @@ Solver (also in the window):
   --rotate-hemicube on|off  a random turn of the hemicube each shot (default on)
   --receiver-side direct|all  form factors at the receivers for the direct light, or every
                       shot (default direct)
+  --adaptive-resolution on|off  shots that carry little light on a coarser hemicube (N/2,
+                      N/4, not below 32) (default on; off with --receiver-side all)
   --overshoot on|off  overshooting (default on)
   --stop-unshot F     stop when the unshot power is at most F of the emitted (default 0.001)
   --max-shots K       stop after K shots (default 0: no limit)

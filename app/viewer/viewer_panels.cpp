@@ -141,6 +141,8 @@ void Viewer::draw_solver_panel() {
   ImGui::SameLine();
   changed |= ImGui::Checkbox("rotate hemicube", &settings_.rotate_hemicube);
   changed |= ImGui::Checkbox("every shot at the receivers", &settings_.receivers_every_shot);
+  ImGui::SameLine();
+  changed |= ImGui::Checkbox("coarser weak shots", &settings_.adaptive_resolution);
   float stop = static_cast<float>(std::log10(std::max(settings_.stop_unshot, 1e-9)));
   if (ImGui::SliderFloat("stop at unshot", &stop, -6.0f, -1.0f, "1e%.1f")) {
     settings_.stop_unshot = std::pow(10.0, stop);

@@ -51,7 +51,8 @@ bool needs_new_mesh(const SolverSettings& built, const SolverSettings& wanted) {
 bool needs_new_form_factors(const SolverSettings& built, const SolverSettings& wanted) {
   return built.hemicube != wanted.hemicube || built.overshoot != wanted.overshoot ||
          built.rotate_hemicube != wanted.rotate_hemicube ||
-         built.receivers_every_shot != wanted.receivers_every_shot;
+         built.receivers_every_shot != wanted.receivers_every_shot ||
+         built.adaptive_resolution != wanted.adaptive_resolution;
 }
 
 std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
@@ -81,6 +82,7 @@ std::unique_ptr<Solve> Solve::build(std::shared_ptr<const Scene> scene,
   gl::HemicubeOptions hemicube;
   hemicube.resolution = settings.hemicube;
   hemicube.random_rotation = settings.rotate_hemicube;
+  hemicube.adaptive_resolution = coarser_weak_shots(settings);  // as the bake's
   // The lock goes around the hemicube's GL work alone: its making and dropping, and each
   // batch's draws and read-back, letting a waiting frame in between the draws. Its culling and
   // accumulation, the near field's set-up (the search for coincident faces, which reports and

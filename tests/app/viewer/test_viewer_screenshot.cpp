@@ -171,7 +171,7 @@ TEST(ViewerScreenshot, NoDisplayGivesOneClearLine) {
 TEST(ViewerScreenshot, BadUsageExitsTwoWithOneLine) {
   for (const std::string args :
        {"--hemicube", "--hemicube 8", "--view bogus", "--frames 3", "--stop-unshot 2",
-        "--frobnicate", "a.gltf b.gltf", "--scene x", "--camera"}) {
+        "--frobnicate", "a.gltf b.gltf", "--scene x", "--camera", "--adaptive-resolution maybe"}) {
     const auto result =
         rad::test::run_command(std::string(RADIOSITY_VIEWER_EXECUTABLE) + " " + args);
     EXPECT_EQ(result.exit_code, 2) << args << ": " << result.err;
@@ -179,7 +179,8 @@ TEST(ViewerScreenshot, BadUsageExitsTwoWithOneLine) {
   }
   const auto help = rad::test::run_command(std::string(RADIOSITY_VIEWER_EXECUTABLE) + " --help");
   EXPECT_EQ(help.exit_code, 0);
-  for (const char* flag : {"--screenshot", "--frames", "--view", "--max-edge", "--hemicube"}) {
+  for (const char* flag : {"--screenshot", "--frames", "--view", "--max-edge", "--hemicube",
+                           "--adaptive-resolution"}) {
     EXPECT_NE(help.out.find(flag), std::string::npos) << flag;
   }
 }

@@ -2,6 +2,7 @@
 // worker: a sky by parallel passes gives the first picture from a coarse sky and then becomes,
 // a pass at a time between shots, exactly the bake's sky, and the solve converges to the bake's
 // answer.
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -69,6 +70,27 @@ TEST(Solve, ASkyByPassesStartsCoarseAndEndsAsTheBakesSky) {
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(floor_power[c] / floor_area / (0.5 * sky[c] * f), 1.0, 0.015) << "channel " << c;
   }
+}
+
+TEST(Solve, WeakShotsGetCoarserHemicubesAsInTheBakeUnlessEveryShotIsTakenAtTheReceivers) {
+  // The viewer's solve renders shots that carry little light at N/2 and N/4, as the bake does
+  // (--adaptive-resolution): its form factors say so in their precision levels.
+  rad::test::shared_gl_context();
+  auto scene = std::make_shared<const rad::Scene>(rad::test::open_box());
+  rad::app::SolverSettings settings;
+  settings.max_edge = 0.25;
+  settings.hemicube = 128;
+  const auto levels = [&](const rad::app::SolverSettings& chosen) {
+    auto solve = rad::app::Solve::build(scene, nullptr, chosen, {}, dvec3(1.0), {});
+    return solve->solver().form_factors().traits().precision.levels;
+  };
+  EXPECT_EQ(levels(settings), (std::array<int, 3>{128, 64, 32}));
+  rad::app::SolverSettings full = settings;
+  full.adaptive_resolution = false;
+  EXPECT_EQ(levels(full), (std::array<int, 3>{128, 128, 128}));
+  rad::app::SolverSettings at_receivers = settings;
+  at_receivers.receivers_every_shot = true;
+  EXPECT_EQ(levels(at_receivers), (std::array<int, 3>{128, 128, 128}));
 }
 
 }  // namespace
