@@ -89,7 +89,8 @@ void GroupedRows::pool(FormFactorRow& row) {
   }
   if (tinted) {
     for (std::size_t k = 0; k < pooled_.receivers.size(); ++k) {
-      if (merged_[k]) pooled_.tint[k] = tinted_[k] / pooled_.factors[k];
+      // A group whose factors sum to nothing (rows may hold zeros) keeps its first side's tint.
+      if (merged_[k] && pooled_.factors[k] > 0.0) pooled_.tint[k] = tinted_[k] / pooled_.factors[k];
     }
   }
   for (const std::uint32_t slot : touched_) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "radiosity/common/errors.h"
@@ -425,6 +426,13 @@ StopReason ProgressiveSolver::run(const SolverOptions& options,
                                                     : std::numeric_limits<std::size_t>::max();
     const std::size_t shot = shoot(limit);
     elapsed_seconds_ = std::chrono::duration<double>(Clock::now() - start).count();
+    // A NaN would stop the solve as if converged (no unshot power above zero) and be shown.
+    if (!std::isfinite(queue_.total())) {
+      throw std::runtime_error(
+          "the solve became NaN or infinite at shot " + std::to_string(shots_) +
+          " (a form factor or a radiosity that is not a number): this is a bug, please report "
+          "it with the scene");
+    }
     if (shot == 0) return StopReason::NothingToShoot;
     if (progress) progress(*this);
   }

@@ -75,7 +75,9 @@ class ProgressiveSolver {
   // shooter's importance (form_factors.h): its unshot power over the power emitted.
   std::size_t shoot(std::size_t limit = SIZE_MAX);
 
-  // Shoots until a stop rule holds. `progress` (may be empty) is called after every shot.
+  // Shoots until a stop rule holds. `progress` (may be empty) is called after every shot. Throws
+  // std::runtime_error if the unshot power stops being finite (a row held a NaN), rather than
+  // stop as converged on a picture that is wrong.
   StopReason run(const SolverOptions& options,
                  const std::function<void(const ProgressiveSolver&)>& progress = {});
 

@@ -131,6 +131,35 @@ TEST(GroupedRows, AGroupIsOneEntryWithItsSidesFactorsAndTintsAndASplitGroupKeeps
   EXPECT_EQ(grouped.entries_pooled(), inner_entries - pooled_entries);
 }
 
+TEST(GroupedRows, AGroupSeenThroughGlassWithFactorsOfZeroKeepsAFiniteTint) {
+  // A row may hold factors of 0: the near field scales the far receivers to nothing where the
+  // near ones fill the hemisphere, and shadow rays may find a near receiver hidden. Pooled
+  // through glass, their tints weighted by their factors would be 0 / 0, and a NaN in one row
+  // spreads to every element (the gas station's bake stopped with an unshot fraction of NaN).
+  const rad::ElementMesh mesh = rad::test::grouped_double_sided_floor();
+  std::uint32_t group = 0;
+  while (mesh.group_size(group) < 3) ++group;
+  const std::uint32_t first = mesh.group_first_element[group];
+  rad::FormFactorRow row;
+  row.receivers = {first + 1, first + 2};
+  row.factors = {0.0, 0.0};
+  row.tint = {dvec3(0.5), dvec3(0.25)};
+  class Fixed final : public rad::test::CountingSource {
+   public:
+    explicit Fixed(rad::FormFactorRow row) : CountingSource("fixed"), row_(std::move(row)) {}
+
+   private:
+    void fill_row(std::uint32_t, double, rad::FormFactorRow& row) override { row = row_; }
+    rad::FormFactorRow row_;
+  } inner(row);
+  rad::GroupedRows grouped(mesh, inner);
+  rad::FormFactorRow pooled;
+  grouped.compute_row(0, pooled);
+  ASSERT_EQ(pooled.receivers, std::vector<std::uint32_t>{first});
+  EXPECT_EQ(pooled.factors[0], 0.0);
+  EXPECT_EQ(pooled.tint[0], dvec3(0.5));
+}
+
 TEST(GroupedRows, RowsOfAMeshWithoutGroupsPassUnchanged) {
   rad::Scene scene;
   const auto grey = rad::test::add_material(scene, "grey", dvec3(0.5));

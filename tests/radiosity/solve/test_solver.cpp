@@ -2,6 +2,7 @@
 // direct solve, the energy budget, the ambient term, the stop rules and reflectance clamping.
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -537,6 +538,24 @@ TEST(Solver, AmbientTermFillsInTheUnshotEnergy) {
   options.stop_unshot = 1e-12;
   solver.run(options);
   EXPECT_LT(solver.ambient().x, 1e-10) << "converged: nothing left to spread";
+}
+
+TEST(Solver, ARowThatIsNotFiniteStopsTheSolveWithAnErrorNotAsConverged) {
+  // Seen on a bake through glass: a NaN in one row, and the solve stopped as if converged
+  // ("no unshot energy left") on a wrong picture. An infinite factor here (the matrix source
+  // drops a NaN as not above zero).
+  RandomScene scene = random_scene(6, 3, 0.5, true);
+  std::vector<std::vector<double>> f = scene.f;
+  f[0][3] = std::numeric_limits<double>::infinity();
+  MatrixFormFactors form_factors(f);
+  rad::ProgressiveSolver solver(scene.mesh, form_factors, true);
+  try {
+    solver.run(rad::SolverOptions{});
+    FAIL() << "a solve gone infinite ran to its end";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("NaN or infinite at shot 1"), std::string::npos)
+        << error.what();
+  }
 }
 
 TEST(Solver, StopRulesAndReset) {
