@@ -1,7 +1,7 @@
 // The viewer's worker driven through a long random sequence of the commands the panel sends
-// (open a good file or a bad one, sky on and off, hemicube size, element sizes, material edits,
-// reset, step, run, pause), with a fixed seed. After each command
-// the newest snapshot must hold its invariants (vertex arrays sized to the mesh, a state that
+// (open a good file or a bad one, sky on and off, hemicube size and per-shot resolution, element
+// sizes, material edits, reset, step, run, pause), with a fixed seed. After each command the
+// newest snapshot must hold its invariants (vertex arrays sized to the mesh, a state that
 // matches what is held, a scene once opened never lost); after each flush (SolverWorker::flush,
 // after each open and at random one command in 16) also the settings and the sky last asked for,
 // and no build left half done. Tiny scenes, coarse meshes and small hemicubes keep each command
@@ -99,6 +99,7 @@ void check_settled(const SolverSnapshot& s, const Expected& expected, int comman
   EXPECT_TRUE(s.phase.empty()) << "a build left under way: " << s.phase;
   EXPECT_NE(s.state, WorkerState::Loading);
   EXPECT_EQ(s.settings.hemicube, expected.settings.hemicube);
+  EXPECT_EQ(s.settings.adaptive_resolution, expected.settings.adaptive_resolution);
   EXPECT_EQ(s.settings.max_edge, expected.settings.max_edge);
   EXPECT_EQ(s.sky, expected.sky);
   EXPECT_EQ(s.mesh != nullptr, expected.opened);
@@ -144,7 +145,7 @@ TEST(SolverWorkerSequence, TenThousandRandomCommandsLeaveAValidSnapshotAfterEach
   };
   std::discrete_distribution<int> kinds(std::begin(kWeights), std::end(kWeights));
   const double edges[] = {0.0, 0.5, 0.8, 1.5};
-  const int hemicubes[] = {16, 32};
+  const int hemicubes[] = {16, 64};  // 64: weak shots at 32 with adaptive_resolution
   std::uint64_t generation = 0;
   bool seen_a_mesh = false;
   int counts[kKinds] = {};
@@ -170,6 +171,7 @@ TEST(SolverWorkerSequence, TenThousandRandomCommandsLeaveAValidSnapshotAfterEach
         break;
       case kHemicube:
         expected.settings.hemicube = hemicubes[pick(2)];
+        expected.settings.adaptive_resolution = pick(2) != 0;
         worker.apply(expected.settings);
         break;
       case kEdge:
