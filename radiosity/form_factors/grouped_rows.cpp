@@ -16,9 +16,8 @@ void exact_copy(const std::vector<T>& from, std::vector<T>& to) {
 GroupedRows::GroupedRows(const ElementMesh& mesh, FormFactorSource& inner)
     : mesh_(mesh), inner_(inner), traits_(inner.traits()) {
   if (mesh.grouped()) {
-    const std::size_t slots = (mesh.two_sided() ? 2 : 1) * mesh.group_count();
-    position_.assign(slots, kNone);
-    one_by_one_.assign(slots, 0);
+    position_.assign(mesh.group_slot_count(), kNone);
+    one_by_one_.assign(mesh.group_slot_count(), 0);
   }
 }
 
@@ -29,16 +28,11 @@ void GroupedRows::do_compute_rows(std::span<const std::uint32_t> shooters,
   for (FormFactorRow& row : rows) pool(row);
 }
 
-std::uint32_t GroupedRows::slot_of(std::uint32_t side) const {
-  const std::uint32_t group = mesh_.element_group[mesh_.side_element(side)];
-  return mesh_.is_back(side) ? static_cast<std::uint32_t>(mesh_.group_count()) + group : group;
-}
-
 void GroupedRows::pool(FormFactorRow& row) {
   if (!mesh_.grouped() || row.receivers.empty()) return;
   const bool tinted = !row.tint.empty();
   for (const std::uint32_t position : row.split_positions) {
-    const std::uint32_t slot = slot_of(row.receivers[position]);
+    const std::uint32_t slot = mesh_.group_slot(row.receivers[position]);
     if (!one_by_one_[slot]) touched_.push_back(slot);
     one_by_one_[slot] = 1;
   }
@@ -46,46 +40,41 @@ void GroupedRows::pool(FormFactorRow& row) {
   pooled_.split_width = row.split_width;
   tinted_.clear();
   merged_.clear();
+  // Row entry k as a new entry of the pooled row, naming `receiver`.
+  auto add = [&](std::uint32_t receiver, std::size_t k) {
+    pooled_.receivers.push_back(receiver);
+    pooled_.factors.push_back(row.factors[k]);
+    if (!tinted) return;
+    pooled_.tint.push_back(row.tint[k]);
+    tinted_.push_back(row.factors[k] * row.tint[k]);
+    merged_.push_back(0);
+  };
   std::size_t next_split = 0;  // into row.split_positions
   for (std::size_t k = 0; k < row.receivers.size(); ++k) {
     const std::uint32_t side = row.receivers[k];
-    const double factor = row.factors[k];
     const std::uint32_t group = mesh_.element_group[mesh_.side_element(side)];
-    const std::uint32_t slot = slot_of(side);
-    const bool split =
-        next_split < row.split_positions.size() && row.split_positions[next_split] == k;
+    const std::uint32_t slot = mesh_.group_slot(side);
     if (mesh_.group_size(group) == 1 || one_by_one_[slot]) {
-      if (split) {
+      if (next_split < row.split_positions.size() && row.split_positions[next_split] == k) {
         pooled_.split_positions.push_back(static_cast<std::uint32_t>(pooled_.receivers.size()));
         const auto weights = row.split_weights.begin() + next_split * row.split_width;
         pooled_.split_weights.insert(pooled_.split_weights.end(), weights,
                                      weights + row.split_width);
         ++next_split;
       }
-      pooled_.receivers.push_back(side);
-      pooled_.factors.push_back(factor);
-      if (tinted) pooled_.tint.push_back(row.tint[k]);
-      merged_.push_back(0);
-      if (tinted) tinted_.push_back(factor * row.tint[k]);
-      continue;
-    }
-    if (position_[slot] == kNone) {
+      add(side, k);
+    } else if (position_[slot] == kNone) {
       position_[slot] = static_cast<std::uint32_t>(pooled_.receivers.size());
       touched_.push_back(slot);
-      pooled_.receivers.push_back(
-          mesh_.side_of(mesh_.group_first_element[group], mesh_.is_back(side)));
-      pooled_.factors.push_back(factor);
-      merged_.push_back(0);
+      add(mesh_.side_of(mesh_.group_first_element[group], mesh_.is_back(side)), k);
+    } else {
+      const std::uint32_t at = position_[slot];
+      pooled_.factors[at] += row.factors[k];
       if (tinted) {
-        pooled_.tint.push_back(row.tint[k]);
-        tinted_.push_back(factor * row.tint[k]);
+        tinted_[at] += row.factors[k] * row.tint[k];
+        merged_[at] = 1;
       }
-      continue;
     }
-    const std::uint32_t at = position_[slot];
-    pooled_.factors[at] += factor;
-    merged_[at] = 1;
-    if (tinted) tinted_[at] += factor * row.tint[k];
   }
   if (tinted) {
     for (std::size_t k = 0; k < pooled_.receivers.size(); ++k) {

@@ -40,22 +40,20 @@ class GroupedRows final : public FormFactorSource {
  private:
   void do_compute_rows(std::span<const std::uint32_t> shooters, std::span<FormFactorRow> rows,
                        std::span<const double> importance) override;
-  // The group's slot of a side: its group's front, or after all the fronts, its back.
-  std::uint32_t slot_of(std::uint32_t side) const;
-
   static constexpr std::uint32_t kNone = 0xffffffffu;
   const ElementMesh& mesh_;
   FormFactorSource& inner_;
   FormFactorTraits traits_;  // the inner source's
   std::uint64_t entries_pooled_ = 0;
-  // Scratch of pool(), per group slot: where the slot's pooled entry is in the row being made
-  // (kNone for none yet), and whether the slot keeps its sides one by one; the slots touched.
+  // Scratch of pool(), per group slot (ElementMesh::group_slot): where the slot's pooled entry is
+  // in the row being made (kNone for none yet), and whether the slot keeps its sides one by one;
+  // the slots touched.
   std::vector<std::uint32_t> position_;
   std::vector<std::uint8_t> one_by_one_;
   std::vector<std::uint32_t> touched_;
   FormFactorRow pooled_;
-  // Per entry of pooled_: its members' factors times their tints, summed; whether it has two
-  // members or more.
+  // Per entry of pooled_, for a row through glass: its members' factors times their tints,
+  // summed; whether it has two members or more.
   std::vector<glm::dvec3> tinted_;
   std::vector<std::uint8_t> merged_;
 };

@@ -133,6 +133,13 @@ struct ElementMesh {
   std::uint32_t group_size(std::size_t group) const {
     return group_first_element[group + 1] - group_first_element[group];
   }
+  // Where a group's sides are pooled (the solver, grouped_rows.h): the slot of a side is its
+  // group's front, or after every group's front, its back.
+  std::size_t group_slot_count() const { return (two_sided() ? 2 : 1) * group_count(); }
+  std::uint32_t group_slot(std::size_t side) const {
+    const std::uint32_t group = element_group[side_element(side)];
+    return is_back(side) ? static_cast<std::uint32_t>(group_count()) + group : group;
+  }
   bool gathered(std::size_t patch) const {
     return !patch_gathered.empty() && patch_gathered[patch] != 0;
   }

@@ -62,7 +62,7 @@ ProgressiveSolver::ProgressiveSolver(const ElementMesh& mesh, FormFactorSource& 
         group_area_[g] += mesh.area[e];
       }
     }
-    const std::size_t slots = (mesh.two_sided() ? 2 : 1) * mesh.group_count();
+    const std::size_t slots = mesh.group_slot_count();
     group_arriving_.assign(slots, glm::dvec3(0.0));
     group_touched_.assign(slots, 0);
     group_unshot_power_.assign(slots, glm::dvec3(0.0));
@@ -147,16 +147,11 @@ void ProgressiveSolver::add_direct_irradiance(std::span<const glm::dvec3> change
   sum_group_unshot(0, static_cast<std::uint32_t>(count));
 }
 
-std::uint32_t ProgressiveSolver::group_slot(std::uint32_t side) const {
-  const std::uint32_t group = mesh_.element_group[mesh_.side_element(side)];
-  return mesh_.is_back(side) ? static_cast<std::uint32_t>(mesh_.group_count()) + group : group;
-}
-
 void ProgressiveSolver::sum_group_unshot(std::uint32_t first, std::uint32_t last) {
   if (!mesh_.grouped()) return;
   std::uint32_t summed = kNoSlot;
   for (std::uint32_t s = first; s < last; ++s) {
-    const std::uint32_t slot = group_slot(s);
+    const std::uint32_t slot = mesh_.group_slot(s);
     if (slot == summed) continue;  // a group's sides are one run
     summed = slot;
     const std::uint32_t group = mesh_.element_group[mesh_.side_element(s)];
@@ -173,7 +168,7 @@ glm::dvec3 ProgressiveSolver::receiver_unshot(std::uint32_t side) const {
   if (!mesh_.grouped()) return unshot_[side];
   const std::uint32_t group = mesh_.element_group[mesh_.side_element(side)];
   if (mesh_.group_size(group) == 1) return unshot_[side];
-  return group_unshot_power_[group_slot(side)] / group_area_[group];
+  return group_unshot_power_[mesh_.group_slot(side)] / group_area_[group];
 }
 
 double ProgressiveSolver::unshot_power(std::size_t shooter) const {
@@ -323,7 +318,7 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     const glm::dvec3 added = reflected_power / mesh_.area[element];
     radiosity_[receiver] += added;
     unshot_[receiver] += added;
-    if (mesh_.grouped()) group_unshot_power_[group_slot(receiver)] += reflected_power;
+    if (mesh_.grouped()) group_unshot_power_[mesh_.group_slot(receiver)] += reflected_power;
     const std::uint32_t patch = mesh_.side_shooter(receiver);
     patch_unshot_power_[patch] += reflected_power;
     if (!patch_touched_[patch]) {
@@ -339,8 +334,7 @@ void ProgressiveSolver::apply(std::uint32_t shooter, const FormFactorRow& row) {
     if (!mesh_.grouped()) return land(receiver, arriving_power);
     const std::uint32_t group = mesh_.element_group[mesh_.side_element(receiver)];
     if (mesh_.group_size(group) == 1) return land(receiver, arriving_power);
-    const std::uint32_t slot =
-        mesh_.is_back(receiver) ? static_cast<std::uint32_t>(mesh_.group_count()) + group : group;
+    const std::uint32_t slot = mesh_.group_slot(receiver);
     if (!group_touched_[slot]) {
       group_touched_[slot] = 1;
       touched_groups_.push_back(slot);

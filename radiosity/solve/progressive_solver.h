@@ -112,8 +112,6 @@ class ProgressiveSolver {
   double unshot_power(std::size_t shooter) const;
   void apply(std::uint32_t shooter, const FormFactorRow& row);
   glm::dvec3 patch_unshot_sum(std::uint32_t shooter) const;
-  // An element group's slot (group_arriving_'s numbering) of one of its sides.
-  std::uint32_t group_slot(std::uint32_t side) const;
   // Sums group_unshot_power_ afresh for the groups of the sides [first, last), each whole.
   void sum_group_unshot(std::uint32_t first, std::uint32_t last);
   static constexpr std::uint32_t kNoSlot = 0xffffffffu;
@@ -136,7 +134,7 @@ class ProgressiveSolver {
   // Scratch of apply(): the patches a row reached, each once (patch_touched_ is 1 for those).
   std::vector<std::uint32_t> touched_patches_;
   std::vector<std::uint8_t> patch_touched_;
-  // Element groups' areas, and scratch of apply(): per group side (fronts, then backs), what
+  // Element groups' areas, and scratch of apply(): per group slot (ElementMesh::group_slot), what
   // the row brought it, and the slots it brought any (group_touched_ is 1 for those). Empty when
   // the mesh has no groups.
   std::vector<double> group_area_;

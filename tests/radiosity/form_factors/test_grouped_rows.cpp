@@ -48,11 +48,6 @@ class RandomRows final : public rad::test::CountingSource {
   std::vector<std::uint32_t> split_sides_;
 };
 
-std::uint32_t slot_of(const rad::ElementMesh& mesh, std::uint32_t side) {
-  const std::uint32_t group = mesh.element_group[mesh.side_element(side)];
-  return mesh.is_back(side) ? static_cast<std::uint32_t>(mesh.group_count()) + group : group;
-}
-
 TEST(GroupedRows, AGroupIsOneEntryWithItsSidesFactorsAndTintsAndASplitGroupKeepsItsSides) {
   const rad::ElementMesh mesh = rad::test::grouped_double_sided_floor();
   ASSERT_TRUE(mesh.grouped());
@@ -79,7 +74,7 @@ TEST(GroupedRows, AGroupIsOneEntryWithItsSidesFactorsAndTintsAndASplitGroupKeeps
     // Per group slot: the factors and the tinted factors summed, in the plain row and the pooled.
     std::map<std::uint32_t, std::pair<double, dvec3>> plain_slots, pooled_slots;
     for (std::size_t k = 0; k < plain.receivers.size(); ++k) {
-      auto& [factor, tinted] = plain_slots[slot_of(mesh, plain.receivers[k])];
+      auto& [factor, tinted] = plain_slots[mesh.group_slot(plain.receivers[k])];
       factor += plain.factors[k];
       tinted += plain.factor(k);
     }
@@ -87,7 +82,7 @@ TEST(GroupedRows, AGroupIsOneEntryWithItsSidesFactorsAndTintsAndASplitGroupKeeps
     for (std::size_t k = 0; k < pooled.receivers.size(); ++k) {
       const std::uint32_t side = pooled.receivers[k];
       const std::uint32_t group = mesh.element_group[mesh.side_element(side)];
-      const std::uint32_t slot = slot_of(mesh, side);
+      const std::uint32_t slot = mesh.group_slot(side);
       ++entries[slot];
       if (group != split_group || mesh.is_back(side)) {
         // The group's first side names it.
