@@ -127,26 +127,24 @@ TEST(BakeCli, GroupElementsSwitchesTheGroupsOnAndOff) {
   const std::string coarse = kBake + " " + (kAssets / "cornell_box.gltf").string() +
                              " --max-edge 2000 --patch-max-edge 4000 --width 32 --out-png " +
                              scratch_png("groups").string();
-  const auto grouped = run_command(coarse);
-  ASSERT_EQ(grouped.exit_code, 0) << grouped.err;
-  EXPECT_NE(grouped.err.find("38 elements (17 groups) in 17 patches"), std::string::npos)
-      << grouped.err;
-  const auto separate = run_command(coarse + " --group-elements off");
-  ASSERT_EQ(separate.exit_code, 0) << separate.err;
-  EXPECT_NE(separate.err.find("38 elements in 17 patches"), std::string::npos) << separate.err;
-  // Single-level, each patch is one element: a group of them, or a single triangle.
-  const auto single = run_command(coarse + " --patch-max-edge 0");
-  ASSERT_EQ(single.exit_code, 0) << single.err;
-  EXPECT_NE(single.err.find("38 elements (17 groups) in 17 patches, 38 shots, 17 hemicubes"),
-            std::string::npos)
-      << single.err;
-  const auto single_separate = run_command(coarse + " --patch-max-edge 0 --group-elements off");
-  ASSERT_EQ(single_separate.exit_code, 0) << single_separate.err;
-  EXPECT_NE(single_separate.err.find("38 elements, "), std::string::npos) << single_separate.err;
-  // The exact reference shoots from single triangles, whatever the groups' default.
-  const auto reference = run_command(coarse + " --patch-max-edge 0 --form-factors reference");
-  ASSERT_EQ(reference.exit_code, 0) << reference.err;
-  EXPECT_NE(reference.err.find("38 elements, "), std::string::npos) << reference.err;
+  struct Case {
+    const char* flags;
+    const char* summary;
+  };
+  for (const Case& bake : {
+           Case{"", "38 elements (17 groups) in 17 patches"},
+           Case{" --group-elements off", "38 elements in 17 patches"},
+           // Single-level, each patch is one element: a group of them, or a single triangle.
+           Case{" --patch-max-edge 0",
+                "38 elements (17 groups) in 17 patches, 38 shots, 17 hemicubes"},
+           Case{" --patch-max-edge 0 --group-elements off", "38 elements, "},
+           // The exact reference shoots from single triangles, whatever the groups' default.
+           Case{" --patch-max-edge 0 --form-factors reference", "38 elements, "},
+       }) {
+    const auto result = run_command(coarse + bake.flags);
+    ASSERT_EQ(result.exit_code, 0) << bake.flags << ": " << result.err;
+    EXPECT_NE(result.err.find(bake.summary), std::string::npos) << bake.flags << ": " << result.err;
+  }
 }
 
 TEST(BakeCli, BadUsageExitsTwoWithOneLine) {
